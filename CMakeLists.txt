@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(tenax VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TENAX_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TENAX_BUILD_BENCH "Build the benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+if(TENAX_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+include(cmake/TenaxHelpers.cmake)
+
+# Absolute paths the programs fall back to when run from the build tree.
+set(TENAX_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(src/tenax/common)
+add_subdirectory(src/tenax/geometry)
+add_subdirectory(src/tenax/camera)
+add_subdirectory(src/tenax/io)
+add_subdirectory(src/tenax/sim)
+add_subdirectory(apps)
+if(TENAX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(TENAX_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
