@@ -67,6 +67,7 @@ std::optional<SE3> PoseAt(const Trajectory& trajectory, double t, double max_gap
   if (t >= trajectory.back().t) return trajectory.back().T_W_X;
   const auto after = std::lower_bound(trajectory.begin(), trajectory.end(), t,
                                       [](const StampedPose& p, double time) { return p.t < time; });
+  if (after->t - t < 1e-9) return after->T_W_X;  // an exact match needs no neighbour
   const auto before = after - 1;
   if (after->t - before->t > max_gap) return std::nullopt;
   const double s = (t - before->t) / (after->t - before->t);
