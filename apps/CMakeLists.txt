@@ -1,1 +1,7 @@
-
+# The tenax command line: one file per subcommand, wiring only.
+add_executable(tenax main.cc simulate_command.cc world_command.cc dataset_command.cc)
+target_link_libraries(tenax PRIVATE tenax::sim tenax::io CLI11::CLI11)
+target_compile_options(tenax PRIVATE -Wall -Wextra -Wno-restrict)
+set_target_properties(tenax PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS tenax RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/worlds/ DESTINATION share/tenax/worlds FILES_MATCHING PATTERN "*.xml")

@@ -1,0 +1,21 @@
+#pragma once
+// Subcommand registration for the tenax CLI. Each Add*Command adds its subcommand to `app` and
+// stores the action to run when that subcommand was chosen; the action returns the exit code
+// (0 ok, 1 failure).
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace tenax::app {
+
+using Action = std::function<int()>;
+
+void AddSimulateCommand(CLI::App& app, Action* action);
+void AddWorldCommand(CLI::App& app, Action* action);
+void AddDatasetCommand(CLI::App& app, Action* action);
+
+// Prints an error for the user (stderr, "tenax: " prefix) and returns 1.
+int Fail(const std::string& message);
+
+}  // namespace tenax::app

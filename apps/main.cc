@@ -1,0 +1,40 @@
+// tenax: fault-tolerant autonomous visual exploration. Exit codes: 0 ok, 1 failure, 2 usage.
+
+#include <cstdio>
+
+#include <spdlog/spdlog.h>
+
+#include "commands.h"
+
+namespace tenax::app {
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "tenax: %s\n", message.c_str());
+  return 1;
+}
+
+}  // namespace tenax::app
+
+int main(int argc, char** argv) {
+  CLI::App app{"tenax: fault-tolerant autonomous visual exploration with one monocular camera"};
+  app.require_subcommand(1);
+  std::string log_level = "warn";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  tenax::app::Action action;
+  tenax::app::AddSimulateCommand(app, &action);
+  tenax::app::AddWorldCommand(app, &action);
+  tenax::app::AddDatasetCommand(app, &action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  if (!action) return 2;
+  return action();
+}

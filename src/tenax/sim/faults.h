@@ -1,0 +1,54 @@
+#pragma once
+// Scheduled faults (paper Table 1's causes of tracking failure, made on purpose), read from YAML:
+//   faults:
+//     - {type: blackout, at: 20.0, duration: 1.0}            # black frames
+//     - {type: blur, at: 30, duration: 0.5, strength: 15}    # Gaussian blur, kernel ~strength px
+//     - {type: exposure, at: 40, duration: 2, gain: 0.3}     # brightness times gain
+//     - {type: drop, at: 50, duration: 0.5}                  # frames not delivered
+//     - {type: kidnap, at: 60, x: 1.0, y: -1.0, yaw: 1.57}   # robot carried elsewhere
+// Image faults change only the camera image: ground masks, depth and poses stay the truth.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "tenax/common/result.h"
+
+namespace tenax {
+
+struct Fault {
+  enum class Type { kBlackout, kBlur, kExposure, kDrop, kKidnap } type = Type::kBlackout;
+  double at = 0.0;        // start, simulated seconds
+  double duration = 0.0;  // seconds (0 for kidnap)
+  double strength = 15;   // blur kernel size in pixels
+  double gain = 0.3;      // exposure gain
+  double x = 0, y = 0, yaw = 0;  // kidnap destination
+  std::string Name() const;
+};
+
+// The schedule: which faults are active at a time, and their effect on an image.
+class FaultSchedule {
+ public:
+  FaultSchedule() = default;
+  explicit FaultSchedule(std::vector<Fault> faults);
+  // Reads a schedule; errors name the file, the line and the key (unknown type, missing 'at').
+  static Result<FaultSchedule> Load(const std::filesystem::path& file);
+
+  const std::vector<Fault>& faults() const { return faults_; }
+  // True when a drop fault covers time t.
+  bool Dropped(double t) const;
+  // Applies every image fault active at t to `bgr` (in place); returns how many applied.
+  int ApplyToImage(double t, cv::Mat* bgr) const;
+  // Kidnaps whose time lies in (t0, t1].
+  std::vector<Fault> KidnapsBetween(double t0, double t1) const;
+  // Faults that start in (t0, t1] and those that end in (t0, t1] (start + duration).
+  std::vector<const Fault*> StartingBetween(double t0, double t1) const;
+  std::vector<const Fault*> EndingBetween(double t0, double t1) const;
+
+ private:
+  std::vector<Fault> faults_;
+};
+
+}  // namespace tenax

@@ -1,0 +1,22 @@
+#pragma once
+// Top-down pictures of a world: floor extent, obstacles, and a path with marked events.
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "tenax/sim/simulator.h"
+
+namespace tenax {
+
+struct PlanMarker {
+  double x = 0, y = 0;
+  enum class Kind { kCollision, kFault, kKidnap } kind = Kind::kCollision;
+};
+
+// A BGR image of the floor plan at `px_per_m`, with `path_xy` (world x, y) drawn in blue, its
+// start in green, and markers (collisions red crosses, faults orange, kidnaps magenta).
+cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>& path_xy,
+                      const std::vector<PlanMarker>& markers, double px_per_m = 80.0);
+
+}  // namespace tenax
