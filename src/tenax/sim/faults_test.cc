@@ -1,1 +1,51 @@
+#include "tenax/sim/faults.h"
+
 #include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace tenax {
+namespace {
+
+std::filesystem::path Write(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(FaultSchedule, ReadsTheDocumentedExample) {
+  const auto p = Write("tenax_faults.yaml",
+                       "faults: [{type: blackout, at: 20.0, duration: 1.0}, {type: blur, at: 30, duration: 0.5, strength: 15},\n"
+                       "  {type: exposure, at: 40, duration: 2, gain: 0.3}, {type: drop, at: 50, duration: 0.5},\n"
+                       "  {type: kidnap, at: 60, x: 1.0, y: -1.0, yaw: 1.57}]\n");
+  auto s = FaultSchedule::Load(p);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->faults().size(), 5u);
+  EXPECT_TRUE(s->Dropped(50.2));
+  EXPECT_FALSE(s->Dropped(50.6));
+  ASSERT_EQ(s->KidnapsBetween(59.9, 60.0).size(), 1u);
+  EXPECT_DOUBLE_EQ(s->KidnapsBetween(59.9, 60.0)[0].yaw, 1.57);
+  cv::Mat img(10, 10, CV_8UC3, cv::Scalar(100, 100, 100));
+  EXPECT_EQ(s->ApplyToImage(20.5, &img), 1);
+  EXPECT_EQ(cv::countNonZero(img.reshape(1)), 0);
+  cv::Mat dim(10, 10, CV_8UC3, cv::Scalar(100, 100, 100));
+  s->ApplyToImage(41.0, &dim);
+  EXPECT_EQ(dim.at<cv::Vec3b>(5, 5)[0], 30);
+  cv::Mat untouched(10, 10, CV_8UC3, cv::Scalar(100, 100, 100));
+  EXPECT_EQ(s->ApplyToImage(10.0, &untouched), 0);
+}
+
+TEST(FaultSchedule, UnknownTypeAndMissingFieldsAreErrorsWithLines) {
+  auto s = FaultSchedule::Load(Write("tenax_faults_bad.yaml", "faults:\n  - {type: blackout, at: 1, duration: 1}\n  - {type: earthquake, at: 2}\n"));
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("tenax_faults_bad.yaml:3"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("earthquake"), std::string::npos);
+  auto typo = FaultSchedule::Load(Write("tenax_faults_typo.yaml", "faults:\n  - {type: blur, at: 1, duration: 1, strenght: 3}\n"));
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.error().message.find("strenght"), std::string::npos) << typo.error().message;
+  auto no_at = FaultSchedule::Load(Write("tenax_faults_noat.yaml", "faults:\n  - {type: drop, duration: 1}\n"));
+  ASSERT_FALSE(no_at);
+}
+
+}  // namespace
+}  // namespace tenax

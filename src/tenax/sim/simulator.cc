@@ -386,7 +386,7 @@ Status Simulator::SetLighting(const std::string& preset) {
   const double width = world_.floor_max_x - world_.floor_min_x, depth = world_.floor_max_y - world_.floor_min_y;
   for (int l = 0; l < m->nlight; ++l) {
     for (int k = 0; k < 3; ++k) {
-      m->light_diffuse[3 * l + k] = I.light_diffuse0[3 * l + k] * (night ? 0.22f : 1.0f);
+      m->light_diffuse[3 * l + k] = I.light_diffuse0[3 * l + k] * (night ? 0.35f : 1.0f);
       m->light_ambient[3 * l + k] = I.light_ambient0[3 * l + k] * (night ? 0.15f : 1.0f);
       m->light_specular[3 * l + k] = I.light_specular0[3 * l + k] * (night ? 0.1f : 1.0f);
     }
@@ -399,7 +399,7 @@ Status Simulator::SetLighting(const std::string& preset) {
   for (int k = 0; k < 3; ++k) {
     if (night) {
       m->vis.headlight.ambient[k] = 0.03f;
-      m->vis.headlight.diffuse[k] = no_lights ? 0.12f : 0.05f;
+      m->vis.headlight.diffuse[k] = no_lights ? 0.15f : 0.08f;
       m->vis.headlight.specular[k] = 0.0f;
     } else {
       m->vis.headlight.ambient[k] = I.head_ambient0[k];

@@ -74,7 +74,8 @@ cv::Mat Noise(std::mt19937& rng, int w, int h) {
 cv::Mat Carpet(std::mt19937& rng, int w, int h) {
   cv::Mat field = FractalNoise(rng, w, h, 8, 7, 0.75);
   cv::Mat speckle(h, w, CV_32F);
-  cv::randu(speckle, 0.0, 1.0);
+  cv::RNG speckle_rng(rng());  // seeded: cv::randu's global generator would break determinism
+  speckle_rng.fill(speckle, cv::RNG::UNIFORM, 0.0, 1.0);
   field = 0.6 * field + 0.4 * speckle;
   return Colourise(field, RandomColour(rng, 0.05f, 0.4f), RandomColour(rng, 0.4f, 0.8f));
 }
