@@ -15,25 +15,31 @@ cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(235, 235, 235));
   // World x right, y up in the picture.
   auto px = [&](double x, double y) { return cv::Point2d((x - x0) * s, (y1 - y) * s); };
-  cv::rectangle(img, px(world.floor_min_x, world.floor_max_y), px(world.floor_max_x, world.floor_min_y),
-                cv::Scalar(255, 255, 255), cv::FILLED);
+  auto fill_box = [&](const Footprint& o, const cv::Scalar& colour) {
+    const double c = std::cos(o.yaw), sn = std::sin(o.yaw);
+    std::vector<cv::Point> corners;
+    for (auto [a, b] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
+      const double lx = a * o.half_x, ly = b * o.half_y;
+      corners.push_back(px(o.x + c * lx - sn * ly, o.y + sn * lx + c * ly));
+    }
+    cv::fillConvexPoly(img, corners, colour, cv::LINE_AA);
+  };
+  if (world.floors.empty()) {
+    cv::rectangle(img, px(world.floor_min_x, world.floor_max_y), px(world.floor_max_x, world.floor_min_y),
+                  cv::Scalar(255, 255, 255), cv::FILLED);
+  }
+  for (const auto& f : world.floors) fill_box(f, cv::Scalar(255, 255, 255));
+  // A 1 m grid for scale.
+  for (double gx = std::ceil(x0); gx <= x1; gx += 1.0) cv::line(img, px(gx, y0), px(gx, y1), cv::Scalar(215, 215, 215), 1);
+  for (double gy = std::ceil(y0); gy <= y1; gy += 1.0) cv::line(img, px(x0, gy), px(x1, gy), cv::Scalar(215, 215, 215), 1);
   for (const auto& o : world.obstacles) {
     const cv::Scalar fill(90, 90, 90);
     if (o.shape == Footprint::Shape::kCircle) {
       cv::circle(img, px(o.x, o.y), static_cast<int>(o.radius * s), fill, cv::FILLED, cv::LINE_AA);
     } else {
-      const double c = std::cos(o.yaw), sn = std::sin(o.yaw);
-      std::vector<cv::Point> corners;
-      for (auto [a, b] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
-        const double lx = a * o.half_x, ly = b * o.half_y;
-        corners.push_back(px(o.x + c * lx - sn * ly, o.y + sn * lx + c * ly));
-      }
-      cv::fillConvexPoly(img, corners, fill, cv::LINE_AA);
+      fill_box(o, fill);
     }
   }
-  // A 1 m grid for scale.
-  for (double gx = std::ceil(x0); gx <= x1; gx += 1.0) cv::line(img, px(gx, y0), px(gx, y1), cv::Scalar(215, 215, 215), 1);
-  for (double gy = std::ceil(y0); gy <= y1; gy += 1.0) cv::line(img, px(x0, gy), px(x1, gy), cv::Scalar(215, 215, 215), 1);
   for (size_t i = 1; i < path.size(); ++i) {
     if ((path[i] - path[i - 1]).norm() > 0.5) continue;  // a kidnap: no line across the room
     cv::line(img, px(path[i - 1].x(), path[i - 1].y()), px(path[i].x(), path[i].y()), cv::Scalar(200, 90, 20), 2,

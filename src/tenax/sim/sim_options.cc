@@ -12,6 +12,7 @@ bool SimOptions::Check(std::string* why) const {
   if (camera.width < 16 || camera.height < 16 || camera.width > 4096 || camera.height > 4096) {
     return fail("camera size must be within 16..4096 pixels");
   }
+  if (camera.shadow_size < 0 || camera.shadow_size > 8192) return fail("camera.shadow_size must be in [0, 8192]");
   if (!(camera.fps > 0.0 && camera.fps <= 200.0)) return fail("camera.fps must be in (0, 200]");
   if (!(camera.fovy_deg > 5.0 && camera.fovy_deg < 170.0)) return fail("camera.fovy_deg must be in (5, 170)");
   if (!(camera.pitch_deg > -80.0 && camera.pitch_deg < 80.0)) return fail("camera.pitch_deg must be in (-80, 80)");
@@ -34,6 +35,7 @@ void ReadSimOptions(YamlFields& f, SimOptions* o) {
   cam.Get("fovy_deg", &o->camera.fovy_deg);
   cam.Get("render_mask", &o->camera.render_mask);
   cam.Get("render_depth", &o->camera.render_depth);
+  cam.Get("shadow_size", &o->camera.shadow_size);
   YamlFields& robot = f.Child("robot");
   robot.Get("wheel_separation_m", &o->robot.wheel_separation_m);
   robot.Get("wheel_radius_m", &o->robot.wheel_radius_m);
@@ -52,7 +54,8 @@ std::string SimOptionsToYaml(const SimOptions& o) {
     << "\n  height_m: " << o.camera.height_m << "\n  forward_m: " << o.camera.forward_m
     << "\n  pitch_deg: " << o.camera.pitch_deg << "\n  fovy_deg: " << o.camera.fovy_deg
     << "\n  render_mask: " << (o.camera.render_mask ? "true" : "false")
-    << "\n  render_depth: " << (o.camera.render_depth ? "true" : "false") << "\nrobot:\n  wheel_separation_m: "
+    << "\n  render_depth: " << (o.camera.render_depth ? "true" : "false")
+    << "\n  shadow_size: " << o.camera.shadow_size << "\nrobot:\n  wheel_separation_m: "
     << o.robot.wheel_separation_m << "\n  wheel_radius_m: " << o.robot.wheel_radius_m
     << "\n  body_radius_m: " << o.robot.body_radius_m << "\n  mass_kg: " << o.robot.mass_kg
     << "\n  max_wheel_speed: " << o.robot.max_wheel_speed << "\n  wheel_kv: " << o.robot.wheel_kv

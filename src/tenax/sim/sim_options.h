@@ -19,6 +19,9 @@ struct SimCameraOptions {
   double fovy_deg = 60.0;      // vertical field of view
   bool render_mask = true;     // render the per-pixel ground mask (a second render pass)
   bool render_depth = true;    // read back metric depth (from the mask pass when both are on)
+  // Side of each light's shadow map in pixels (MuJoCo's default, 4096, costs a large depth pass
+  // per light and frame on a software renderer); 0 keeps the world's own setting.
+  int shadow_size = 1024;
 };
 
 struct SimRobotOptions {

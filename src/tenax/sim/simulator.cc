@@ -275,6 +275,14 @@ Result<std::unique_ptr<Simulator>> Simulator::Create(const fs::path& world_file,
       double hx = size[0], hy = size[1];
       if (type == mjGEOM_PLANE && (hx <= 0 || hy <= 0)) continue;  // an infinite plane bounds nothing
       have_floor_box = true;
+      Footprint floor;
+      floor.name = GeomName(m, g);
+      floor.x = p[0];
+      floor.y = p[1];
+      floor.half_x = hx;
+      floor.half_y = hy;
+      floor.yaw = std::atan2(R[3], R[0]);
+      sim->world_.floors.push_back(floor);
       fx0 = std::min(fx0, p[0] - hx);
       fx1 = std::max(fx1, p[0] + hx);
       fy0 = std::min(fy0, p[1] - hy);
@@ -356,6 +364,7 @@ Result<std::unique_ptr<Simulator>> Simulator::Create(const fs::path& world_file,
   m->vis.global.offwidth = std::max(m->vis.global.offwidth, w);
   m->vis.global.offheight = std::max(m->vis.global.offheight, h);
   m->vis.quality.offsamples = 0;  // segmentation ids are exact only without multisampling
+  if (options.camera.shadow_size > 0) m->vis.quality.shadowsize = options.camera.shadow_size;
   m->vis.map.znear = static_cast<float>(0.01 / std::max(m->stat.extent, 1e-3));  // 1 cm near plane
   mjv_defaultScene(&I.scene);
   mjv_makeScene(m, &I.scene, 2000);

@@ -55,6 +55,7 @@ struct WorldInfo {
   double spawn_x = 0, spawn_y = 0, spawn_yaw = 0;
   double floor_min_x = -5, floor_max_x = 5, floor_min_y = -5, floor_max_y = 5;  // union of floor geoms
   std::vector<Footprint> obstacles;  // every static non-floor geom that reaches the robot's height
+  std::vector<Footprint> floors;     // the floor geoms of finite size, as boxes
   int floor_geoms = 0;
 };
 
