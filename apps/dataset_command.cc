@@ -18,12 +18,15 @@ void AddDatasetCommand(CLI::App& app, Action* action) {
   auto spec = std::make_shared<std::string>();
   auto camera = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
+  auto config = std::make_shared<std::string>();
   CLI::App* check = dataset->add_subcommand("check", "Read every frame of a dataset and report errors and statistics");
   check->add_option("--dataset", *spec, "tum:DIR, euroc:DIR, kitti:DIR, images:DIR, video:FILE, or a DIR with FORMAT")
       ->required();
   check->add_option("--camera", *camera, "calibration file (default: found in the dataset)");
   check->add_option("--out", *out, "output folder (metrics.json, events.jsonl, trajectory.txt of the ground truth)")
       ->required();
+  check->add_option("--config", *config,
+                    "YAML of reader options (gt_max_gap_s, default_fps, read_masks, read_depth); unknown keys are an error");
   check->callback([=] {
     *action = [=]() -> int {
       std::optional<std::filesystem::path> cam;
@@ -31,7 +34,15 @@ void AddDatasetCommand(CLI::App& app, Action* action) {
       if (Status s = EnsureDirectory(*out); !s) return Fail(s.error().message);
       EventLog events;
       if (Status s = events.Open(std::filesystem::path(*out) / "events.jsonl"); !s) return Fail(s.error().message);
-      auto source = OpenDataset(*spec, cam);
+      DatasetOptions options;
+      if (!config->empty()) {
+        auto root = LoadYamlFile(*config);
+        if (!root) return Fail(root.error().message);
+        YamlFields f(*root, *config);
+        ReadDatasetOptions(f, &options);
+        if (Status s = f.Finish(); !s) return Fail(s.error().message);
+      }
+      auto source = OpenDataset(*spec, cam, options);
       if (!source) return Fail(source.error().message);
       const auto t0 = std::chrono::steady_clock::now();
       int frames = 0, with_gt = 0;

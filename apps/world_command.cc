@@ -15,12 +15,24 @@ void AddWorldCommand(CLI::App& app, Action* action) {
   world->require_subcommand(1);
   auto seed = std::make_shared<uint64_t>(0);
   auto out = std::make_shared<std::string>();
+  auto config = std::make_shared<std::string>();
   CLI::App* gen = world->add_subcommand("generate", "Write a random room world (MJCF) for the given seed");
   gen->add_option("--seed", *seed, "seed; the same seed gives the same world")->capture_default_str();
   gen->add_option("--out", *out, "the MJCF file to write")->required();
+  gen->add_option("--config", *config,
+                  "YAML of generator options (min_size_m, max_size_m, min_obstacles, max_obstacles, "
+                  "partition_probability, door_width_m); unknown keys are an error");
   gen->callback([=] {
     *action = [=]() -> int {
-      const std::string xml = GenerateWorldXml(*seed);
+      WorldGeneratorOptions options;
+      if (!config->empty()) {
+        auto root = LoadYamlFile(*config);
+        if (!root) return Fail(root.error().message);
+        YamlFields f(*root, *config);
+        ReadWorldGeneratorOptions(f, &options);
+        if (Status s = f.Finish(); !s) return Fail(s.error().message);
+      }
+      const std::string xml = GenerateWorldXml(*seed, options);
       const std::filesystem::path path(*out);
       if (path.has_parent_path()) {
         if (Status s = EnsureDirectory(path.parent_path()); !s) return Fail(s.error().message);

@@ -50,4 +50,19 @@ TEST(Cli, ConfigFileSetsOptionsAndShortRunSucceeds) {
             0);
 }
 
+TEST(Cli, DatasetCheckReadsSharedSequences) {
+  const fs::path data = fs::path(TENAX_SOURCE_DIR) / ".." / "shared" / "data";
+  if (!fs::exists(data)) GTEST_SKIP() << "../shared/data not present";
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_dataset";
+  fs::remove_all(dir);
+  ASSERT_EQ(RunTenax("dataset check --dataset " + (data / "tum_fr3_cabinet58").string() + " --out " + dir.string()), 0);
+  std::ifstream metrics(dir / "metrics.json");
+  std::string text((std::istreambuf_iterator<char>(metrics)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"frames\": 58"), std::string::npos) << text;
+  std::ofstream(dir / "bad.yaml") << "gt_max_gap: 1\n";
+  EXPECT_EQ(RunTenax("dataset check --dataset " + (data / "tum_fr3_cabinet58").string() + " --config " +
+                     (dir / "bad.yaml").string() + " --out " + dir.string()),
+            1);
+}
+
 }  // namespace

@@ -384,6 +384,15 @@ Result<std::unique_ptr<FrameSource>> OpenVideo(const fs::path& file, const Pinho
   return std::unique_ptr<FrameSource>(std::move(source));
 }
 
+void ReadDatasetOptions(YamlFields& f, DatasetOptions* o) {
+  f.Get("gt_max_gap_s", &o->gt_max_gap_s);
+  f.Get("default_fps", &o->default_fps);
+  f.Get("read_masks", &o->read_masks);
+  f.Get("read_depth", &o->read_depth);
+  if (!(o->gt_max_gap_s > 0)) f.Fail("gt_max_gap_s", "must be positive seconds");
+  if (!(o->default_fps > 0)) f.Fail("default_fps", "must be positive");
+}
+
 Result<std::unique_ptr<FrameSource>> OpenDataset(const std::string& spec, const std::optional<fs::path>& camera_file,
                                                  const DatasetOptions& options) {
   std::string kind, location;

@@ -156,6 +156,23 @@ TEST(EurocDataset, ReadsCsvAndComposesBodyToCamera) {
   EXPECT_DOUBLE_EQ((*source)->camera().distortion[0], 0.1);
 }
 
+TEST(EurocDataset, LeicaGroundTruthIsPositionOnly) {
+  const fs::path dir = Fixture("euroc_leica");
+  const fs::path cam = dir / "mav0" / "cam0";
+  WriteImage(cam / "data" / "2000000000.png");
+  WriteText(cam / "data.csv", "#timestamp [ns],filename\n2000000000,2000000000.png\n");
+  ASSERT_TRUE(WriteRosCameraInfo(dir / "camera.yaml", SmallCamera(), "x"));
+  WriteText(dir / "mav0" / "leica0" / "data.csv", "#timestamp [ns], p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m]\n"
+                                                  "1990000000,1,2,3\n2010000000,1,2,5\n");
+  auto source = OpenDataset("euroc:" + dir.string(), std::nullopt);
+  ASSERT_TRUE(source) << source.error().message;
+  const auto frames = ReadAll(**source);
+  ASSERT_EQ(frames.size(), 1u);
+  ASSERT_TRUE(frames[0].T_W_C);
+  EXPECT_TRUE(frames[0].gt_position_only);
+  EXPECT_NEAR(frames[0].T_W_C->translation().z(), 4.0, 1e-9);
+}
+
 TEST(EurocDataset, MalformedCsvNamesTheLine) {
   const fs::path dir = Fixture("euroc_bad");
   const fs::path cam = dir / "mav0" / "cam0";

@@ -20,6 +20,7 @@
 
 #include "tenax/camera/pinhole_camera.h"
 #include "tenax/common/result.h"
+#include "tenax/common/yaml_fields.h"
 #include "tenax/geometry/se3.h"
 
 namespace tenax {
@@ -64,6 +65,9 @@ struct DatasetOptions {
   bool read_masks = true;
   bool read_depth = false;
 };
+
+// Fills `options` from a YAML view (keys: gt_max_gap_s, default_fps, read_masks, read_depth).
+void ReadDatasetOptions(YamlFields& fields, DatasetOptions* options);
 
 // Opens "tum:DIR", "euroc:DIR", "kitti:DIR", "images:DIR" or "video:FILE"; a bare DIR is read with
 // the kind named in DIR/FORMAT. Without `camera_file` the calibration is looked up in the dataset:

@@ -150,6 +150,7 @@ struct Simulator::Impl {
   mjData* d = nullptr;
   OSMesaContext gl = nullptr;
   std::vector<unsigned char> gl_buffer;
+  int gl_width = 0, gl_height = 0;
   mjvScene scene;
   mjvCamera view;
   mjvOption vis_options;
@@ -173,6 +174,11 @@ struct Simulator::Impl {
   std::vector<float> depth;
 
   ~Impl() {
+    // GL objects belong to this context: make it current before freeing them (another
+    // simulator in the same thread may have made its own current since).
+    if (gl && !gl_buffer.empty()) {
+      OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, gl_width, gl_height);
+    }
     if (context_made) mjr_freeContext(&context);
     if (scene_made) mjv_freeScene(&scene);
     if (gl) OSMesaDestroyContext(gl);
@@ -358,6 +364,8 @@ Result<std::unique_ptr<Simulator>> Simulator::Create(const fs::path& world_file,
   I.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!I.gl) return Error{"OSMesa: cannot create an offscreen OpenGL context"};
   I.gl_buffer.resize(static_cast<size_t>(w) * h * 4);
+  I.gl_width = w;
+  I.gl_height = h;
   if (!OSMesaMakeCurrent(I.gl, I.gl_buffer.data(), GL_UNSIGNED_BYTE, w, h)) {
     return Error{"OSMesa: cannot make the offscreen context current"};
   }

@@ -53,6 +53,22 @@ TEST(Simulator, SameSeedGivesIdenticalImages) {
   }
 }
 
+TEST(Simulator, TwoSimulatorsInOneThreadRenderIndependently) {
+  auto world = ResolveWorld("default");
+  ASSERT_TRUE(world);
+  auto solo = Simulator::Create(*world, SmallOptions());
+  ASSERT_TRUE(solo);
+  const cv::Mat reference = (*solo)->Render().bgr.clone();
+  solo->reset();
+  auto a = Simulator::Create(*world, SmallOptions());
+  auto b = Simulator::Create(WallWorld(2.0), SmallOptions());
+  ASSERT_TRUE(a && b);
+  (*b)->Render();
+  EXPECT_EQ(cv::norm((*a)->Render().bgr, reference, cv::NORM_INF), 0.0);
+  b->reset();  // frees b's GL objects in b's context, not a's
+  EXPECT_EQ(cv::norm((*a)->Render().bgr, reference, cv::NORM_INF), 0.0);
+}
+
 TEST(Simulator, GroundMaskAndDepthAgreeWithGeometry) {
   const double wall_x = 2.0;
   auto sim = Simulator::Create(WallWorld(wall_x), SmallOptions());

@@ -16,6 +16,23 @@ struct Disc {
 
 }  // namespace
 
+void ReadWorldGeneratorOptions(YamlFields& f, WorldGeneratorOptions* o) {
+  f.Get("min_size_m", &o->min_size_m);
+  f.Get("max_size_m", &o->max_size_m);
+  f.Get("min_obstacles", &o->min_obstacles);
+  f.Get("max_obstacles", &o->max_obstacles);
+  f.Get("partition_probability", &o->partition_probability);
+  f.Get("door_width_m", &o->door_width_m);
+  if (!(o->min_size_m >= 3.0 && o->max_size_m >= o->min_size_m && o->max_size_m <= 50.0)) {
+    f.Fail("max_size_m", "sizes must satisfy 3 <= min_size_m <= max_size_m <= 50");
+  }
+  if (!(o->min_obstacles >= 0 && o->max_obstacles >= o->min_obstacles && o->max_obstacles <= 100)) {
+    f.Fail("max_obstacles", "counts must satisfy 0 <= min_obstacles <= max_obstacles <= 100");
+  }
+  if (!(o->partition_probability >= 0 && o->partition_probability <= 1)) f.Fail("partition_probability", "must be in [0, 1]");
+  if (!(o->door_width_m >= 0.6 && o->door_width_m <= 3.0)) f.Fail("door_width_m", "must be in [0.6, 3] m");
+}
+
 std::string GenerateWorldXml(uint64_t seed, const WorldGeneratorOptions& o) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> size(o.min_size_m, o.max_size_m);

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "tenax/common/yaml_fields.h"
+
 namespace tenax {
 
 struct WorldGeneratorOptions {
@@ -14,6 +16,9 @@ struct WorldGeneratorOptions {
   double partition_probability = 0.35;          // chance of a second room behind a doorway
   double door_width_m = 1.2;
 };
+
+// Fills `options` from a YAML view (keys as the fields' names); range errors are recorded.
+void ReadWorldGeneratorOptions(YamlFields& fields, WorldGeneratorOptions* options);
 
 // An MJCF world following tenax's conventions (floor* geoms, a spawn site, gen_* textures). The
 // same seed gives the same text.
