@@ -12,23 +12,32 @@ RandomWalkDriver::RandomWalkDriver(uint64_t seed, RandomWalkOptions options) : o
 Command RandomWalkDriver::Next(const Simulator& sim) {
   const double body = sim.options().robot.body_radius_m;
   const double range = 5.0;
-  // Clearance ahead: the closest hit over a fan as wide as the body at the slow distance.
-  double ahead = range, left = 0.0, right = 0.0;
-  for (int i = -4; i <= 4; ++i) {
-    const double bearing = i * 0.12;
+  const double margin = 0.06;
+  // Scan the front half-plane. A hit at bearing b and distance d lies in the corridor the body
+  // sweeps when driving straight if its lateral offset |d sin b| is under the body's radius; its
+  // forward clearance is then d cos b minus the body's extent at that offset. A hit anywhere in
+  // front within about 60 degrees of the heading that is closer than the body plus a margin blocks
+  // the way too (a corner beside the nose); a wall alongside does not.
+  double clearance = range, left = 0.0, right = 0.0;
+  constexpr int kRays = 31;
+  for (int i = 0; i < kRays; ++i) {
+    const double bearing = -M_PI / 2 + M_PI * i / (kRays - 1);
     const double d = sim.RayDistance(bearing, range);
-    // A ray at an angle must clear the body's half-width sideways: project onto the heading.
     const double lateral = std::abs(std::sin(bearing)) * d;
-    if (lateral < body + 0.05) ahead = std::min(ahead, d * std::cos(bearing));
+    const double reach = body + margin;
+    if (lateral < reach) {
+      clearance = std::min(clearance, d * std::cos(bearing) - std::sqrt(reach * reach - lateral * lateral));
+    }
+    if (std::abs(bearing) < 1.0 && d < reach + 0.05) clearance = std::min(clearance, 0.0);
+    if (bearing > 0.2) left += std::min(d, 2.5);
+    if (bearing < -0.2) right += std::min(d, 2.5);
   }
-  for (int i = 1; i <= 6; ++i) {
-    left += sim.RayDistance(i * 0.25, range);
-    right += sim.RayDistance(-i * 0.25, range);
-  }
-  const double clearance = ahead - body;
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   if (turn_direction_ != 0) {
-    if (clearance > turn_until_clear_) {
+    turned_ += options_.turn_rate / sim.options().camera.fps;
+    // After a full turn without finding the margin asked for, settle for any way out.
+    const double wanted = turned_ > 2 * M_PI ? options_.stop_distance * 1.5 : turn_until_clear_;
+    if (clearance > wanted) {
       turn_direction_ = 0;
     } else {
       return {0.0, turn_direction_ * options_.turn_rate};
@@ -38,13 +47,14 @@ Command RandomWalkDriver::Next(const Simulator& sim) {
     turn_direction_ = left >= right ? 1 : -1;
     // Turn until the way is clear by a random margin, so that paths do not repeat.
     turn_until_clear_ = options_.slow_distance * (1.0 + 0.8 * std::abs(u(rng_)));
+    turned_ = 0.0;
     return {0.0, turn_direction_ * options_.turn_rate};
   }
   // Smooth random wander: a first-order filtered random signal, steered away from the closer side.
   wander_ = 0.9 * wander_ + 0.1 * u(rng_) * options_.wander_rate * 3.0;
   const double steer = std::clamp((left - right) / (left + right + 1e-9), -1.0, 1.0) * 0.3;
   const double slow = std::clamp((clearance - options_.stop_distance) / (options_.slow_distance - options_.stop_distance), 0.2, 1.0);
-  return {options_.cruise_speed * slow, std::clamp(wander_ + steer * (1.0 - slow + 0.2), -1.0, 1.0)};
+  return {options_.cruise_speed * slow, std::clamp(wander_ + steer * (1.0 - slow + 0.2), -0.6, 0.6)};
 }
 
 Result<std::vector<DriveSegment>> ScriptDriver::Load(const std::filesystem::path& file) {

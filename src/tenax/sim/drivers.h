@@ -45,6 +45,7 @@ class RandomWalkDriver : public Driver {
   double wander_ = 0.0;
   int turn_direction_ = 0;     // 0: not turning; +1 left; -1 right
   double turn_until_clear_ = 0.0;
+  double turned_ = 0.0;  // radians turned in the current turn
 };
 
 struct DriveSegment {
