@@ -4,8 +4,12 @@
 // (0 ok, 1 failure).
 
 #include <functional>
+#include <optional>
+#include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "tenax/common/yaml_fields.h"
 
 namespace tenax::app {
 
@@ -14,6 +18,10 @@ using Action = std::function<int()>;
 void AddSimulateCommand(CLI::App& app, Action* action);
 void AddWorldCommand(CLI::App& app, Action* action);
 void AddDatasetCommand(CLI::App& app, Action* action);
+
+// Reads the YAML options file `path` through `fill`, then refuses unknown keys. Returns the
+// error message (file, line, key) or nothing when the file was good.
+std::optional<std::string> ReadConfigFile(const std::string& path, const std::function<void(YamlFields&)>& fill);
 
 // Prints an error for the user (stderr, "tenax: " prefix) and returns 1.
 int Fail(const std::string& message);

@@ -36,11 +36,8 @@ void AddDatasetCommand(CLI::App& app, Action* action) {
       if (Status s = events.Open(std::filesystem::path(*out) / "events.jsonl"); !s) return Fail(s.error().message);
       DatasetOptions options;
       if (!config->empty()) {
-        auto root = LoadYamlFile(*config);
-        if (!root) return Fail(root.error().message);
-        YamlFields f(*root, *config);
-        ReadDatasetOptions(f, &options);
-        if (Status s = f.Finish(); !s) return Fail(s.error().message);
+        const auto error = ReadConfigFile(*config, [&](YamlFields& f) { ReadDatasetOptions(f, &options); });
+        if (error) return Fail(*error);
       }
       auto source = OpenDataset(*spec, cam, options);
       if (!source) return Fail(source.error().message);

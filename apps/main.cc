@@ -13,6 +13,15 @@ int Fail(const std::string& message) {
   return 1;
 }
 
+std::optional<std::string> ReadConfigFile(const std::string& path, const std::function<void(YamlFields&)>& fill) {
+  auto root = LoadYamlFile(path);
+  if (!root) return root.error().message;
+  YamlFields fields(*root, path);
+  fill(fields);
+  if (Status s = fields.Finish(); !s) return s.error().message;
+  return std::nullopt;
+}
+
 }  // namespace tenax::app
 
 int main(int argc, char** argv) {

@@ -56,19 +56,18 @@ void AddSimulateCommand(CLI::App& app, Action* action) {
       o.seed = args->seed;
       std::string world_name = args->world;
       if (!args->config.empty()) {
-        auto root = LoadYamlFile(args->config);
-        if (!root) return Fail(root.error().message);
-        YamlFields f(*root, args->config);
-        ReadSimOptions(f, &o.sim);
         // Command-line flags win over the file.
         std::string file_world = world_name, file_drive = o.drive;
         double file_seconds = o.seconds;
         uint64_t file_seed = o.seed;
-        f.Get("world", &file_world);
-        f.Get("seconds", &file_seconds);
-        f.Get("drive", &file_drive);
-        f.Get("seed", &file_seed);
-        if (Status s = f.Finish(); !s) return Fail(s.error().message);
+        const auto error = ReadConfigFile(args->config, [&](YamlFields& f) {
+          ReadSimOptions(f, &o.sim);
+          f.Get("world", &file_world);
+          f.Get("seconds", &file_seconds);
+          f.Get("drive", &file_drive);
+          f.Get("seed", &file_seed);
+        });
+        if (error) return Fail(*error);
         if (world->count() == 0) world_name = file_world;
         if (seconds->count() == 0) o.seconds = file_seconds;
         if (drive->count() == 0) o.drive = file_drive;

@@ -26,11 +26,8 @@ void AddWorldCommand(CLI::App& app, Action* action) {
     *action = [=]() -> int {
       WorldGeneratorOptions options;
       if (!config->empty()) {
-        auto root = LoadYamlFile(*config);
-        if (!root) return Fail(root.error().message);
-        YamlFields f(*root, *config);
-        ReadWorldGeneratorOptions(f, &options);
-        if (Status s = f.Finish(); !s) return Fail(s.error().message);
+        const auto error = ReadConfigFile(*config, [&](YamlFields& f) { ReadWorldGeneratorOptions(f, &options); });
+        if (error) return Fail(*error);
       }
       const std::string xml = GenerateWorldXml(*seed, options);
       const std::filesystem::path path(*out);

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "tenax/common/atomic_file.h"
+#include "tenax/common/text_lines.h"
 
 namespace tenax {
 namespace {
@@ -219,14 +220,9 @@ Result<Calibration> ReadKittiCalib(const std::filesystem::path& path, int index)
 }
 
 Result<Calibration> ReadPlainCalib(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return Error{path.string() + ": cannot open calibration file"};
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+  std::optional<Calibration> found;
+  const Status status = ForEachDataLine(path, [&](const std::string& line, const std::string& where) -> Status {
+    if (found) return Status::Ok();  // the first data line is the calibration
     std::istringstream s(line);
     std::vector<double> v;
     double x;
@@ -234,8 +230,7 @@ Result<Calibration> ReadPlainCalib(const std::filesystem::path& path) {
     std::string rest;
     s.clear();
     if ((s >> rest) || !(v.size() == 4 || v.size() == 8 || v.size() == 9)) {
-      return Error{path.string() + ":" + std::to_string(number) +
-                   ": expected 'fx fy cx cy [k1 k2 p1 p2 [k3]]' (4, 8 or 9 numbers), got '" + line + "'"};
+      return Error{where + ": expected 'fx fy cx cy [k1 k2 p1 p2 [k3]]' (4, 8 or 9 numbers), got '" + line + "'"};
     }
     Calibration c;
     c.camera.fx = v[0];
@@ -243,9 +238,12 @@ Result<Calibration> ReadPlainCalib(const std::filesystem::path& path) {
     c.camera.cx = v[2];
     c.camera.cy = v[3];
     for (size_t i = 4; i < v.size(); ++i) c.camera.distortion[i - 4] = v[i];
-    return Finish(path, c);
-  }
-  return Error{path.string() + ": no calibration line"};
+    found = c;
+    return Status::Ok();
+  });
+  if (!status) return status.error();
+  if (!found) return Error{path.string() + ": no calibration line"};
+  return Finish(path, *found);
 }
 
 Result<Calibration> ReadCalibration(const std::filesystem::path& path) {

@@ -7,40 +7,38 @@
 #include <sstream>
 
 #include "tenax/common/atomic_file.h"
+#include "tenax/common/text_lines.h"
 
 namespace tenax {
 
 Result<Trajectory> ReadTumTrajectory(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return Error{path.string() + ": cannot open trajectory file"};
   Trajectory out;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+  const Status status = ForEachDataLine(path, [&](const std::string& line, const std::string& where) -> Status {
     std::istringstream fields(line);
     double v[8];
     int n = 0;
     while (n < 8 && fields >> v[n]) ++n;
     std::string rest;
-    const std::string where = path.string() + ":" + std::to_string(number) + ": ";
     if (n < 8 || (fields >> rest)) {
-      return Error{where + "expected 8 numbers 'timestamp tx ty tz qx qy qz qw', got '" + line + "'"};
+      return Error{where + ": expected 8 numbers 'timestamp tx ty tz qx qy qz qw', got '" + line + "'"};
     }
     for (double x : v) {
-      if (!std::isfinite(x)) return Error{where + "non-finite value in '" + line + "'"};
+      if (!std::isfinite(x)) return Error{where + ": non-finite value in '" + line + "'"};
     }
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    if (std::abs(q.norm() - 1.0) > 0.1) {
-      return Error{where + "quaternion norm " + std::to_string(q.norm()) + " is not 1"};
-    }
+    if (std::abs(q.norm() - 1.0) > 0.1) return Error{where + ": quaternion norm " + std::to_string(q.norm()) + " is not 1"};
     if (!out.empty() && v[0] <= out.back().t) {
-      return Error{where + "timestamp " + std::to_string(v[0]) + " is not after the previous one (" +
+      return Error{where + ": timestamp " + std::to_string(v[0]) + " is not after the previous one (" +
                    std::to_string(out.back().t) + ")"};
     }
     out.push_back({v[0], SE3(q, Eigen::Vector3d(v[1], v[2], v[3]))});
+    return Status::Ok();
+  });
+  if (!status) {
+    if (status.error().message.find("cannot open file") != std::string::npos) {
+      return Error{path.string() + ": cannot open trajectory file"};
+    }
+    return status.error();
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "tenax/camera/calibration_io.h"
+#include "tenax/common/text_lines.h"
 #include "tenax/io/list_frame_source.h"
 
 namespace tenax {
@@ -19,57 +20,42 @@ namespace {
 
 std::string Where(const fs::path& file, int line) { return file.string() + ":" + std::to_string(line); }
 
-bool IsBlankOrComment(const std::string& line) {
-  const auto first = line.find_first_not_of(" \t\r");
-  return first == std::string::npos || line[first] == '#';
-}
-
 // Reads "t path" lines (TUM's rgb.txt, depth.txt, masks.txt).
 Result<std::vector<ImageEntry>> ReadTimedList(const fs::path& list, const fs::path& dir) {
-  std::ifstream in(list);
-  if (!in) return Error{list.string() + ": cannot open file"};
   std::vector<ImageEntry> out;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (IsBlankOrComment(line)) continue;
+  const Status status = ForEachDataLine(list, [&](const std::string& line, const std::string& where) -> Status {
     std::istringstream s(line);
     ImageEntry e;
     std::string name, rest;
     if (!(s >> e.t >> name) || (s >> rest) || !std::isfinite(e.t)) {
-      return Error{Where(list, number) + ": expected 'timestamp filename', got '" + line + "'"};
+      return Error{where + ": expected 'timestamp filename', got '" + line + "'"};
     }
     e.image = dir / name;
-    e.where = Where(list, number);
+    e.where = where;
     out.push_back(std::move(e));
-  }
+    return Status::Ok();
+  });
+  if (!status) return status.error();
   if (Status s = CheckMonotonic(out); !s) return s.error();
   return out;
 }
 
 // Reads one number a line (KITTI times.txt, an image folder's times file).
 Result<std::vector<double>> ReadTimes(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return Error{file.string() + ": cannot open file"};
   std::vector<double> out;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (IsBlankOrComment(line)) continue;
+  const Status status = ForEachDataLine(file, [&](const std::string& line, const std::string& where) -> Status {
     std::istringstream s(line);
     double t;
     std::string rest;
-    if (!(s >> t) || (s >> rest) || !std::isfinite(t)) {
-      return Error{Where(file, number) + ": expected one timestamp, got '" + line + "'"};
-    }
+    if (!(s >> t) || (s >> rest) || !std::isfinite(t)) return Error{where + ": expected one timestamp, got '" + line + "'"};
     if (!out.empty() && t <= out.back()) {
-      return Error{Where(file, number) + ": timestamp " + std::to_string(t) + " is not after the previous one (" +
+      return Error{where + ": timestamp " + std::to_string(t) + " is not after the previous one (" +
                    std::to_string(out.back()) + ")"};
     }
     out.push_back(t);
-  }
+    return Status::Ok();
+  });
+  if (!status) return status.error();
   return out;
 }
 
@@ -110,17 +96,10 @@ Result<double> ParseNanoseconds(const std::string& text, const std::string& wher
 }
 
 Result<Trajectory> ReadEurocGroundTruth(const fs::path& file, const std::optional<SE3>& T_B_C, bool position_only) {
-  std::ifstream in(file);
-  if (!in) return Error{file.string() + ": cannot open file"};
   Trajectory out;
-  std::string line;
-  int number = 0;
   const size_t needed = position_only ? 4 : 8;
-  while (std::getline(in, line)) {
-    ++number;
-    if (IsBlankOrComment(line)) continue;
+  const Status status = ForEachDataLine(file, [&](const std::string& line, const std::string& where) -> Status {
     const auto f = SplitCsv(line);
-    const std::string where = Where(file, number);
     if (f.size() < needed) {
       return Error{where + ": expected at least " + std::to_string(needed) + " comma-separated values, got " +
                    std::to_string(f.size())};
@@ -133,27 +112,21 @@ Result<Trajectory> ReadEurocGroundTruth(const fs::path& file, const std::optiona
       if (!x) return x.error();
       v[i - 1] = *x;
     }
-    if (!out.empty() && *t <= out.back().t) {
-      return Error{where + ": timestamp " + f[0] + " is not after the previous one"};
-    }
+    if (!out.empty() && *t <= out.back().t) return Error{where + ": timestamp " + f[0] + " is not after the previous one"};
     const Eigen::Quaterniond q_W_B(v[3], v[4], v[5], v[6]);
     if (std::abs(q_W_B.norm() - 1.0) > 0.1) return Error{where + ": quaternion is not unit-norm"};
-    SE3 T_W_B(q_W_B, Eigen::Vector3d(v[0], v[1], v[2]));
+    const SE3 T_W_B(q_W_B, Eigen::Vector3d(v[0], v[1], v[2]));
     // Position-only ground truth: the camera is placed at the measured point, rotation unknown.
     out.push_back({*t, position_only ? T_W_B : (T_B_C ? T_W_B * *T_B_C : T_W_B)});
-  }
+    return Status::Ok();
+  });
+  if (!status) return status.error();
   return out;
 }
 
 Result<Trajectory> ReadKittiPoses(const fs::path& file, const std::vector<double>& times) {
-  std::ifstream in(file);
-  if (!in) return Error{file.string() + ": cannot open file"};
   Trajectory out;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (IsBlankOrComment(line)) continue;
+  const Status status = ForEachDataLine(file, [&](const std::string& line, const std::string& where) -> Status {
     std::istringstream s(line);
     std::vector<double> p;
     double v;
@@ -161,16 +134,24 @@ Result<Trajectory> ReadKittiPoses(const fs::path& file, const std::vector<double
     s.clear();
     std::string rest;
     if (p.size() != 12 || (s >> rest)) {
-      return Error{Where(file, number) + ": expected 12 numbers (a 3x4 pose, row-major), got '" + line + "'"};
+      return Error{where + ": expected 12 numbers (a 3x4 pose, row-major), got '" + line + "'"};
     }
     if (out.size() >= times.size()) {
-      return Error{Where(file, number) + ": more poses than timestamps (" + std::to_string(times.size()) + ")"};
+      return Error{where + ": more poses than timestamps (" + std::to_string(times.size()) + ")"};
     }
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     for (int i = 0; i < 12; ++i) T(i / 4, i % 4) = p[i];
     out.push_back({times[out.size()], SE3::FromMatrix(T)});
-  }
+    return Status::Ok();
+  });
+  if (!status) return status.error();
   return out;
+}
+
+// A TUM trajectory when the file exists, else an empty one.
+Result<Trajectory> ReadOptionalTumTrajectory(const fs::path& file) {
+  if (!fs::exists(file)) return Trajectory{};
+  return ReadTumTrajectory(file);
 }
 
 bool IsImageFile(const fs::path& p) {
@@ -259,14 +240,10 @@ Result<std::unique_ptr<FrameSource>> OpenTumDataset(const fs::path& dir, const P
   };
   if (Status s = attach("masks.txt", &ImageEntry::mask); !s) return s.error();
   if (Status s = attach("depth.txt", &ImageEntry::depth); !s) return s.error();
-  Trajectory gt;
-  if (fs::exists(dir / "groundtruth.txt")) {
-    auto r = ReadTumTrajectory(dir / "groundtruth.txt");
-    if (!r) return r.error();
-    gt = std::move(*r);
-  }
+  auto gt = ReadOptionalTumTrajectory(dir / "groundtruth.txt");
+  if (!gt) return gt.error();
   return std::unique_ptr<FrameSource>(std::make_unique<ListFrameSource>(
-      "tum", dir.string(), std::move(*entries), camera, calibration_name, std::move(gt), false, options));
+      "tum", dir.string(), std::move(*entries), camera, calibration_name, std::move(*gt), false, options));
 }
 
 Result<std::unique_ptr<FrameSource>> OpenEurocDataset(const fs::path& dir, const PinholeCamera& camera,
@@ -276,20 +253,16 @@ Result<std::unique_ptr<FrameSource>> OpenEurocDataset(const fs::path& dir, const
   const fs::path cam_dir = dir / "mav0" / "cam0";
   if (Status s = RequireDir(cam_dir, "EuRoC mav0/cam0"); !s) return s.error();
   const fs::path csv = cam_dir / "data.csv";
-  std::ifstream in(csv);
-  if (!in) return Error{csv.string() + ": cannot open file"};
   std::vector<ImageEntry> entries;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (IsBlankOrComment(line)) continue;
+  const Status listed = ForEachDataLine(csv, [&](const std::string& line, const std::string& where) -> Status {
     const auto f = SplitCsv(line);
-    if (f.size() != 2) return Error{Where(csv, number) + ": expected 'timestamp [ns],filename', got '" + line + "'"};
-    auto t = ParseNanoseconds(f[0], Where(csv, number));
+    if (f.size() != 2) return Error{where + ": expected 'timestamp [ns],filename', got '" + line + "'"};
+    auto t = ParseNanoseconds(f[0], where);
     if (!t) return t.error();
-    entries.push_back({*t, cam_dir / "data" / f[1], {}, {}, Where(csv, number)});
-  }
+    entries.push_back({*t, cam_dir / "data" / f[1], {}, {}, where});
+    return Status::Ok();
+  });
+  if (!listed) return listed.error();
   if (Status s = CheckMonotonic(entries); !s) return s.error();
   Trajectory gt;
   bool position_only = false;
@@ -367,14 +340,10 @@ Result<std::unique_ptr<FrameSource>> OpenImageFolder(const fs::path& dir, const 
     entries.push_back({times[i], images[i], {}, {},
                        times_file.empty() ? images[i].string() : Where(times_file, static_cast<int>(i + 1))});
   }
-  Trajectory gt;
-  if (fs::exists(dir / "groundtruth.txt")) {
-    auto r = ReadTumTrajectory(dir / "groundtruth.txt");
-    if (!r) return r.error();
-    gt = std::move(*r);
-  }
+  auto gt = ReadOptionalTumTrajectory(dir / "groundtruth.txt");
+  if (!gt) return gt.error();
   return std::unique_ptr<FrameSource>(std::make_unique<ListFrameSource>(
-      "images", dir.string(), std::move(entries), camera, calibration_name, std::move(gt), false, options));
+      "images", dir.string(), std::move(entries), camera, calibration_name, std::move(*gt), false, options));
 }
 
 Result<std::unique_ptr<FrameSource>> OpenVideo(const fs::path& file, const PinholeCamera& camera,
