@@ -18,6 +18,9 @@ using Action = std::function<int()>;
 void AddSimulateCommand(CLI::App& app, Action* action);
 void AddWorldCommand(CLI::App& app, Action* action);
 void AddDatasetCommand(CLI::App& app, Action* action);
+void AddSegmentCommand(CLI::App& app, Action* action);
+// `tenax segment render` (training data), added by AddSegmentCommand.
+void AddSegmentRenderCommand(CLI::App& segment, Action* action);
 
 // Reads the YAML options file `path` through `fill`, then refuses unknown keys. Returns the
 // error message (file, line, key) or nothing when the file was good.

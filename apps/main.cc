@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   tenax::app::AddSimulateCommand(app, &action);
   tenax::app::AddWorldCommand(app, &action);
   tenax::app::AddDatasetCommand(app, &action);
+  tenax::app::AddSegmentCommand(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
