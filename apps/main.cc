@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   tenax::app::AddWorldCommand(app, &action);
   tenax::app::AddDatasetCommand(app, &action);
   tenax::app::AddSegmentCommand(app, &action);
+  tenax::app::AddDriveCommand(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

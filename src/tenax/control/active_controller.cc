@@ -22,7 +22,9 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   if (!(v_max > 0 && v_max <= 1.0)) return fail("v_max must be in (0, 1] m/s");
   if (!(omega_max > 0)) return fail("omega_max must be positive");
   if (!(recovery_min_deg > 0 && recovery_max_deg >= recovery_min_deg)) return fail("recovery angles must satisfy 0 < min <= max");
-  if (!(free_band_width > 0 && free_band_width <= 1)) return fail("free_band_width must be in (0, 1]");
+  if (!(camera_height_m > 0.02)) return fail("camera_height_m must be positive");
+  if (!(camera_pitch_deg > 0 && camera_pitch_deg < 80)) return fail("camera_pitch_deg must be in (0, 80): the floor must be seen");
+  if (!(min_free_ahead_m >= 0 && slow_free_ahead_m >= min_free_ahead_m)) return fail("need 0 <= min_free_ahead_m <= slow_free_ahead_m");
   if (!(planner.line_interval_deg > 0) || planner.lines_each_side < 0) return fail("planner lines must be positive");
   return true;
 }
@@ -38,6 +40,15 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   } else {
     p.Fail("main_line", "must be 'paper' or 'principal_axis', got '" + main_line + "'");
   }
+  std::string metric = o->planner.goal_metric == GoalPlannerOptions::GoalMetric::kForward ? "forward" : "paper";
+  p.Get("goal_metric", &metric);
+  if (metric == "forward") {
+    o->planner.goal_metric = GoalPlannerOptions::GoalMetric::kForward;
+  } else if (metric == "paper") {
+    o->planner.goal_metric = GoalPlannerOptions::GoalMetric::kPaperEuclidean;
+  } else {
+    p.Fail("goal_metric", "must be 'forward' or 'paper', got '" + metric + "'");
+  }
   p.Get("line_interval_deg", &o->planner.line_interval_deg);
   p.Get("lines_each_side", &o->planner.lines_each_side);
   p.Get("min_ground_fraction", &o->planner.min_ground_fraction);
@@ -49,8 +60,13 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("kd", &o->kd);
   f.Get("integral_limit", &o->integral_limit);
   f.Get("goal_full_speed", &o->goal_full_speed);
-  f.Get("min_free_ahead", &o->min_free_ahead);
-  f.Get("free_band_width", &o->free_band_width);
+  f.Get("camera_height_m", &o->camera_height_m);
+  f.Get("camera_pitch_deg", &o->camera_pitch_deg);
+  f.Get("camera_forward_m", &o->camera_forward_m);
+  f.Get("robot_radius_m", &o->robot_radius_m);
+  f.Get("corridor_margin_m", &o->corridor_margin_m);
+  f.Get("min_free_ahead_m", &o->min_free_ahead_m);
+  f.Get("slow_free_ahead_m", &o->slow_free_ahead_m);
   f.Get("blocked_turn_rate", &o->blocked_turn_rate);
   f.Get("recovery_rate", &o->recovery_rate);
   f.Get("recovery_min_deg", &o->recovery_min_deg);
@@ -66,20 +82,47 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
 ActiveController::ActiveController(const PinholeCamera& camera, ActiveControllerOptions options)
     : camera_(camera), o_(options), planner_(options.planner), rng_(options.seed) {}
 
-double ActiveController::FreeAhead(const cv::Mat& mask, double band_width) {
-  const int w = mask.cols, h = mask.rows;
-  if (w == 0 || h == 0) return 0.0;
-  const int half = std::max(1, static_cast<int>(w * band_width / 2));
-  const int x0 = std::max(0, w / 2 - half), x1 = std::min(w, w / 2 + half);
-  int rows = 0;
-  for (int y = h - 1; y >= 0; --y) {
+void ActiveController::PrepareRows(int w, int h) const {
+  if (w == rows_w_ && h == rows_h_) return;
+  rows_w_ = w;
+  rows_h_ = h;
+  row_distance_.assign(h, -1.0);
+  row_u0_.assign(h, 0);
+  row_u1_.assign(h, 0);
+  const double sx = camera_.width > 0 ? static_cast<double>(camera_.width) / w : 1.0;
+  const double sy = camera_.height > 0 ? static_cast<double>(camera_.height) / h : 1.0;
+  const double pitch = o_.camera_pitch_deg * M_PI / 180.0;
+  const double half = o_.robot_radius_m + o_.corridor_margin_m;
+  for (int v = 0; v < h; ++v) {
+    // The ray through the row's centre column, in the base frame (x forward, z up): camera z axis
+    // (cos p, 0, -sin p), image-down axis (-sin p, 0, -cos p).
+    const double yn = camera_.Unproject({camera_.cx, (v + 0.5) * sy - 0.5}).y();
+    const double down = std::sin(pitch) + yn * std::cos(pitch);
+    if (down <= 1e-6) continue;  // at or above the horizon: no floor
+    const double t = o_.camera_height_m / down;
+    row_distance_[v] = t * (std::cos(pitch) - yn * std::sin(pitch)) + o_.camera_forward_m;
+    // Lateral offset Y = -t x_n: the corridor |Y| <= half spans |x_n| <= half / t.
+    const double du = camera_.fx * half / t / sx;
+    row_u0_[v] = std::max(0, static_cast<int>(std::floor(camera_.cx / sx - du)));
+    row_u1_[v] = std::min(w, static_cast<int>(std::ceil(camera_.cx / sx + du)));
+  }
+}
+
+double ActiveController::FreeAhead(const cv::Mat& mask) const {
+  if (mask.empty()) return 0.0;
+  PrepareRows(mask.cols, mask.rows);
+  double free = 0.0;
+  for (int y = mask.rows - 1; y >= 0; --y) {
+    if (row_distance_[y] < 0) break;
+    const int x0 = row_u0_[y], x1 = row_u1_[y];
+    if (x1 <= x0) break;
     const uint8_t* row = mask.ptr<uint8_t>(y);
     int ground = 0;
     for (int x = x0; x < x1; ++x) ground += row[x] != 0;
     if (ground < 0.9 * (x1 - x0)) break;
-    ++rows;
+    free = row_distance_[y];
   }
-  return static_cast<double>(rows) / h;
+  return free;
 }
 
 ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth& health, double dt) {
@@ -87,8 +130,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth&
   c.weak_tracking = health.tracked_features >= 0 && health.tracked_features < o_.weak_features;
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
-  c.free_ahead = FreeAhead(c.plan.has_goal && o_.planner.reachable_only ? GoalPlanner::ReachableGround(mask) : mask,
-                           o_.free_band_width);
+  c.free_ahead = FreeAhead(mask);
 
   // Algorithm 1, line 2: no ground -> recovery motion (a rotation by a random angle). A recovery
   // under way is finished first, unless plenty of ground is back after a quarter turn.
@@ -102,7 +144,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth&
     c.recovery_started = true;
   }
   if (recovery_left_ > 0.0) {
-    const double turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead;
+    const double turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead_m;
     if (!turned_so_far_ok || recovery_left_ > M_PI) {
       const double rate = c.weak_tracking ? std::min(o_.recovery_rate, omega_cap) : o_.recovery_rate;
       recovery_left_ -= rate * dt;
@@ -129,14 +171,22 @@ ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth&
 
   const double goal_distance = (c.plan.goal - c.plan.origin).norm() / mask.rows;
   double v = o_.v_max * std::min(1.0, goal_distance / o_.goal_full_speed) * std::max(0.0, std::cos(error));
-  if (c.free_ahead < o_.min_free_ahead) {
+  // Never faster than the free corridor allows.
+  v *= std::clamp((c.free_ahead - o_.min_free_ahead_m) / std::max(o_.slow_free_ahead_m - o_.min_free_ahead_m, 1e-6),
+                  0.25, 1.0);
+  if (c.free_ahead < o_.min_free_ahead_m) {
     // Too little free ground ahead: no forward motion, turn towards the goal.
     c.mode = ControlCommand::Mode::kBlocked;
     v = 0.0;
-    const double sign = error >= 0 ? 1.0 : -1.0;
-    omega = sign * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
+    // The direction is chosen once, towards the goal, and kept until the way is free: a goal on the
+    // edge of an obstacle would otherwise flip sides from frame to frame and the robot dither.
+    if (blocked_sign_ == 0.0) blocked_sign_ = error >= 0 ? 1.0 : -1.0;
+    omega = blocked_sign_ * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
     if (c.weak_tracking) v = -0.5 * o_.arc_speed;  // back off along an arc rather than spin in place
-  } else if (c.weak_tracking) {
+  } else {
+    blocked_sign_ = 0.0;
+  }
+  if (c.mode != ControlCommand::Mode::kBlocked && c.weak_tracking) {
     // Weak tracking: slower, and never a pure rotation while there is room ahead.
     v = std::max(v * o_.weak_speed_scale, o_.arc_speed);
   }

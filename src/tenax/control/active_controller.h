@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -35,8 +36,15 @@ struct ActiveControllerOptions {
   double kp = 1.5, ki = 0.05, kd = 0.1;  // PID on the bearing error (rad -> rad/s)
   double integral_limit = 0.5;     // |integral of error| cap, rad s
   double goal_full_speed = 0.55;   // goal distance from o_image (fraction of image height) for v_max
-  double min_free_ahead = 0.30;    // free ground straight ahead (fraction of image height) to move on
-  double free_band_width = 0.35;   // width of the straight-ahead band (fraction of image width)
+  // The camera's fixed mounting (a calibration, not a localization): it maps image rows to floor
+  // distances so that the corridor the body will sweep can be checked in the mask.
+  double camera_height_m = 0.35;
+  double camera_pitch_deg = 17.0;
+  double camera_forward_m = 0.10;  // ahead of the base centre
+  double robot_radius_m = 0.177;
+  double corridor_margin_m = 0.06; // added to the radius on each side
+  double min_free_ahead_m = 0.9;   // free corridor ahead of the base centre needed to move forward
+  double slow_free_ahead_m = 1.8;  // below this much free corridor, v is scaled down
   double blocked_turn_rate = 0.6;  // rad/s when turning towards the goal without moving forward
   double recovery_rate = 0.8;      // rad/s of the recovery rotation
   double recovery_min_deg = 90.0;  // the random recovery angle is uniform in [min, max], random sign
@@ -57,7 +65,7 @@ struct ControlCommand {
   double v = 0.0;        // m/s
   double omega = 0.0;    // rad/s, positive = left
   double bearing = 0.0;  // the goal's bearing, rad, positive = left
-  double free_ahead = 0.0;  // free ground straight ahead, fraction of image height
+  double free_ahead = 0.0;  // free corridor ahead of the base centre, metres (0 when none seen)
   bool weak_tracking = false;
   bool recovery_started = false;  // a new recovery began at this step
   GoalPlan plan;
@@ -75,18 +83,25 @@ class ActiveController {
   int recoveries() const { return recoveries_; }
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
-  // The free ground straight ahead of a mask: the fraction of the image height, from the bottom
-  // row up, over which the central band (band_width of the width) stays at least 90 % ground.
-  static double FreeAhead(const cv::Mat& mask, double band_width);
+  // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
+  // farthest image row such that it and every row below it are at least 90 % ground across the
+  // span where the body's corridor (radius + margin each side) projects; 0 if the bottom row is not.
+  double FreeAhead(const cv::Mat& mask) const;
 
  private:
+  // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
+  void PrepareRows(int width, int height) const;
   PinholeCamera camera_;
+  mutable int rows_w_ = 0, rows_h_ = 0;
+  mutable std::vector<double> row_distance_;
+  mutable std::vector<int> row_u0_, row_u1_;
   ActiveControllerOptions o_;
   GoalPlanner planner_;
   std::mt19937_64 rng_;
   double integral_ = 0.0;
   double last_error_ = 0.0;
   bool have_last_error_ = false;
+  double blocked_sign_ = 0.0;   // turn direction kept while blocked (0: not blocked)
   double recovery_left_ = 0.0;  // radians still to turn
   double recovery_sign_ = 1.0;
   int recoveries_ = 0;

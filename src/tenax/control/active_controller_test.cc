@@ -19,15 +19,18 @@ cv::Mat Floor(int horizon, int x_lo = 0, int x_hi = kW - 1) {
 }
 
 TEST(ActiveController, TurnsTowardsTheGoalWithTheRightSign) {
-  // Open floor only on the left: the goal is left, omega positive.
-  ActiveController left(Camera(), {});
-  cv::Mat m = Floor(30);
-  m(cv::Rect(90, 30, 70, 50)).setTo(0);
+  // Free floor near the robot, and farther floor only on the left: the goal is left, omega > 0.
+  cv::Mat m = Floor(60);
+  m(cv::Rect(0, 20, 60, 40)).setTo(255);
+  // The principal-axis fan mirrors with the mask (Eq. 1's does not), so the two cases mirror.
+  ActiveControllerOptions o;
+  o.planner.main_line = GoalPlannerOptions::MainLine::kPrincipalAxis;
+  ActiveController left(Camera(), o);
   const ControlCommand l = left.Step(m, {}, kDt);
   EXPECT_EQ(l.mode, ControlCommand::Mode::kGoal);
   EXPECT_GT(l.bearing, 0.0);
   EXPECT_GT(l.omega, 0.0);
-  ActiveController right(Camera(), {});
+  ActiveController right(Camera(), o);
   cv::Mat mr;
   cv::flip(m, mr, 1);
   const ControlCommand r = right.Step(mr, {}, kDt);
@@ -37,18 +40,29 @@ TEST(ActiveController, TurnsTowardsTheGoalWithTheRightSign) {
 
 TEST(ActiveController, SpeedGrowsWithGoalDistanceAndIsCapped) {
   ActiveController far(Camera(), {}), near(Camera(), {});
-  // A lane of floor straight ahead, long or short (wide enough at the bottom to move on).
+  // Floor across the near field, and a lane straight ahead, long or short.
   auto lane = [](int horizon) {
     cv::Mat m = Floor(90);
-    m(cv::Rect(48, horizon, 65, kH - horizon)).setTo(255);
+    m(cv::Rect(30, horizon, 100, kH - horizon)).setTo(255);
     return m;
   };
-  const ControlCommand f = far.Step(lane(5), {}, kDt);
-  const ControlCommand n = near.Step(lane(60), {}, kDt);
+  const ControlCommand f = far.Step(lane(30), {}, kDt);
+  const ControlCommand n = near.Step(lane(68), {}, kDt);
+  EXPECT_EQ(f.mode, ControlCommand::Mode::kGoal);
+  EXPECT_EQ(n.mode, ControlCommand::Mode::kGoal);
   EXPECT_LE(f.v, 0.3 + 1e-12);
   EXPECT_GT(f.v, 0.25);
   EXPECT_GT(n.v, 0.0);
   EXPECT_LT(n.v, f.v);
+  EXPECT_GT(f.free_ahead, n.free_ahead);
+}
+
+TEST(ActiveController, FreeCorridorIsMeasuredInMetres) {
+  ActiveController c(Camera(), {});
+  // The image centre row sees the floor at height / tan(pitch) from the camera.
+  cv::Mat m = Floor(60);
+  EXPECT_NEAR(c.FreeAhead(m), 0.35 / std::tan(17.0 * M_PI / 180.0) + 0.10, 0.05);
+  EXPECT_EQ(c.FreeAhead(cv::Mat(kH, kW, CV_8UC1, cv::Scalar(0))), 0.0);
 }
 
 TEST(ActiveController, NoForwardMotionWhenTheWayAheadIsShort) {
@@ -87,22 +101,25 @@ TEST(ActiveController, NoGroundStartsASeededRandomRecoveryRotation) {
 }
 
 TEST(ActiveController, WeakTrackingSlowsDownAndArcsInsteadOfSpinning) {
-  cv::Mat m = Floor(20);
-  m(cv::Rect(100, 20, 60, 60)).setTo(0);  // goal to the left
+  // Free floor near the robot and the far floor to the left: a hard left turn.
+  cv::Mat m = Floor(60);
+  m(cv::Rect(0, 20, 40, 40)).setTo(255);
   ActiveController healthy(Camera(), {}), weak(Camera(), {});
   const ControlCommand h = healthy.Step(m, TrackingHealth{500}, kDt);
   const ControlCommand w = weak.Step(m, TrackingHealth{20}, kDt);
   EXPECT_FALSE(h.weak_tracking);
   EXPECT_TRUE(w.weak_tracking);
-  EXPECT_LT(w.v, h.v + 1e-12);
-  EXPECT_LE(std::abs(w.omega), 0.45 + 1e-12);
-  EXPECT_GE(w.v, 0.06 - 1e-12);  // keeps moving forward: an arc, not a spin
-  // A hard turn that would be a near-spin when healthy stays an arc when weak.
-  cv::Mat side(kH, kW, CV_8UC1, cv::Scalar(0));
-  side(cv::Rect(0, 20, 90, 100)).setTo(255);
-  side(cv::Rect(70, 20, 20, 50)).setTo(0);
-  const ControlCommand ws = ActiveController(Camera(), {}).Step(side, TrackingHealth{10}, kDt);
-  if (ws.mode == ControlCommand::Mode::kGoal) EXPECT_GT(ws.v, 0.0);
+  EXPECT_EQ(w.mode, ControlCommand::Mode::kGoal);
+  EXPECT_GT(h.omega, 0.45);                  // healthy: a sharp turn
+  EXPECT_LE(std::abs(w.omega), 0.45 + 1e-12);  // weak: capped
+  EXPECT_GE(w.v, 0.06 - 1e-12);              // and moving forward: an arc, not a spin
+  EXPECT_LE(w.v, std::max(h.v, 0.06) + 1e-12);
+  // Blocked with weak tracking: it backs off along an arc instead of turning on the spot.
+  cv::Mat wall = Floor(100);
+  const ControlCommand b = ActiveController(Camera(), {}).Step(wall, TrackingHealth{20}, kDt);
+  EXPECT_EQ(b.mode, ControlCommand::Mode::kBlocked);
+  EXPECT_LT(b.v, 0.0);
+  EXPECT_NE(b.omega, 0.0);
 }
 
 }  // namespace

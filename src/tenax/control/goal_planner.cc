@@ -64,7 +64,7 @@ GoalPlan GoalPlanner::Plan(const cv::Mat& mask_in) const {
   }
   // Steps 3-4: the fan of lines, and the ground pixel on them farthest from o_image.
   const double d = options_.line_interval_deg * M_PI / 180.0;
-  double best = -1.0;
+  double best = -1e18;
   for (int i = -options_.lines_each_side; i <= options_.lines_each_side; ++i) {
     const double a = plan.main_angle + i * d;
     const Eigen::Vector2d dir(std::cos(a), std::sin(a));
@@ -78,7 +78,11 @@ GoalPlan GoalPlanner::Plan(const cv::Mat& mask_in) const {
         if (px < 0 || py < 0 || px >= w || py >= h) break;
         last = p;
         if (mask.at<uint8_t>(py, px)) {
-          const double dist = (Eigen::Vector2d(px, py) - plan.origin).norm();
+          const Eigen::Vector2d offset = Eigen::Vector2d(px, py) - plan.origin;
+          // Forward metric: rows towards the horizon count; the lateral offset only breaks ties.
+          const double dist = options_.goal_metric == GoalPlannerOptions::GoalMetric::kPaperEuclidean
+                                  ? offset.norm()
+                                  : -offset.y() - 1e-3 * std::abs(offset.x());
           if (dist > best) {
             best = dist;
             plan.goal = Eigen::Vector2d(px, py);
@@ -90,7 +94,7 @@ GoalPlan GoalPlanner::Plan(const cv::Mat& mask_in) const {
     }
     plan.lines.emplace_back(ends[0], ends[1]);
   }
-  plan.has_goal = best >= 0.0;
+  plan.has_goal = best > -1e17;
   return plan;
 }
 

@@ -2,7 +2,8 @@
 // The goal point planner of the paper's Algorithm 2, in image space: a Gaussian of the ground
 // pixels, a main search line through their mean, a fan of lines around it, and p_goal, the ground
 // pixel on those lines farthest from o_image (Eq. 2). o_image is the bottom-centre pixel
-// (w/2, h-1), the image point nearest the robot (DESIGN.md).
+// (w/2, h-1), the image point nearest the robot (DESIGN.md). "Farthest" is Eq. 2's pixel distance
+// or, by default, the distance along the view (see GoalMetric and docs/CONTROL.md).
 //
 //   GoalPlanner planner(GoalPlannerOptions{});
 //   GoalPlan plan = planner.Plan(mask);
@@ -20,6 +21,15 @@ struct GoalPlannerOptions {
     kPaper,          // Eq. 1 as written: slope d_m = v_y / v_x through the mean
     kPrincipalAxis,  // the major axis of the ground pixels' full 2 x 2 covariance
   } main_line = MainLine::kPaper;
+  enum class GoalMetric {
+    // Eq. 2 as written: Euclidean pixel distance from o_image. On open floor its maximum is an
+    // image corner at the horizon (the field of view, not the floor, ends there), and a robot
+    // steering at it circles; kept for comparison.
+    kPaperEuclidean,
+    // The farthest ground along the view: the pixel nearest the horizon (smallest row), the most
+    // central one among equals. Default.
+    kForward,
+  } goal_metric = GoalMetric::kForward;
   double line_interval_deg = 15.0;  // d: angle between neighbouring search lines
   int lines_each_side = 5;          // lines at main +- i d, i = 1..lines_each_side
   // Fewer ground pixels than this fraction of the image is "no ground" (empty G).

@@ -25,6 +25,7 @@ TEST(GoalPlanner, GaussianOfARectangleIsKnown) {
   m(cv::Rect(20, 60, 41, 31)).setTo(255);  // x 20..60, y 60..90, touching nothing at the bottom
   GoalPlannerOptions o;
   o.reachable_only = false;
+  o.goal_metric = GoalPlannerOptions::GoalMetric::kPaperEuclidean;
   const GoalPlan plan = GoalPlanner(o).Plan(m);
   ASSERT_TRUE(plan.has_goal);
   EXPECT_NEAR(plan.mean.x(), 40.0, 1e-9);
@@ -41,6 +42,11 @@ TEST(GoalPlanner, GaussianOfARectangleIsKnown) {
 TEST(GoalPlanner, OpenFloorGoalIsFarAndAhead) {
   const GoalPlan plan = GoalPlanner().Plan(OpenFloor());
   ASSERT_TRUE(plan.has_goal);
+  EXPECT_NEAR(plan.goal.x(), 80.0, 8.0);  // the forward metric: straight ahead, not a corner
+  GoalPlannerOptions paper;
+  paper.goal_metric = GoalPlannerOptions::GoalMetric::kPaperEuclidean;
+  const GoalPlan corner = GoalPlanner(paper).Plan(OpenFloor());
+  EXPECT_GT(std::abs(corner.goal.x() - 80.0), 60.0);  // Eq. 2 as written picks an image corner
   EXPECT_NEAR(plan.origin.x(), 80.0, 1e-12);
   EXPECT_NEAR(plan.origin.y(), 119.0, 1e-12);
   EXPECT_LE(plan.goal.y(), 42.0);  // at the far edge of the floor
@@ -67,16 +73,20 @@ TEST(GoalPlanner, CorridorGoalIsAtItsFarEnd) {
 
 TEST(GoalPlanner, ObstacleOnOneSideSendsTheGoalToTheOther) {
   cv::Mat left = OpenFloor();
-  left(cv::Rect(0, 40, 80, 45)).setTo(0);  // an obstacle covering the left half's far floor
-  const GoalPlan l = GoalPlanner().Plan(left);
-  ASSERT_TRUE(l.has_goal);
-  EXPECT_GT(l.goal.x(), 80.0);
+  left(cv::Rect(0, 40, 100, 45)).setTo(0);  // an obstacle covering the left side's far floor
   cv::Mat right;
   cv::flip(left, right, 1);
-  const GoalPlan r = GoalPlanner().Plan(right);
-  ASSERT_TRUE(r.has_goal);
-  EXPECT_LT(r.goal.x(), 80.0);
-  EXPECT_NEAR(r.goal.x(), kW - 1 - l.goal.x(), 2.0);
+  for (auto variant : {GoalPlannerOptions::MainLine::kPaper, GoalPlannerOptions::MainLine::kPrincipalAxis}) {
+    GoalPlannerOptions o;
+    o.main_line = variant;
+    const GoalPlan l = GoalPlanner(o).Plan(left), r = GoalPlanner(o).Plan(right);
+    ASSERT_TRUE(l.has_goal && r.has_goal);
+    EXPECT_GE(l.goal.x(), 100.0);
+    EXPECT_LT(r.goal.x(), 60.0);
+    // The principal-axis fan mirrors with the mask; Eq. 1's slope v_y / v_x is always positive, so
+    // its fan does not, and the goals differ by the lines' spacing.
+    if (variant == GoalPlannerOptions::MainLine::kPrincipalAxis) EXPECT_NEAR(r.goal.x(), kW - 1 - l.goal.x(), 1.0);
+  }
 }
 
 TEST(GoalPlanner, NoGroundMeansNoGoal) {

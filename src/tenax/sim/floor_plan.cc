@@ -7,7 +7,7 @@
 namespace tenax {
 
 cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>& path,
-                      const std::vector<PlanMarker>& markers, double s) {
+                      const std::vector<PlanMarker>& markers, double s, const std::vector<PlanCells>& layers) {
   const double margin = 0.3;
   const double x0 = world.floor_min_x - margin, x1 = world.floor_max_x + margin;
   const double y0 = world.floor_min_y - margin, y1 = world.floor_max_y + margin;
@@ -29,6 +29,12 @@ cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>
                   cv::Scalar(255, 255, 255), cv::FILLED);
   }
   for (const auto& f : world.floors) fill_box(f, cv::Scalar(255, 255, 255));
+  for (const auto& layer : layers) {
+    const double h2 = layer.size / 2;
+    for (const auto& c : layer.centres) {
+      cv::rectangle(img, px(c.x() - h2, c.y() + h2), px(c.x() + h2, c.y() - h2), layer.colour, cv::FILLED);
+    }
+  }
   // A 1 m grid for scale.
   for (double gx = std::ceil(x0); gx <= x1; gx += 1.0) cv::line(img, px(gx, y0), px(gx, y1), cv::Scalar(215, 215, 215), 1);
   for (double gy = std::ceil(y0); gy <= y1; gy += 1.0) cv::line(img, px(x0, gy), px(x1, gy), cv::Scalar(215, 215, 215), 1);
@@ -55,12 +61,15 @@ cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>
       case PlanMarker::Kind::kFault:
         cv::drawMarker(img, p, cv::Scalar(0, 140, 255), cv::MARKER_DIAMOND, 12, 2);
         break;
+      case PlanMarker::Kind::kRecovery:
+        cv::circle(img, p, 6, cv::Scalar(200, 180, 0), 2, cv::LINE_AA);
+        break;
       case PlanMarker::Kind::kKidnap:
         cv::drawMarker(img, p, cv::Scalar(200, 0, 200), cv::MARKER_STAR, 14, 2);
         break;
     }
   }
-  cv::putText(img, "1 m grid; blue: path; red x: collision; orange: fault; magenta: kidnap", cv::Point(6, h - 8),
+  cv::putText(img, "1 m grid; blue: path; red x: collision; orange: fault; magenta: kidnap; cyan: recovery", cv::Point(6, h - 8),
               cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   return img;
 }

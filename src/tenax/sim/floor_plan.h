@@ -11,12 +11,20 @@ namespace tenax {
 
 struct PlanMarker {
   double x = 0, y = 0;
-  enum class Kind { kCollision, kFault, kKidnap } kind = Kind::kCollision;
+  enum class Kind { kCollision, kFault, kKidnap, kRecovery } kind = Kind::kCollision;
+};
+
+// Square cells (world x, y centres) filled in one colour under the path: coverage layers.
+struct PlanCells {
+  double size = 0.1;
+  std::vector<Eigen::Vector2d> centres;
+  cv::Scalar colour{200, 235, 200};
 };
 
 // A BGR image of the floor plan at `px_per_m`, with `path_xy` (world x, y) drawn in blue, its
 // start in green, and markers (collisions red crosses, faults orange, kidnaps magenta).
 cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>& path_xy,
-                      const std::vector<PlanMarker>& markers, double px_per_m = 80.0);
+                      const std::vector<PlanMarker>& markers, double px_per_m = 80.0,
+                      const std::vector<PlanCells>& layers = {});
 
 }  // namespace tenax

@@ -1,0 +1,75 @@
+// tenax drive: the active controller in the closed loop of the simulator, no localization.
+
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "tenax/explore/drive_runner.h"
+#include "tenax/sim/simulator.h"
+
+namespace tenax::app {
+
+void AddDriveCommand(CLI::App& app, Action* action) {
+  struct Args {
+    std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config;
+    double seconds = 120;
+    uint64_t seed = 0;
+    int width = 0, height = 0;
+    std::string ground_classes;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("drive", "Drive with the active controller alone (no localization) and measure it");
+  cmd->add_option("--world", a->world, "a shipped world's name or an MJCF file")->capture_default_str();
+  cmd->add_option("--seconds", a->seconds, "simulated seconds")->capture_default_str();
+  cmd->add_option("--segmenter", a->segmenter, "oracle, classical, cnn, or onnx:FILE")->capture_default_str();
+  cmd->add_option("--ground-classes", a->ground_classes, "with onnx:FILE, the output classes that are ground (e.g. 3,4)");
+  cmd->add_option("--lighting", a->lighting, "day or night")->check(CLI::IsMember({"day", "night"}))->capture_default_str();
+  cmd->add_option("--faults", a->faults, "a YAML fault schedule");
+  cmd->add_option("--seed", a->seed, "seed of the recovery rotations")->capture_default_str();
+  cmd->add_option("--width", a->width, "camera width (default 640)");
+  cmd->add_option("--height", a->height, "camera height (default 480)");
+  cmd->add_option("--config", a->config,
+                  "YAML with sections sim (as for simulate), controller and segmenter; unknown keys are an error");
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->callback([=] {
+    *action = [=]() -> int {
+      DriveOptions o;
+      o.seconds = a->seconds;
+      o.segmenter = a->segmenter;
+      o.controller.seed = a->seed;
+      if (!a->config.empty()) {
+        const auto error = ReadConfigFile(a->config, [&](YamlFields& f) {
+          ReadSimOptions(f.Child("sim"), &o.sim);
+          ReadActiveControllerOptions(f.Child("controller"), &o.controller);
+          ReadSegmenterOptions(f.Child("segmenter"), &o.segmenter_options);
+        });
+        if (error) return Fail(*error);
+        o.controller.seed = a->seed;
+      }
+      if (!a->ground_classes.empty()) {
+        o.segmenter_options.cnn.ground_classes.clear();
+        std::stringstream s(a->ground_classes);
+        std::string item;
+        while (std::getline(s, item, ',')) {
+          try {
+            o.segmenter_options.cnn.ground_classes.push_back(std::stoi(item));
+          } catch (const std::exception&) {
+            return Fail("--ground-classes: '" + item + "' is not a class number");
+          }
+        }
+      }
+      o.sim.lighting = a->lighting;
+      if (a->width > 0) o.sim.camera.width = a->width;
+      if (a->height > 0) o.sim.camera.height = a->height;
+      if (!a->faults.empty()) o.faults = a->faults;
+      auto world = ResolveWorld(a->world);
+      if (!world) return Fail(world.error().message);
+      o.world = *world;
+      auto m = RunDrive(o, a->out);
+      if (!m) return Fail(m.error().message);
+      return 0;
+    };
+  });
+}
+
+}  // namespace tenax::app

@@ -1,0 +1,22 @@
+#pragma once
+// Minimal line plots as PNG-ready images (OpenCV drawing), for metrics over time.
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace tenax {
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;
+  cv::Scalar colour{200, 90, 20};
+};
+
+// A plot of the series on shared axes with ticks, labels and a legend. y_min/y_max fix the y range
+// when y_min < y_max; otherwise it is fitted to the data.
+cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, const std::string& x_label,
+                   const std::string& y_label, double y_min = 0.0, double y_max = 0.0, cv::Size size = {720, 360});
+
+}  // namespace tenax
