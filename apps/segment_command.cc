@@ -1,7 +1,11 @@
 // tenax segment: training data for the ground segmenter, and (with the control module) its
 // evaluation.
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <numeric>
+#include <sstream>
 #include <memory>
 #include <random>
 
@@ -12,6 +16,7 @@
 #include "tenax/common/atomic_file.h"
 #include "tenax/common/event_log.h"
 #include "tenax/common/progress.h"
+#include "tenax/control/ground_segmenter.h"
 #include "tenax/sim/free_space.h"
 #include "tenax/sim/simulator.h"
 #include "tenax/sim/world_generator.h"
@@ -107,10 +112,175 @@ void AddSegmentRenderCommand(CLI::App& segment, Action* action) {
 
 namespace tenax::app {
 
+namespace {
+
+struct EvalArgs {
+  std::string segmenter = "cnn", world, lighting = "day", images, masks, ignore, out, ground_classes;
+  int frames = 100;
+  uint64_t seed = 0;
+  int width = 160, height = 120;
+};
+
+struct Confusion {
+  double tp = 0, fp = 0, fn = 0, tn = 0;
+  void Add(const cv::Mat& pred, const cv::Mat& truth, const cv::Mat& ignore) {
+    for (int y = 0; y < pred.rows; ++y) {
+      const uint8_t* p = pred.ptr<uint8_t>(y);
+      const uint8_t* t = truth.ptr<uint8_t>(y);
+      const uint8_t* ig = ignore.empty() ? nullptr : ignore.ptr<uint8_t>(y);
+      for (int x = 0; x < pred.cols; ++x) {
+        if (ig && ig[x]) continue;
+        const bool a = p[x] > 127, b = t[x] > 127;
+        tp += a && b;
+        fp += a && !b;
+        fn += !a && b;
+        tn += !a && !b;
+      }
+    }
+  }
+  double Iou() const { return tp + fp + fn > 0 ? tp / (tp + fp + fn) : 1.0; }
+  double Precision() const { return tp + fp > 0 ? tp / (tp + fp) : 1.0; }
+  double Recall() const { return tp + fn > 0 ? tp / (tp + fn) : 1.0; }
+};
+
+int Evaluate(const EvalArgs& a) {
+  namespace fs = std::filesystem;
+  const fs::path out(a.out);
+  if (Status s = EnsureDirectory(out / "plots"); !s) return Fail(s.error().message);
+  SegmenterOptions so;
+  if (!a.ground_classes.empty()) {
+    so.cnn.ground_classes.clear();
+    std::stringstream s(a.ground_classes);
+    std::string item;
+    while (std::getline(s, item, ',')) {
+      try {
+        so.cnn.ground_classes.push_back(std::stoi(item));
+      } catch (const std::exception&) {
+        return Fail("--ground-classes: '" + item + "' is not a class number");
+      }
+    }
+  }
+  auto segmenter = MakeGroundSegmenter(a.segmenter, so);
+  if (!segmenter) return Fail(segmenter.error().message);
+  Confusion total;
+  std::vector<double> per_frame;
+  double seconds = 0;
+  std::vector<cv::Mat> examples;
+  auto account = [&](const cv::Mat& bgr, const cv::Mat& truth, const cv::Mat& ignore) -> std::optional<std::string> {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto mask = (*segmenter)->Segment({bgr, truth});
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!mask) return mask.error().message;
+    Confusion c;
+    c.Add(*mask, truth, ignore);
+    total.Add(*mask, truth, ignore);
+    per_frame.push_back(c.Iou());
+    if (examples.size() < 6) {
+      cv::Mat vis = bgr.clone(), green(bgr.size(), CV_8UC3, cv::Scalar(40, 200, 40)), red(bgr.size(), CV_8UC3, cv::Scalar(40, 40, 220));
+      cv::Mat blend;
+      cv::addWeighted(bgr, 0.5, green, 0.5, 0, blend);
+      blend.copyTo(vis, *mask & truth);
+      cv::addWeighted(bgr, 0.5, red, 0.5, 0, blend);
+      blend.copyTo(vis, *mask ^ truth);
+      cv::resize(vis, vis, cv::Size(240, 240 * vis.rows / vis.cols));
+      examples.push_back(vis);
+    }
+    return std::nullopt;
+  };
+  nlohmann::json m = {{"command", "segment eval"}, {"segmenter", a.segmenter}};
+  if (!a.images.empty()) {
+    if (a.masks.empty()) return Fail("--images needs --masks");
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(a.images)) {
+      if (e.is_regular_file()) files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) {
+      const cv::Mat bgr = cv::imread(file.string(), cv::IMREAD_COLOR);
+      if (bgr.empty()) continue;  // not an image
+      fs::path mask_file = fs::path(a.masks) / file.filename();
+      if (!fs::exists(mask_file)) mask_file.replace_extension(".png");
+      const cv::Mat truth = cv::imread(mask_file.string(), cv::IMREAD_GRAYSCALE);
+      if (truth.empty()) return Fail(mask_file.string() + ": no readable mask for " + file.string());
+      if (truth.size() != bgr.size()) return Fail(mask_file.string() + ": mask size differs from " + file.string());
+      cv::Mat ignore;
+      if (!a.ignore.empty()) {
+        fs::path ig = fs::path(a.ignore) / mask_file.filename();
+        if (fs::exists(ig)) ignore = cv::imread(ig.string(), cv::IMREAD_GRAYSCALE);
+      }
+      if (auto err = account(bgr, truth, ignore)) return Fail(file.string() + ": " + *err);
+    }
+    if (per_frame.empty()) return Fail(a.images + ": no images");
+    m["images"] = a.images;
+  } else {
+    if (a.world.empty()) return Fail("give --world W (rendered frames) or --images DIR --masks DIR (photographs)");
+    auto world = ResolveWorld(a.world);
+    if (!world) return Fail(world.error().message);
+    SimOptions o;
+    o.camera.width = a.width;
+    o.camera.height = a.height;
+    o.camera.render_depth = false;
+    o.lighting = a.lighting;
+    auto sim = Simulator::Create(*world, o);
+    if (!sim) return Fail(sim.error().message);
+    std::mt19937_64 rng(a.seed);
+    for (int i = 0; i < a.frames; ++i) {
+      const auto pose = SampleFreePose((*sim)->world(), o.robot.body_radius_m + 0.05, rng);
+      if (!pose) return Fail(world->string() + ": no free pose found");
+      (*sim)->Teleport(pose->x, pose->y, pose->yaw);
+      const SimFrame f = (*sim)->Render();
+      if (auto err = account(f.bgr, f.ground_mask, cv::Mat())) return Fail(*err);
+    }
+    m["world"] = world->string();
+    m["lighting"] = a.lighting;
+    m["seed"] = a.seed;
+  }
+  std::vector<double> sorted = per_frame;
+  std::sort(sorted.begin(), sorted.end());
+  m["frames"] = static_cast<int>(per_frame.size());
+  m["ground_iou"] = total.Iou();
+  m["precision"] = total.Precision();
+  m["recall"] = total.Recall();
+  m["mean_frame_iou"] = std::accumulate(per_frame.begin(), per_frame.end(), 0.0) / per_frame.size();
+  m["worst_frame_iou"] = sorted.front();
+  m["segment_ms_mean"] = 1000.0 * seconds / per_frame.size();
+  if (Status s = WriteJsonAtomically(out / "metrics.json", m); !s) return Fail(s.error().message);
+  EventLog events;
+  if (Status s = events.Open(out / "events.jsonl"); !s) return Fail(s.error().message);
+  events.Write(0.0, "run_end", {{"frames", per_frame.size()}});
+  if (!examples.empty()) {
+    cv::Mat strip;
+    cv::hconcat(examples, strip);
+    cv::imwrite((out / "plots" / "examples.png").string(), strip);
+  }
+  std::printf("%s: ground IoU %.4f, precision %.4f, recall %.4f over %zu frames (%.2f ms a frame)\n",
+              a.segmenter.c_str(), total.Iou(), total.Precision(), total.Recall(), per_frame.size(),
+              m["segment_ms_mean"].get<double>());
+  return 0;
+}
+
+}  // namespace
+
 void AddSegmentCommand(CLI::App& app, Action* action) {
   CLI::App* segment = app.add_subcommand("segment", "Ground segmentation: training data and evaluation");
   segment->require_subcommand(1);
   AddSegmentRenderCommand(*segment, action);
+  auto a = std::make_shared<EvalArgs>();
+  CLI::App* eval = segment->add_subcommand(
+      "eval", "Measure a segmenter's ground IoU, precision and recall on rendered frames or on photographs");
+  eval->add_option("--segmenter", a->segmenter, "oracle, classical, cnn, or onnx:FILE")->capture_default_str();
+  eval->add_option("--ground-classes", a->ground_classes, "with onnx:FILE, the output classes that are ground");
+  eval->add_option("--world", a->world, "render frames from random free poses of this world");
+  eval->add_option("--lighting", a->lighting, "day or night")->check(CLI::IsMember({"day", "night"}))->capture_default_str();
+  eval->add_option("--frames", a->frames, "frames to render")->capture_default_str();
+  eval->add_option("--seed", a->seed, "seed of the poses")->capture_default_str();
+  eval->add_option("--width", a->width, "rendered width")->capture_default_str();
+  eval->add_option("--height", a->height, "rendered height")->capture_default_str();
+  eval->add_option("--images", a->images, "a folder of photographs (instead of --world)");
+  eval->add_option("--masks", a->masks, "their floor masks, same file names (255 = ground)");
+  eval->add_option("--ignore", a->ignore, "optional ignore masks, same file names (non-zero = not scored)");
+  eval->add_option("--out", a->out, "output folder")->required();
+  eval->callback([=] { *action = [=] { return Evaluate(*a); }; });
 }
 
 }  // namespace tenax::app

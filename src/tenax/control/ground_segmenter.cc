@@ -36,29 +36,32 @@ class ClassicalSegmenter : public GroundSegmenter {
     cv::resize(in.bgr, small, cv::Size(ww, wh), 0, 0, cv::INTER_AREA);
     if (small.channels() == 1) cv::cvtColor(small, bgr, cv::COLOR_GRAY2BGR); else bgr = small;
     cv::GaussianBlur(bgr, bgr, cv::Size(5, 5), 0);
-    cv::Mat lab;
-    bgr.convertTo(lab, CV_32F, 1.0 / 255.0);
-    cv::cvtColor(lab, lab, cv::COLOR_BGR2Lab);
+    cv::Mat lab;  // 8-bit Lab: L scaled to 0..255, a and b offset by 128
+    cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);
     const int sh = std::max(2, static_cast<int>(wh * o_.seed_height));
     const int sw = std::max(4, static_cast<int>(ww * o_.seed_width));
     const cv::Rect seed((ww - sw) / 2, wh - sh, sw, sh);
     // Colour model of the seed: mean and covariance (regularised: a uniform floor has none).
-    cv::Mat samples = lab(seed).clone().reshape(1, seed.area());
+    cv::Mat samples;
+    lab(seed).clone().reshape(1, seed.area()).convertTo(samples, CV_64F);
     cv::Mat cov, mean;
     cv::calcCovarMatrix(samples, cov, mean, cv::COVAR_NORMAL | cv::COVAR_ROWS | cv::COVAR_SCALE, CV_64F);
-    cov += cv::Mat::diag(cv::Mat(cv::Vec3d(4.0, 1.0, 1.0)));  // Lab units: L 0..100, a/b ~ +-100
+    cov += cv::Mat::diag(cv::Mat(cv::Vec3d(9.0, 2.0, 2.0)));
     const cv::Mat icov = cov.inv(cv::DECOMP_CHOLESKY);
-    const double limit = o_.max_mahalanobis * o_.max_mahalanobis;
+    // The quadratic form's coefficients, once, as floats for the per-pixel loop.
+    const float q00 = static_cast<float>(icov.at<double>(0, 0)), q11 = static_cast<float>(icov.at<double>(1, 1));
+    const float q22 = static_cast<float>(icov.at<double>(2, 2)), q01 = static_cast<float>(2 * icov.at<double>(0, 1));
+    const float q02 = static_cast<float>(2 * icov.at<double>(0, 2)), q12 = static_cast<float>(2 * icov.at<double>(1, 2));
+    const float m0 = static_cast<float>(mean.at<double>(0)), m1 = static_cast<float>(mean.at<double>(1));
+    const float m2 = static_cast<float>(mean.at<double>(2));
+    const float limit = static_cast<float>(o_.max_mahalanobis * o_.max_mahalanobis);
     cv::Mat candidate(wh, ww, CV_8UC1);
-    const double m0 = mean.at<double>(0), m1 = mean.at<double>(1), m2 = mean.at<double>(2);
     for (int y = 0; y < wh; ++y) {
-      const cv::Vec3f* row = lab.ptr<cv::Vec3f>(y);
+      const cv::Vec3b* row = lab.ptr<cv::Vec3b>(y);
       uint8_t* out = candidate.ptr<uint8_t>(y);
       for (int x = 0; x < ww; ++x) {
-        const double d0 = row[x][0] - m0, d1 = row[x][1] - m1, d2 = row[x][2] - m2;
-        const double q = d0 * (icov.at<double>(0, 0) * d0 + 2 * icov.at<double>(0, 1) * d1 + 2 * icov.at<double>(0, 2) * d2) +
-                         d1 * (icov.at<double>(1, 1) * d1 + 2 * icov.at<double>(1, 2) * d2) +
-                         d2 * icov.at<double>(2, 2) * d2;
+        const float d0 = row[x][0] - m0, d1 = row[x][1] - m1, d2 = row[x][2] - m2;
+        const float q = d0 * (q00 * d0 + q01 * d1 + q02 * d2) + d1 * (q11 * d1 + q12 * d2) + q22 * d2 * d2;
         out[x] = q < limit ? 255 : 0;
       }
     }
