@@ -53,6 +53,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   p.Get("lines_each_side", &o->planner.lines_each_side);
   p.Get("min_ground_fraction", &o->planner.min_ground_fraction);
   p.Get("reachable_only", &o->planner.reachable_only);
+  p.Get("goal_edge_clearance", &o->planner.goal_edge_clearance);
   f.Get("v_max", &o->v_max);
   f.Get("omega_max", &o->omega_max);
   f.Get("kp", &o->kp);
@@ -80,13 +81,14 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
 }
 
 ActiveController::ActiveController(const PinholeCamera& camera, ActiveControllerOptions options)
-    : camera_(camera), o_(options), planner_(options.planner), rng_(options.seed) {}
+    : camera_(camera), o_(options), planner_(options.planner), rng_(options.seed), memory_(options.memory) {}
 
 void ActiveController::PrepareRows(int w, int h) const {
   if (w == rows_w_ && h == rows_h_) return;
   rows_w_ = w;
   rows_h_ = h;
   row_distance_.assign(h, -1.0);
+  row_t_.assign(h, -1.0);
   row_u0_.assign(h, 0);
   row_u1_.assign(h, 0);
   const double sx = camera_.width > 0 ? static_cast<double>(camera_.width) / w : 1.0;
@@ -100,6 +102,7 @@ void ActiveController::PrepareRows(int w, int h) const {
     const double down = std::sin(pitch) + yn * std::cos(pitch);
     if (down <= 1e-6) continue;  // at or above the horizon: no floor
     const double t = o_.camera_height_m / down;
+    row_t_[v] = t;
     row_distance_[v] = t * (std::cos(pitch) - yn * std::sin(pitch)) + o_.camera_forward_m;
     // Lateral offset Y = -t x_n: the corridor |Y| <= half spans |x_n| <= half / t.
     const double du = camera_.fx * half / t / sx;
@@ -125,8 +128,34 @@ double ActiveController::FreeAhead(const cv::Mat& mask) const {
   return free;
 }
 
+bool ActiveController::FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const {
+  PrepareRows(mask.cols, mask.rows);
+  if (v < 0 || v >= mask.rows || row_t_[v] <= 0) return false;
+  const double sx = camera_.width > 0 ? static_cast<double>(camera_.width) / mask.cols : 1.0;
+  const double xn = (((u + 0.5) * sx - 0.5) - camera_.cx) / camera_.fx;
+  *p_B = Eigen::Vector2d(row_distance_[v], -row_t_[v] * xn);
+  return true;
+}
+
+std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& mask) const {
+  std::vector<Eigen::Vector2d> feet;
+  PrepareRows(mask.cols, mask.rows);
+  for (int u = 1; u < mask.cols; u += 2) {
+    int v = mask.rows - 1;
+    while (v >= 0 && mask.at<uint8_t>(v, u)) --v;
+    if (v < 0 || row_t_[v] <= 0) continue;  // ground up to the horizon: no obstacle in this column
+    Eigen::Vector2d p;
+    if (FloorPoint(mask, u, v, &p) && p.x() < 2.5) feet.push_back(p);
+  }
+  return feet;
+}
+
 ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth& health, double dt) {
   ControlCommand c;
+  if (o_.use_memory) {
+    memory_.Move(last_v_, last_omega_, dt);
+    memory_.Add(ObstacleFeet(mask));
+  }
   c.weak_tracking = health.tracked_features >= 0 && health.tracked_features < o_.weak_features;
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
@@ -153,6 +182,8 @@ ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth&
       c.v = 0.0;
       have_last_error_ = false;
       integral_ = 0.0;
+      last_v_ = c.v;
+      last_omega_ = c.omega;
       return c;
     }
     recovery_left_ = 0.0;
@@ -190,8 +221,20 @@ ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth&
     // Weak tracking: slower, and never a pure rotation while there is room ahead.
     v = std::max(v * o_.weak_speed_scale, o_.arc_speed);
   }
+  // A forward (or backward) arc must not run into an obstacle remembered from earlier frames
+  // (beside the body, in the camera's blind zone): turn on the spot instead, which a round robot
+  // can always do.
+  if (o_.use_memory && v != 0.0 &&
+      !memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m)) {
+    v = 0.0;
+    c.memory_stop = true;
+    if (std::abs(omega) < 0.3) omega = (error >= 0 ? 1.0 : -1.0) * std::min(o_.blocked_turn_rate, omega_cap);
+  }
+  c.memory_nearest = memory_.NearestDistance();
   c.v = v;
   c.omega = omega;
+  last_v_ = v;
+  last_omega_ = omega;
   return c;
 }
 

@@ -21,6 +21,7 @@
 #include "tenax/camera/pinhole_camera.h"
 #include "tenax/common/yaml_fields.h"
 #include "tenax/control/goal_planner.h"
+#include "tenax/control/obstacle_memory.h"
 
 namespace tenax {
 
@@ -42,9 +43,16 @@ struct ActiveControllerOptions {
   double camera_pitch_deg = 17.0;
   double camera_forward_m = 0.10;  // ahead of the base centre
   double robot_radius_m = 0.177;
-  double corridor_margin_m = 0.06; // added to the radius on each side
+  double corridor_margin_m = 0.10; // added to the radius on each side
   double min_free_ahead_m = 0.9;   // free corridor ahead of the base centre needed to move forward
   double slow_free_ahead_m = 1.8;  // below this much free corridor, v is scaled down
+  // Obstacle edges seen in past frames are remembered in the base frame (moved by the commanded
+  // motion) for `memory.max_age_s`; a forward arc that would bring the body within its radius +
+  // memory_margin_m of one during memory_horizon_s is replaced by a turn on the spot.
+  bool use_memory = true;
+  ObstacleMemoryOptions memory;
+  double memory_horizon_s = 1.0;
+  double memory_margin_m = 0.05;
   double blocked_turn_rate = 0.6;  // rad/s when turning towards the goal without moving forward
   double recovery_rate = 0.8;      // rad/s of the recovery rotation
   double recovery_min_deg = 90.0;  // the random recovery angle is uniform in [min, max], random sign
@@ -68,6 +76,8 @@ struct ControlCommand {
   double free_ahead = 0.0;  // free corridor ahead of the base centre, metres (0 when none seen)
   bool weak_tracking = false;
   bool recovery_started = false;  // a new recovery began at this step
+  bool memory_stop = false;       // forward motion refused because of a remembered obstacle
+  double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
   const char* ModeName() const;
 };
@@ -91,9 +101,16 @@ class ActiveController {
  private:
   // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
   void PrepareRows(int width, int height) const;
+  // Floor points (base frame) of the obstacle edges in a mask: per column, the first non-ground
+  // pixel above the ground connected to the bottom row (or the bottom row itself).
+  std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& mask) const;
+  // The floor point under a mask pixel (base frame), if the pixel's row is below the horizon.
+  bool FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const;
+  ObstacleMemory memory_;
+  double last_v_ = 0.0, last_omega_ = 0.0;
   PinholeCamera camera_;
   mutable int rows_w_ = 0, rows_h_ = 0;
-  mutable std::vector<double> row_distance_;
+  mutable std::vector<double> row_distance_, row_t_;
   mutable std::vector<int> row_u0_, row_u1_;
   ActiveControllerOptions o_;
   GoalPlanner planner_;

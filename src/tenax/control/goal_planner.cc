@@ -62,6 +62,15 @@ GoalPlan GoalPlanner::Plan(const cv::Mat& mask_in) const {
     const Eigen::Vector2d major = eig.eigenvectors().col(1);
     plan.main_angle = std::atan2(major.y(), major.x());
   }
+  // The goal's search mask: ground with lateral clearance from non-ground.
+  cv::Mat search = mask;
+  const int k = static_cast<int>(std::lround(options_.goal_edge_clearance * w));
+  if (k > 0) {
+    cv::Mat eroded;
+    cv::erode(mask, eroded, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * k + 1, 1)), cv::Point(-1, -1), 1,
+              cv::BORDER_REPLICATE);
+    if (cv::countNonZero(eroded) > 0) search = eroded;
+  }
   // Steps 3-4: the fan of lines, and the ground pixel on them farthest from o_image.
   const double d = options_.line_interval_deg * M_PI / 180.0;
   double best = -1e18;
@@ -77,7 +86,7 @@ GoalPlan GoalPlanner::Plan(const cv::Mat& mask_in) const {
         const int px = static_cast<int>(std::lround(p.x())), py = static_cast<int>(std::lround(p.y()));
         if (px < 0 || py < 0 || px >= w || py >= h) break;
         last = p;
-        if (mask.at<uint8_t>(py, px)) {
+        if (search.at<uint8_t>(py, px)) {
           const Eigen::Vector2d offset = Eigen::Vector2d(px, py) - plan.origin;
           // Forward metric: rows towards the horizon count; the lateral offset only breaks ties.
           const double dist = options_.goal_metric == GoalPlannerOptions::GoalMetric::kPaperEuclidean

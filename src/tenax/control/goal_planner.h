@@ -37,6 +37,11 @@ struct GoalPlannerOptions {
   // Only ground connected to the bottom rows of the image (reachable from the robot) is used; a
   // patch of floor seen beyond an obstacle is not.
   bool reachable_only = true;
+  // The goal keeps this lateral clearance (fraction of the image width) from non-ground: the mask
+  // is eroded sideways before the search (the Gaussian uses the full mask), so that the goal is
+  // not the floor pixel grazing an obstacle's silhouette. Falls back to the full mask when the
+  // erosion leaves nothing.
+  double goal_edge_clearance = 0.05;
 };
 
 struct GoalPlan {

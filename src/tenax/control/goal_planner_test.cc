@@ -26,6 +26,7 @@ TEST(GoalPlanner, GaussianOfARectangleIsKnown) {
   GoalPlannerOptions o;
   o.reachable_only = false;
   o.goal_metric = GoalPlannerOptions::GoalMetric::kPaperEuclidean;
+  o.goal_edge_clearance = 0.0;  // the paper's Eq. 2 alone
   const GoalPlan plan = GoalPlanner(o).Plan(m);
   ASSERT_TRUE(plan.has_goal);
   EXPECT_NEAR(plan.mean.x(), 40.0, 1e-9);
@@ -61,7 +62,8 @@ TEST(GoalPlanner, CorridorGoalIsAtItsFarEnd) {
     o.main_line = variant;
     const GoalPlan plan = GoalPlanner(o).Plan(m);
     ASSERT_TRUE(plan.has_goal);
-    EXPECT_LE(plan.goal.y(), 36.0);
+    // Near its far end, where it is still wide enough for the goal's edge clearance (8 px a side).
+    EXPECT_LE(plan.goal.y(), 42.0);
     EXPECT_NEAR(plan.goal.x(), 80.0, 8.0);
   }
   // The principal axis of a corridor runs along it (near vertical in the image).

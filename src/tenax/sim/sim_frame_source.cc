@@ -33,9 +33,11 @@ Result<std::optional<Frame>> SimulatorFrameSource::Next() {
       log(k.at, "fault_start", {{"fault", "kidnap"}, {"x", k.x}, {"y", k.y}, {"yaw", k.yaw}});
       marks_.push_back({k.x, k.y, 2});
     }
+    // The driver decides from the state at the previous frame; its command drives the robot until
+    // this frame is rendered.
     const Command cmd = driver_->Next(*sim_);
-    last_ = sim_->StepFrame();
     sim_->SetCommand(cmd.v, cmd.omega);
+    last_ = sim_->StepFrame();
     spent_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++rendered_;
     const double t = last_.t;

@@ -378,6 +378,8 @@ Result<std::unique_ptr<Simulator>> Simulator::Create(const fs::path& world_file,
   mjv_makeScene(m, &I.scene, 2000);
   I.scene_made = true;
   mjv_defaultOption(&I.vis_options);
+  // Sites (the spawn marker, say) are annotations, not scenery: a camera must not see them.
+  for (int g = 0; g < mjNGROUP; ++g) I.vis_options.sitegroup[g] = 0;
   mjv_defaultCamera(&I.view);
   I.view.type = mjCAMERA_FIXED;
   I.view.fixedcamid = I.camera_id;

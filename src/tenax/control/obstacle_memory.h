@@ -1,0 +1,51 @@
+#pragma once
+// A short-lived egocentric memory of obstacle edges on the floor, so that an obstacle that has
+// left the camera's view (the blind zone beside and just ahead of the body) still counts. Points
+// are kept in the base frame B and moved by the robot's own motion (its commanded or wheel-odometry
+// velocities over a few seconds); this is dead reckoning over seconds, not a localization.
+//
+//   ObstacleMemory memory;
+//   memory.Move(v, omega, dt);               // the motion since the last frame
+//   memory.Add(points_B);                    // obstacle feet seen in this frame
+//   if (!memory.ArcIsFree(v, omega, 1.2, 0.28)) v = 0;   // turn on the spot instead
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tenax {
+
+struct ObstacleMemoryOptions {
+  double max_age_s = 8.0;      // points are forgotten after this long
+  double max_range_m = 3.0;    // ... or when this far from the robot
+  size_t max_points = 4000;
+};
+
+class ObstacleMemory {
+ public:
+  explicit ObstacleMemory(ObstacleMemoryOptions options = {}) : o_(options) {}
+
+  // Moves the stored points by the robot's motion: forward speed v (m/s), yaw rate omega (rad/s)
+  // held for dt seconds. Also ages and prunes them.
+  void Move(double v, double omega, double dt);
+  // Adds obstacle points (x forward, y left, metres, base frame) seen now.
+  void Add(const std::vector<Eigen::Vector2d>& points_B);
+  // True when no stored point comes within `clearance` of the base centre while it follows the arc
+  // (v, omega) for `horizon_s` seconds (sampled every 5 cm of travel and 0.1 rad of turn).
+  bool ArcIsFree(double v, double omega, double horizon_s, double clearance) const;
+  // The nearest stored point's distance from the base centre (infinity when empty).
+  double NearestDistance() const;
+
+  size_t size() const { return points_.size(); }
+  void Clear() { points_.clear(); }
+
+ private:
+  struct Point {
+    Eigen::Vector2d p;
+    double age;
+  };
+  ObstacleMemoryOptions o_;
+  std::vector<Point> points_;
+};
+
+}  // namespace tenax
