@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Trains tenax's ground segmenter: a small U-Net (3 levels, 16-32-64 channels, batch norm,
+"""Trains tenax's ground segmenter: a small U-Net (3 levels, 10-20-40 channels by default, batch norm,
 nearest-neighbour upsampling) on images and true ground masks rendered by `tenax segment render`
 from generated worlds, and exports it to ONNX (opset 11) for OpenCV's dnn module.
 
@@ -10,7 +10,7 @@ Model contract (what tenax's `cnn` segmenter assumes):
 Usage (the exact command that made models/ground_unet.onnx is in models/ground_unet.json):
   build/tenax segment render --worlds 48 --frames-per-world 50 --seed 1000 --out out/segdata
   /usr/bin/python3 tools/train_segmenter/train.py --data out/segdata --out models/ground_unet.onnx \
-      --steps 2500 --batch 12 --seed 7
+      --steps 3000 --batch 12 --seed 7
 """
 
 import argparse
@@ -34,7 +34,7 @@ def conv_block(cin, cout):
 
 
 class GroundUNet(nn.Module):
-    def __init__(self, c=(16, 32, 64)):
+    def __init__(self, c=(10, 20, 40)):
         super().__init__()
         self.enc1 = conv_block(3, c[0])
         self.enc2 = conv_block(c[0], c[1])
@@ -104,6 +104,7 @@ def main():
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--val-worlds", type=int, default=6, help="worlds held out for validation (the last ones)")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--channels", default="10,20,40", help="channels of the three levels")
     args = ap.parse_args()
 
     torch.manual_seed(args.seed)
@@ -120,7 +121,10 @@ def main():
     print(f"{len(train_idx)} training frames from {len(seeds) - len(val_seeds)} worlds, "
           f"{len(val_idx)} validation frames from {len(val_seeds)} worlds, {w}x{h}", flush=True)
 
-    model = GroundUNet()
+    channels = tuple(int(x) for x in args.channels.split(","))
+    if len(channels) != 3:
+        sys.exit("--channels takes three numbers, e.g. 10,20,40")
+    model = GroundUNet(channels)
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=args.lr, total_steps=args.steps, pct_start=0.1)
     ground_fraction = masks[train_idx].mean()
@@ -164,7 +168,7 @@ def main():
     os.replace(tmp, args.out)
     meta = {
         "model": os.path.basename(args.out),
-        "architecture": "U-Net, 3 levels, 16-32-64 channels, batch norm, nearest upsampling",
+        "architecture": f"U-Net, 3 levels, {'-'.join(map(str, channels))} channels, batch norm, nearest upsampling",
         "input": {"name": "image", "shape": [1, 3, h, w], "format": "RGB float32 in [0, 1]"},
         "output": {"name": "logits", "shape": [1, 2, h, w], "ground_class": 1},
         "command": " ".join(["/usr/bin/python3", "tools/train_segmenter/train.py"] + sys.argv[1:]),
