@@ -74,14 +74,17 @@ TEST(GroundSegmenter, ShippedCnnLoadsAndSegmentsRenderedFrames) {
   auto s = MakeGroundSegmenter("cnn", {});
   ASSERT_TRUE(s) << s.error().message;
   for (const char* lighting : {"day", "night"}) {
-    double sum = 0;
-    const auto frames = RenderedFrames(6, lighting);
+    // Ground IoU over all pixels of the frames (a frame showing little floor would swing a mean of
+    // per-frame ratios).
+    double inter = 0, uni = 0;
+    const auto frames = RenderedFrames(10, lighting);
     for (const auto& f : frames) {
       auto m = (*s)->Segment({f.bgr, {}});
       ASSERT_TRUE(m) << m.error().message;
-      sum += Iou(*m, f.ground_mask);
+      inter += cv::countNonZero(*m & f.ground_mask);
+      uni += cv::countNonZero(*m | f.ground_mask);
     }
-    EXPECT_GE(sum / frames.size(), 0.9) << lighting;
+    EXPECT_GE(inter / uni, 0.9) << lighting;
   }
 }
 
