@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 namespace tenax {
 
 const char* ControlCommand::ModeName() const {
@@ -68,6 +70,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("corridor_margin_m", &o->corridor_margin_m);
   f.Get("min_free_ahead_m", &o->min_free_ahead_m);
   f.Get("slow_free_ahead_m", &o->slow_free_ahead_m);
+  f.Get("fill_holes_px", &o->fill_holes_px);
   f.Get("blocked_turn_rate", &o->blocked_turn_rate);
   f.Get("recovery_rate", &o->recovery_rate);
   f.Get("recovery_min_deg", &o->recovery_min_deg);
@@ -140,9 +143,30 @@ bool ActiveController::FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vect
 std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& mask) const {
   std::vector<Eigen::Vector2d> feet;
   PrepareRows(mask.cols, mask.rows);
+  // Obstacles are non-ground regions of at least 3 x 3 pixels: an opening removes the specks a
+  // segmenter leaves on open floor, which would otherwise be remembered as obstacles underfoot.
+  cv::Mat obstacle = mask == 0;
+  cv::morphologyEx(obstacle, obstacle, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  // Things that stand up: keep the non-ground regions that reach above the horizon or rise at least
+  // a tenth of the image height. A flat blob surrounded by floor is a segmentation error (or a
+  // mark on the floor), not something to remember as an obstacle.
+  int horizon = 0;
+  while (horizon < mask.rows && row_t_[horizon] <= 0) ++horizon;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(obstacle, labels, stats, centroids, 8, CV_32S);
+  std::vector<uint8_t> keep(n, 0);
+  for (int l = 1; l < n; ++l) {
+    const int top = stats.at<int>(l, cv::CC_STAT_TOP), height = stats.at<int>(l, cv::CC_STAT_HEIGHT);
+    keep[l] = top <= horizon || height >= mask.rows / 10;
+  }
+  for (int y = 0; y < mask.rows; ++y) {
+    const int* lab = labels.ptr<int>(y);
+    uint8_t* o = obstacle.ptr<uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) o[x] = keep[lab[x]] ? 255 : 0;
+  }
   for (int u = 1; u < mask.cols; u += 2) {
     int v = mask.rows - 1;
-    while (v >= 0 && mask.at<uint8_t>(v, u)) --v;
+    while (v >= 0 && !obstacle.at<uint8_t>(v, u)) --v;
     if (v < 0 || row_t_[v] <= 0) continue;  // ground up to the horizon: no obstacle in this column
     Eigen::Vector2d p;
     if (FloorPoint(mask, u, v, &p) && p.x() < 2.5) feet.push_back(p);
@@ -150,8 +174,13 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& mask)
   return feet;
 }
 
-ControlCommand ActiveController::Step(const cv::Mat& mask, const TrackingHealth& health, double dt) {
+ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHealth& health, double dt) {
   ControlCommand c;
+  cv::Mat mask = mask_in;
+  if (o_.fill_holes_px > 0) {
+    const int k = 2 * o_.fill_holes_px + 1;
+    cv::morphologyEx(mask_in, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  }
   if (o_.use_memory) {
     memory_.Move(last_v_, last_omega_, dt);
     memory_.Add(ObstacleFeet(mask));

@@ -46,6 +46,9 @@ struct ActiveControllerOptions {
   double corridor_margin_m = 0.10; // added to the radius on each side
   double min_free_ahead_m = 0.9;   // free corridor ahead of the base centre needed to move forward
   double slow_free_ahead_m = 1.8;  // below this much free corridor, v is scaled down
+  // Holes in the ground mask up to this radius (pixels of the mask) are filled first: segmenters
+  // miss small patches of floor (dark grout lines, glare), which are not obstacles.
+  int fill_holes_px = 3;
   // Obstacle edges seen in past frames are remembered in the base frame (moved by the commanded
   // motion) for `memory.max_age_s`; a forward arc that would bring the body within its radius +
   // memory_margin_m of one during memory_horizon_s is replaced by a turn on the spot.
