@@ -139,21 +139,10 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     }
   }
   const double wall = Seconds(wall0, std::chrono::steady_clock::now());
-  for (const auto& m : source.marks()) {
-    markers.push_back({m.x, m.y, m.kind == 0 ? PlanMarker::Kind::kCollision
-                                 : m.kind == 1 ? PlanMarker::Kind::kFault
-                                               : PlanMarker::Kind::kKidnap});
-  }
-  Trajectory base;
-  std::vector<Eigen::Vector2d> path;
-  double distance = 0;
-  for (const SimFrame& p : source.rendered_poses()) {
-    const Eigen::Vector2d xy = p.T_W_B.translation().head<2>();
-    if (!path.empty() && (xy - path.back()).norm() < 0.5) distance += (xy - path.back()).norm();
-    path.push_back(xy);
-    base.push_back({p.t, p.T_W_B});
-  }
-  if (Status st = WriteTumTrajectory(out / "trajectory.txt", base); !st) return st.error();
+  for (const PlanMarker& mk : source.PlanMarkers()) markers.push_back(mk);
+  const std::vector<Eigen::Vector2d> path = source.PathXY();
+  const double distance = source.DrivenDistance();
+  if (Status st = WriteTumTrajectory(out / "trajectory.txt", source.BaseTrajectory()); !st) return st.error();
   if (o.write_plots) {
     const std::vector<PlanCells> layers = {{coverage.cell(), coverage.Centres(0), cv::Scalar(245, 245, 245)},
                                            {coverage.cell(), coverage.Centres(1), cv::Scalar(200, 235, 200)}};

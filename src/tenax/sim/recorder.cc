@@ -96,25 +96,10 @@ Result<nlohmann::json> RecordDataset(const RecordOptions& o, const fs::path& out
     }
   }
   if (Status st = writer->Finish(); !st) return st.error();
-  Trajectory base_path;
-  std::vector<Eigen::Vector2d> path_xy;
-  double distance = 0.0;
-  for (const SimFrame& p : source.rendered_poses()) {
-    const Eigen::Vector2d xy = p.T_W_B.translation().head<2>();
-    // A jump longer than half a metre between frames is a kidnap, not a distance driven.
-    if (!path_xy.empty() && (xy - path_xy.back()).norm() < 0.5) distance += (xy - path_xy.back()).norm();
-    path_xy.push_back(xy);
-    base_path.push_back({p.t, p.T_W_B});
-  }
-  if (Status st = WriteTumTrajectory(out / "trajectory.txt", base_path); !st) return st.error();
+  const double distance = source.DrivenDistance();
+  if (Status st = WriteTumTrajectory(out / "trajectory.txt", source.BaseTrajectory()); !st) return st.error();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  std::vector<PlanMarker> markers;
-  for (const auto& m : source.marks()) {
-    markers.push_back({m.x, m.y, m.kind == 0 ? PlanMarker::Kind::kCollision
-                                 : m.kind == 1 ? PlanMarker::Kind::kFault
-                                               : PlanMarker::Kind::kKidnap});
-  }
-  const cv::Mat plan = DrawFloorPlan(s.world(), path_xy, markers);
+  const cv::Mat plan = DrawFloorPlan(s.world(), source.PathXY(), source.PlanMarkers());
   if (!cv::imwrite((out / "plots" / "topdown.png").string(), plan)) {
     return Error{(out / "plots" / "topdown.png").string() + ": cannot write"};
   }

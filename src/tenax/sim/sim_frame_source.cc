@@ -18,6 +18,38 @@ std::string SimulatorFrameSource::Describe() const {
          std::to_string(sim_->options().camera.fps) + " fps, " + sim_->options().lighting + ")";
 }
 
+std::vector<PlanMarker> SimulatorFrameSource::PlanMarkers() const {
+  std::vector<PlanMarker> out;
+  for (const auto& m : marks_) {
+    out.push_back({m.x, m.y, m.kind == 0 ? PlanMarker::Kind::kCollision
+                             : m.kind == 1 ? PlanMarker::Kind::kFault
+                                           : PlanMarker::Kind::kKidnap});
+  }
+  return out;
+}
+
+Trajectory SimulatorFrameSource::BaseTrajectory() const {
+  Trajectory out;
+  for (const SimFrame& p : poses_) out.push_back({p.t, p.T_W_B});
+  return out;
+}
+
+std::vector<Eigen::Vector2d> SimulatorFrameSource::PathXY() const {
+  std::vector<Eigen::Vector2d> out;
+  for (const SimFrame& p : poses_) out.push_back(p.T_W_B.translation().head<2>());
+  return out;
+}
+
+double SimulatorFrameSource::DrivenDistance() const {
+  const auto path = PathXY();
+  double d = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const double step = (path[i] - path[i - 1]).norm();
+    if (step < 0.5) d += step;
+  }
+  return d;
+}
+
 Result<std::optional<Frame>> SimulatorFrameSource::Next() {
   const double fps = sim_->options().camera.fps;
   auto log = [&](double t, const std::string& type, const nlohmann::json& fields) {

@@ -14,6 +14,8 @@
 #include "tenax/io/frame_source.h"
 #include "tenax/sim/drivers.h"
 #include "tenax/sim/faults.h"
+#include "tenax/sim/floor_plan.h"
+#include "tenax/geometry/trajectory.h"
 #include "tenax/sim/simulator.h"
 
 namespace tenax {
@@ -44,6 +46,13 @@ class SimulatorFrameSource : public FrameSource {
     int kind;  // 0 collision, 1 fault, 2 kidnap
   };
   const std::vector<Marked>& marks() const { return marks_; }
+  // The same as floor-plan markers.
+  std::vector<PlanMarker> PlanMarkers() const;
+  // The base's true trajectory over the rendered frames, its path in the plane, and the distance
+  // driven (jumps longer than half a metre between frames are kidnaps and do not count).
+  Trajectory BaseTrajectory() const;
+  std::vector<Eigen::Vector2d> PathXY() const;
+  double DrivenDistance() const;
 
  private:
   std::unique_ptr<Simulator> sim_;
