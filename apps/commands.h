@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -26,6 +27,9 @@ void AddSegmentRenderCommand(CLI::App& segment, Action* action);
 // Reads the YAML options file `path` through `fill`, then refuses unknown keys. Returns the
 // error message (file, line, key) or nothing when the file was good.
 std::optional<std::string> ReadConfigFile(const std::string& path, const std::function<void(YamlFields&)>& fill);
+
+// Parses "--ground-classes 3,4" into class numbers; the error names the bad item.
+std::optional<std::string> ParseGroundClasses(const std::string& text, std::vector<int>* classes);
 
 // Prints an error for the user (stderr, "tenax: " prefix) and returns 1.
 int Fail(const std::string& message);

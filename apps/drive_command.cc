@@ -47,15 +47,8 @@ void AddDriveCommand(CLI::App& app, Action* action) {
         o.controller.seed = a->seed;
       }
       if (!a->ground_classes.empty()) {
-        o.segmenter_options.cnn.ground_classes.clear();
-        std::stringstream s(a->ground_classes);
-        std::string item;
-        while (std::getline(s, item, ',')) {
-          try {
-            o.segmenter_options.cnn.ground_classes.push_back(std::stoi(item));
-          } catch (const std::exception&) {
-            return Fail("--ground-classes: '" + item + "' is not a class number");
-          }
+        if (const auto error = ParseGroundClasses(a->ground_classes, &o.segmenter_options.cnn.ground_classes)) {
+          return Fail(*error);
         }
       }
       o.sim.lighting = a->lighting;

@@ -1,6 +1,7 @@
 // tenax: fault-tolerant autonomous visual exploration. Exit codes: 0 ok, 1 failure, 2 usage.
 
 #include <cstdio>
+#include <sstream>
 
 #include <spdlog/spdlog.h>
 
@@ -19,6 +20,20 @@ std::optional<std::string> ReadConfigFile(const std::string& path, const std::fu
   YamlFields fields(*root, path);
   fill(fields);
   if (Status s = fields.Finish(); !s) return s.error().message;
+  return std::nullopt;
+}
+
+std::optional<std::string> ParseGroundClasses(const std::string& text, std::vector<int>* classes) {
+  classes->clear();
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    try {
+      classes->push_back(std::stoi(item));
+    } catch (const std::exception&) {
+      return "--ground-classes: '" + item + "' is not a class number";
+    }
+  }
   return std::nullopt;
 }
 

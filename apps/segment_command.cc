@@ -149,16 +149,7 @@ int Evaluate(const EvalArgs& a) {
   if (Status s = EnsureDirectory(out / "plots"); !s) return Fail(s.error().message);
   SegmenterOptions so;
   if (!a.ground_classes.empty()) {
-    so.cnn.ground_classes.clear();
-    std::stringstream s(a.ground_classes);
-    std::string item;
-    while (std::getline(s, item, ',')) {
-      try {
-        so.cnn.ground_classes.push_back(std::stoi(item));
-      } catch (const std::exception&) {
-        return Fail("--ground-classes: '" + item + "' is not a class number");
-      }
-    }
+    if (const auto error = ParseGroundClasses(a.ground_classes, &so.cnn.ground_classes)) return Fail(*error);
   }
   auto segmenter = MakeGroundSegmenter(a.segmenter, so);
   if (!segmenter) return Fail(segmenter.error().message);

@@ -120,7 +120,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
       cov_visited.push_back(coverage.visited_fraction());
     }
     if (o.write_plots && next_overlay < o.overlays && f.t >= (next_overlay + 0.5) * o.seconds / o.overlays) {
-      cv::Mat frame_small, mask_small;
+      cv::Mat frame_small;
       cv::resize(f.image, frame_small, small.size(), 0, 0, cv::INTER_AREA);
       cv::Mat tile = DrawPlan(frame_small, small, c.plan);
       cv::resize(tile, tile, cv::Size(320, 320 * small.rows / small.cols), 0, 0, cv::INTER_NEAREST);
