@@ -19,6 +19,18 @@ int main(int argc, char** argv) {
   double minutes = 10;
   int worlds = 5, width = 320, height = 240;
   std::string segmenter = "cnn", out = "out/bench_drive", lightings = "day,night";
+  const char* usage =
+      "usage: drive_targets_bench [--minutes 10] [--worlds 5] [--segmenter cnn] [--width 320 --height 240]\n"
+      "                           [--lighting day,night] [--out out/bench_drive]\n";
+  static const char* const kFlags[] = {"--minutes", "--worlds", "--segmenter", "--width", "--height", "--out", "--lighting"};
+  for (int i = 1; i < argc; i += 2) {
+    bool listed = false;
+    for (const char* f : kFlags) listed = listed || std::strcmp(argv[i], f) == 0;
+    if (!listed || i + 1 >= argc) {
+      std::fprintf(stderr, "%s", usage);
+      return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
+    }
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--minutes")) minutes = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--worlds")) worlds = std::atoi(argv[i + 1]);
@@ -37,8 +49,8 @@ int main(int argc, char** argv) {
   }
   std::printf("drive targets: %s segmenter, %.1f simulated min per run, %dx%d camera\n", segmenter.c_str(), minutes,
               width, height);
-  std::printf("%-8s %-6s %10s %8s %10s %10s %10s %8s\n", "world", "light", "collisions", "moving", "cov_seen",
-              "recoveries", "distance", "x_real");
+  std::printf("%-8s %-6s %10s %8s %8s %10s %10s %10s %8s\n", "world", "light", "collisions", "moving", "transl",
+              "cov_seen", "recoveries", "distance", "x_real");
   int failures = 0, runs = 0;
   for (const auto& [name, path] : list) {
     for (const std::string lighting : {"day", "night"}) {
@@ -60,8 +72,9 @@ int main(int argc, char** argv) {
       ++runs;
       const bool ok = (*m)["collisions"] == 0 && (*m)["moving_fraction"] >= 0.95 && (*m)["coverage_seen"] >= 0.90;
       failures += !ok;
-      std::printf("%-8s %-6s %10d %8.3f %10.3f %10d %9.1fm %8.1f %s\n", name.c_str(), lighting.c_str(),
+      std::printf("%-8s %-6s %10d %8.3f %8.3f %10.3f %10d %9.1fm %8.1f %s\n", name.c_str(), lighting.c_str(),
                   (*m)["collisions"].get<int>(), (*m)["moving_fraction"].get<double>(),
+                  (*m)["translating_fraction"].get<double>(),
                   (*m)["coverage_seen"].get<double>(), (*m)["recoveries"].get<int>(), (*m)["distance_m"].get<double>(),
                   (*m)["realtime_factor"].get<double>(), ok ? "" : "  <- misses a target");
       std::fflush(stdout);

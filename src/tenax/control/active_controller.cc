@@ -26,6 +26,9 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   if (!(recovery_min_deg > 0 && recovery_max_deg >= recovery_min_deg)) return fail("recovery angles must satisfy 0 < min <= max");
   if (!(camera_height_m > 0.02)) return fail("camera_height_m must be positive");
   if (!(camera_pitch_deg > 0 && camera_pitch_deg < 80)) return fail("camera_pitch_deg must be in (0, 80): the floor must be seen");
+  if (!(min_obstacle_height_m >= 0 && min_obstacle_height_m < camera_height_m)) {
+    return fail("min_obstacle_height_m must be in [0, camera_height_m)");
+  }
   if (!(min_free_ahead_m >= 0 && slow_free_ahead_m >= min_free_ahead_m)) return fail("need 0 <= min_free_ahead_m <= slow_free_ahead_m");
   if (!(planner.line_interval_deg > 0) || planner.lines_each_side < 0) return fail("planner lines must be positive");
   return true;
@@ -68,6 +71,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("camera_forward_m", &o->camera_forward_m);
   f.Get("robot_radius_m", &o->robot_radius_m);
   f.Get("corridor_margin_m", &o->corridor_margin_m);
+  f.Get("min_obstacle_height_m", &o->min_obstacle_height_m);
   f.Get("min_free_ahead_m", &o->min_free_ahead_m);
   f.Get("slow_free_ahead_m", &o->slow_free_ahead_m);
   f.Get("fill_holes_px", &o->fill_holes_px);
@@ -84,7 +88,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
 }
 
 ActiveController::ActiveController(const PinholeCamera& camera, ActiveControllerOptions options)
-    : camera_(camera), o_(options), planner_(options.planner), rng_(options.seed), memory_(options.memory) {}
+    : memory_(options.memory), camera_(camera), o_(options), planner_(options.planner), rng_(options.seed) {}
 
 void ActiveController::PrepareRows(int w, int h) const {
   if (w == rows_w_ && h == rows_h_) return;
@@ -116,19 +120,57 @@ void ActiveController::PrepareRows(int w, int h) const {
 
 double ActiveController::FreeAhead(const cv::Mat& mask) const {
   if (mask.empty()) return 0.0;
-  PrepareRows(mask.cols, mask.rows);
+  return FreeAheadOf(StandingObstacles(mask));
+}
+
+double ActiveController::FreeAheadOf(const cv::Mat& obstacles) const {
+  PrepareRows(obstacles.cols, obstacles.rows);
   double free = 0.0;
-  for (int y = mask.rows - 1; y >= 0; --y) {
+  for (int y = obstacles.rows - 1; y >= 0; --y) {
     if (row_distance_[y] < 0) break;
     const int x0 = row_u0_[y], x1 = row_u1_[y];
     if (x1 <= x0) break;
-    const uint8_t* row = mask.ptr<uint8_t>(y);
-    int ground = 0;
-    for (int x = x0; x < x1; ++x) ground += row[x] != 0;
-    if (ground < 0.9 * (x1 - x0)) break;
+    const uint8_t* row = obstacles.ptr<uint8_t>(y);
+    int clear = 0;
+    for (int x = x0; x < x1; ++x) clear += row[x] == 0;
+    if (clear < 0.9 * (x1 - x0)) break;
     free = row_distance_[y];
   }
   return free;
+}
+
+cv::Mat ActiveController::StandingObstacles(const cv::Mat& mask) const {
+  PrepareRows(mask.cols, mask.rows);
+  // Obstacles are non-ground regions of at least 3 x 3 pixels: an opening removes the specks a
+  // segmenter leaves on open floor.
+  cv::Mat obstacle = mask == 0;
+  cv::morphologyEx(obstacle, obstacle, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  // Things that stand up: keep the non-ground regions that reach above the horizon, or whose rows
+  // could be the front of an upright object of at least min_obstacle_height_m at the region's lowest
+  // row. The ray through the top row meets a vertical face at the lowest row's floor distance d_b
+  // at height h (1 - d_b / d_t), with h the camera height and d_t the top row's floor distance. A
+  // flat blob surrounded by floor that is lower than that is a segmentation error (a dark or glossy
+  // patch, a shadow) or a mark on the floor: it must neither stop the robot nor be remembered.
+  int horizon = 0;
+  while (horizon < mask.rows && row_t_[horizon] <= 0) ++horizon;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(obstacle, labels, stats, centroids, 8, CV_32S);
+  std::vector<uint8_t> keep(n, 0);
+  for (int l = 1; l < n; ++l) {
+    const int top = stats.at<int>(l, cv::CC_STAT_TOP), bottom = top + stats.at<int>(l, cv::CC_STAT_HEIGHT) - 1;
+    if (top <= horizon) {
+      keep[l] = 1;
+      continue;
+    }
+    const double d_t = row_distance_[top] - o_.camera_forward_m, d_b = row_distance_[bottom] - o_.camera_forward_m;
+    keep[l] = o_.camera_height_m * (1.0 - d_b / d_t) >= o_.min_obstacle_height_m;
+  }
+  for (int y = 0; y < mask.rows; ++y) {
+    const int* lab = labels.ptr<int>(y);
+    uint8_t* o = obstacle.ptr<uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) o[x] = keep[lab[x]] ? 255 : 0;
+  }
+  return obstacle;
 }
 
 bool ActiveController::FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const {
@@ -140,36 +182,15 @@ bool ActiveController::FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vect
   return true;
 }
 
-std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& mask) const {
+std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obstacle) const {
   std::vector<Eigen::Vector2d> feet;
-  PrepareRows(mask.cols, mask.rows);
-  // Obstacles are non-ground regions of at least 3 x 3 pixels: an opening removes the specks a
-  // segmenter leaves on open floor, which would otherwise be remembered as obstacles underfoot.
-  cv::Mat obstacle = mask == 0;
-  cv::morphologyEx(obstacle, obstacle, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  // Things that stand up: keep the non-ground regions that reach above the horizon or rise at least
-  // a tenth of the image height. A flat blob surrounded by floor is a segmentation error (or a
-  // mark on the floor), not something to remember as an obstacle.
-  int horizon = 0;
-  while (horizon < mask.rows && row_t_[horizon] <= 0) ++horizon;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(obstacle, labels, stats, centroids, 8, CV_32S);
-  std::vector<uint8_t> keep(n, 0);
-  for (int l = 1; l < n; ++l) {
-    const int top = stats.at<int>(l, cv::CC_STAT_TOP), height = stats.at<int>(l, cv::CC_STAT_HEIGHT);
-    keep[l] = top <= horizon || height >= mask.rows / 10;
-  }
-  for (int y = 0; y < mask.rows; ++y) {
-    const int* lab = labels.ptr<int>(y);
-    uint8_t* o = obstacle.ptr<uint8_t>(y);
-    for (int x = 0; x < mask.cols; ++x) o[x] = keep[lab[x]] ? 255 : 0;
-  }
-  for (int u = 1; u < mask.cols; u += 2) {
-    int v = mask.rows - 1;
+  PrepareRows(obstacle.cols, obstacle.rows);
+  for (int u = 1; u < obstacle.cols; u += 2) {
+    int v = obstacle.rows - 1;
     while (v >= 0 && !obstacle.at<uint8_t>(v, u)) --v;
     if (v < 0 || row_t_[v] <= 0) continue;  // ground up to the horizon: no obstacle in this column
     Eigen::Vector2d p;
-    if (FloorPoint(mask, u, v, &p) && p.x() < 2.5) feet.push_back(p);
+    if (FloorPoint(obstacle, u, v, &p) && p.x() < 2.5) feet.push_back(p);
   }
   return feet;
 }
@@ -181,14 +202,16 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     const int k = 2 * o_.fill_holes_px + 1;
     cv::morphologyEx(mask_in, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
   }
+  const cv::Mat obstacles = StandingObstacles(mask);
   if (o_.use_memory) {
     memory_.Move(last_v_, last_omega_, dt);
-    memory_.Add(ObstacleFeet(mask));
+    memory_.Add(ObstacleFeet(obstacles));
   }
   c.weak_tracking = health.tracked_features >= 0 && health.tracked_features < o_.weak_features;
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
-  c.free_ahead = FreeAhead(mask);
+  c.free_ahead = FreeAheadOf(obstacles);
+  const double min_free = o_.min_free_ahead_m;
 
   // Algorithm 1, line 2: no ground -> recovery motion (a rotation by a random angle). A recovery
   // under way is finished first, unless plenty of ground is back after a quarter turn.
@@ -202,7 +225,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     c.recovery_started = true;
   }
   if (recovery_left_ > 0.0) {
-    const double turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead_m;
+    const double turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= min_free;
     if (!turned_so_far_ok || recovery_left_ > M_PI) {
       const double rate = c.weak_tracking ? std::min(o_.recovery_rate, omega_cap) : o_.recovery_rate;
       recovery_left_ -= rate * dt;
@@ -232,9 +255,8 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   const double goal_distance = (c.plan.goal - c.plan.origin).norm() / mask.rows;
   double v = o_.v_max * std::min(1.0, goal_distance / o_.goal_full_speed) * std::max(0.0, std::cos(error));
   // Never faster than the free corridor allows.
-  v *= std::clamp((c.free_ahead - o_.min_free_ahead_m) / std::max(o_.slow_free_ahead_m - o_.min_free_ahead_m, 1e-6),
-                  0.25, 1.0);
-  if (c.free_ahead < o_.min_free_ahead_m) {
+  v *= std::clamp((c.free_ahead - min_free) / std::max(o_.slow_free_ahead_m - min_free, 1e-6), 0.25, 1.0);
+  if (c.free_ahead < min_free) {
     // Too little free ground ahead: no forward motion, turn towards the goal.
     c.mode = ControlCommand::Mode::kBlocked;
     v = 0.0;

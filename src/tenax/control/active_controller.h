@@ -44,14 +44,20 @@ struct ActiveControllerOptions {
   double camera_forward_m = 0.10;  // ahead of the base centre
   double robot_radius_m = 0.177;
   double corridor_margin_m = 0.10; // added to the radius on each side
+  // A non-ground region that does not reach the horizon is taken for an obstacle only if it could
+  // be the front of an upright object at least this tall standing at the region's lowest row; a
+  // lower one fits a flat patch the segmenter missed (a dark stain, a shadow) and neither blocks
+  // the way nor is remembered. Obstacles lower than this may be missed by the mask test when close.
+  double min_obstacle_height_m = 0.15;
   double min_free_ahead_m = 0.9;   // free corridor ahead of the base centre needed to move forward
   double slow_free_ahead_m = 1.8;  // below this much free corridor, v is scaled down
   // Holes in the ground mask up to this radius (pixels of the mask) are filled first: segmenters
   // miss small patches of floor (dark grout lines, glare), which are not obstacles.
   int fill_holes_px = 3;
   // Obstacle edges seen in past frames are remembered in the base frame (moved by the commanded
-  // motion) for `memory.max_age_s`; a forward arc that would bring the body within its radius +
-  // memory_margin_m of one during memory_horizon_s is replaced by a turn on the spot.
+  // motion) until the robot has driven `memory.max_travel_m` or turned `memory.max_turn_rad`; a
+  // forward arc that would bring the body within its radius + memory_margin_m of one during
+  // memory_horizon_s is replaced by a turn on the spot.
   bool use_memory = true;
   ObstacleMemoryOptions memory;
   double memory_horizon_s = 1.0;
@@ -97,16 +103,23 @@ class ActiveController {
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
   // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
-  // farthest image row such that it and every row below it are at least 90 % ground across the
-  // span where the body's corridor (radius + margin each side) projects; 0 if the bottom row is not.
+  // farthest image row such that it and every row below it are at least 90 % clear of standing
+  // obstacles (see StandingObstacles) across the span where the body's corridor (radius + margin
+  // each side) projects; 0 if the bottom row is not.
   double FreeAhead(const cv::Mat& mask) const;
+
+  // The non-ground regions of a mask that stand up (reach above the horizon, or span enough rows
+  // to be the front of an object min_obstacle_height_m tall), as a CV_8UC1 mask (255 = obstacle).
+  // Flat non-ground blobs inside the floor are segmentation errors or floor marks and are left out.
+  cv::Mat StandingObstacles(const cv::Mat& mask) const;
 
  private:
   // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
   void PrepareRows(int width, int height) const;
-  // Floor points (base frame) of the obstacle edges in a mask: per column, the first non-ground
-  // pixel above the ground connected to the bottom row (or the bottom row itself).
-  std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& mask) const;
+  double FreeAheadOf(const cv::Mat& obstacles) const;
+  // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
+  // obstacle pixel.
+  std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles) const;
   // The floor point under a mask pixel (base frame), if the pixel's row is below the horizon.
   bool FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const;
   ObstacleMemory memory_;

@@ -75,6 +75,18 @@ TEST(ActiveController, NoForwardMotionWhenTheWayAheadIsShort) {
   EXPECT_GE(std::abs(cmd.omega), 0.5);
 }
 
+TEST(ActiveController, AFlatBlobInTheFloorDoesNotBlockTheWay) {
+  ActiveController c(Camera(), {});
+  cv::Mat m = Floor(30);
+  // A dark patch the segmenter missed, lying flat in the floor just ahead: wide but low.
+  m(cv::Rect(60, 80, 40, 8)).setTo(0);
+  const ControlCommand cmd = c.Step(m, {}, kDt);
+  EXPECT_NE(cmd.mode, ControlCommand::Mode::kBlocked);
+  EXPECT_GT(cmd.v, 0.0);
+  EXPECT_GT(c.FreeAhead(m), 1.0);
+  EXPECT_EQ(cv::countNonZero(c.StandingObstacles(m)(cv::Rect(0, 30, kW, kH - 30))), 0);
+}
+
 TEST(ActiveController, NoGroundStartsASeededRandomRecoveryRotation) {
   const cv::Mat none(kH, kW, CV_8UC1, cv::Scalar(0));
   double turned[2] = {0, 0};

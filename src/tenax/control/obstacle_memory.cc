@@ -23,15 +23,20 @@ void ObstacleMemory::Move(double v, double omega, double dt) {
     const Eigen::Vector2d d = q.p - Eigen::Vector2d(dx, dy);
     q.p = Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     q.age += dt;
+    q.travel += std::abs(v) * dt;
+    q.turn += std::abs(dth);
   }
   points_.erase(std::remove_if(points_.begin(), points_.end(),
-                               [&](const Point& q) { return q.age > o_.max_age_s || q.p.norm() > o_.max_range_m; }),
+                               [&](const Point& q) {
+                                 return q.age > o_.max_age_s || q.travel > o_.max_travel_m || q.turn > o_.max_turn_rad ||
+                                        q.p.norm() > o_.max_range_m;
+                               }),
                 points_.end());
 }
 
 void ObstacleMemory::Add(const std::vector<Eigen::Vector2d>& points_B) {
   for (const auto& p : points_B) {
-    if (p.norm() <= o_.max_range_m) points_.push_back({p, 0.0});
+    if (p.norm() <= o_.max_range_m) points_.push_back({p});
   }
   if (points_.size() > o_.max_points) {
     // Keep the newest.

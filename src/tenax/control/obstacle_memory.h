@@ -15,8 +15,13 @@
 
 namespace tenax {
 
+// Dead reckoning drifts with motion, not with time: a point is forgotten after the robot has
+// driven max_travel_m or turned max_turn_rad since it was seen, and in any case after max_age_s
+// (a robot turning on the spot for a while must still remember the obstacle beside it).
 struct ObstacleMemoryOptions {
-  double max_age_s = 8.0;      // points are forgotten after this long
+  double max_travel_m = 3.0;
+  double max_turn_rad = 4.0 * 3.14159265358979;  // two full turns
+  double max_age_s = 60.0;
   double max_range_m = 3.0;    // ... or when this far from the robot
   size_t max_points = 4000;
 };
@@ -26,7 +31,7 @@ class ObstacleMemory {
   explicit ObstacleMemory(ObstacleMemoryOptions options = {}) : o_(options) {}
 
   // Moves the stored points by the robot's motion: forward speed v (m/s), yaw rate omega (rad/s)
-  // held for dt seconds. Also ages and prunes them.
+  // held for dt seconds. Also ages them (time, travel, turn) and prunes them.
   void Move(double v, double omega, double dt);
   // Adds obstacle points (x forward, y left, metres, base frame) seen now.
   void Add(const std::vector<Eigen::Vector2d>& points_B);
@@ -42,7 +47,7 @@ class ObstacleMemory {
  private:
   struct Point {
     Eigen::Vector2d p;
-    double age;
+    double age = 0.0, travel = 0.0, turn = 0.0;
   };
   ObstacleMemoryOptions o_;
   std::vector<Point> points_;

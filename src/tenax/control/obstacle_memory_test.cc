@@ -22,10 +22,32 @@ TEST(ObstacleMemory, PointsMoveWithTheRobotAndAgeOut) {
   EXPECT_EQ(n.size(), 0u);
 }
 
+TEST(ObstacleMemory, PointsAreForgottenByMotionNotByStandingStill) {
+  ObstacleMemoryOptions o;
+  o.max_travel_m = 1.0;
+  o.max_turn_rad = 2.0 * M_PI;
+  ObstacleMemory m(o);
+  m.Add({{0.0, 0.4}});  // beside the body, out of view
+  m.Move(0.0, 0.0, 30.0);  // standing still for half a minute
+  EXPECT_EQ(m.size(), 1u);
+  m.Move(0.0, 0.6, 5.0);  // turning on the spot, half a circle
+  EXPECT_EQ(m.size(), 1u);
+  m.Move(0.0, 0.6, 6.0);  // past a full circle
+  EXPECT_EQ(m.size(), 0u);
+  ObstacleMemory d(o);
+  d.Add({{2.5, 0.0}});
+  d.Move(0.5, 0.0, 1.9);
+  EXPECT_EQ(d.size(), 1u);
+  d.Move(0.5, 0.0, 0.2);  // 1.05 m driven
+  EXPECT_EQ(d.size(), 0u);
+}
+
 TEST(ObstacleMemory, ArcMotionIsExact) {
   // A full circle of radius 1 m (10 s) brings a point back where it was.
   ObstacleMemoryOptions o;
   o.max_age_s = 20.0;
+  o.max_travel_m = 10.0;
+  o.max_turn_rad = 10.0;
   ObstacleMemory m(o);
   m.Add({{0.5, 0.2}});
   for (int i = 0; i < 100; ++i) m.Move(2 * M_PI / 10.0, 2 * M_PI / 10.0, 0.1);

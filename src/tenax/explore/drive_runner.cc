@@ -77,7 +77,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   ProgressLine progress("drive", 5.0);
   const auto wall0 = std::chrono::steady_clock::now();
   double segment_s = 0, control_s = 0;
-  int frames = 0, moving = 0, blocked = 0, memory_stops = 0, recoveries_logged = 0;
+  int frames = 0, moving = 0, translating = 0, blocked = 0, memory_stops = 0, recoveries_logged = 0;
   std::vector<PlanMarker> markers;
   std::vector<cv::Mat> overlays;
   std::vector<double> cov_t, cov_seen, cov_visited;
@@ -111,7 +111,10 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     blocked += c.mode == ControlCommand::Mode::kBlocked;
     memory_stops += c.memory_stop;
     const Eigen::Vector2d vel = s.BaseVelocity();
+    // Moving: translating, or turning (in place or not); translating alone is reported too, since
+    // a robot that only spins keeps moving_fraction at 1.
     moving += std::abs(vel.x()) > 0.02 || std::abs(vel.y()) > 0.1;
+    translating += std::abs(vel.x()) > 0.02;
     coverage.AddView(truth.ground_mask, truth.depth_m, camera, truth.T_W_C, o.coverage_range_m);
     coverage.AddVisit(p.head<2>(), sim_options.robot.body_radius_m);
     if (frames % static_cast<int>(sim_options.camera.fps) == 1) {
@@ -173,6 +176,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   m["moving_fraction"] = frames ? static_cast<double>(moving) / frames : 0.0;
   m["blocked_fraction"] = frames ? static_cast<double>(blocked) / frames : 0.0;
   m["memory_stop_fraction"] = frames ? static_cast<double>(memory_stops) / frames : 0.0;
+  m["translating_fraction"] = frames ? static_cast<double>(translating) / frames : 0.0;
   m["distance_m"] = distance;
   m["recoveries"] = controller.recoveries();
   m["coverage_seen"] = coverage.seen_fraction();
