@@ -1,0 +1,115 @@
+#include "tenax/vlm/bundle_adjustment.h"
+
+#include <cmath>
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+namespace tenax {
+namespace {
+
+struct Reprojection {
+  Reprojection(const Eigen::Vector2d& x, double f) : x_(x), f_(f) {}
+  template <typename T>
+  bool operator()(const T* q, const T* t, const T* p, T* r) const {
+    // q: Eigen order (x, y, z, w); ceres::QuaternionRotatePoint wants (w, x, y, z).
+    const T qw[4] = {q[3], q[0], q[1], q[2]};
+    T pc[3];
+    ceres::QuaternionRotatePoint(qw, p, pc);
+    pc[0] += t[0];
+    pc[1] += t[1];
+    pc[2] += t[2];
+    if (pc[2] < T(1e-6)) pc[2] = T(1e-6);  // behind the camera: a large residual, not a NaN
+    r[0] = T(f_) * (pc[0] / pc[2] - T(x_.x()));
+    r[1] = T(f_) * (pc[1] / pc[2] - T(x_.y()));
+    return true;
+  }
+  Eigen::Vector2d x_;
+  double f_;
+};
+
+double Residual(const SE3& T, const Eigen::Vector3d& p, const Eigen::Vector2d& x, double f) {
+  const Eigen::Vector3d c = T * p;
+  if (c.z() <= 1e-6) return 1e6;
+  return f * (c.head<2>() / c.z() - x).norm();
+}
+
+}  // namespace
+
+BaStats SolveBundleAdjustment(BaProblem* pb, const BaOptions& o) {
+  BaStats s;
+  const size_t n_pose = pb->poses.size();
+  std::vector<Eigen::Vector4d> q(n_pose);
+  std::vector<Eigen::Vector3d> t(n_pose);
+  for (size_t i = 0; i < n_pose; ++i) {
+    q[i] = pb->poses[i].rotation().coeffs();
+    t[i] = pb->poses[i].translation();
+  }
+  ceres::Problem problem;
+  double sum0 = 0.0;
+  for (const auto& ob : pb->observations) {
+    auto* cost = new ceres::AutoDiffCostFunction<Reprojection, 2, 4, 3, 3>(new Reprojection(ob.x, o.focal_px));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_px), q[ob.pose].data(), t[ob.pose].data(),
+                             pb->points[ob.point].data());
+    const double e = Residual(pb->poses[ob.pose], pb->points[ob.point], ob.x, o.focal_px);
+    sum0 += e * e;
+  }
+  if (pb->observations.empty()) return s;
+  for (size_t i = 0; i < n_pose; ++i) {
+    if (!problem.HasParameterBlock(q[i].data())) continue;
+    problem.SetManifold(q[i].data(), new ceres::EigenQuaternionManifold);
+    if (i < pb->pose_fixed.size() && pb->pose_fixed[i]) {
+      problem.SetParameterBlockConstant(q[i].data());
+      problem.SetParameterBlockConstant(t[i].data());
+    }
+  }
+  for (size_t j = 0; j < pb->points.size() && j < pb->point_fixed.size(); ++j) {
+    if (pb->point_fixed[j] && problem.HasParameterBlock(pb->points[j].data())) {
+      problem.SetParameterBlockConstant(pb->points[j].data());
+    }
+  }
+  bool all_points_fixed = pb->point_fixed.size() == pb->points.size();
+  for (size_t j = 0; all_points_fixed && j < pb->point_fixed.size(); ++j) all_points_fixed = pb->point_fixed[j];
+  ceres::Solver::Options so;
+  // Motion-only (points fixed): a 6-parameter problem, dense is fastest; otherwise the Schur
+  // complement over the points.
+  so.linear_solver_type = all_points_fixed ? ceres::DENSE_QR : ceres::SPARSE_SCHUR;
+  so.max_num_iterations = o.max_iterations;
+  so.num_threads = o.threads;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  for (size_t i = 0; i < n_pose; ++i) {
+    Eigen::Quaterniond qq(q[i].w(), q[i].x(), q[i].y(), q[i].z());
+    pb->poses[i] = SE3(qq.normalized(), t[i]);
+  }
+  pb->residual_px.resize(pb->observations.size());
+  double sum1 = 0.0;
+  for (size_t k = 0; k < pb->observations.size(); ++k) {
+    const auto& ob = pb->observations[k];
+    pb->residual_px[k] = Residual(pb->poses[ob.pose], pb->points[ob.point], ob.x, o.focal_px);
+    sum1 += pb->residual_px[k] * pb->residual_px[k];
+  }
+  const double n = static_cast<double>(pb->observations.size());
+  s.initial_rmse_px = std::sqrt(sum0 / n);
+  s.final_rmse_px = std::sqrt(sum1 / n);
+  s.iterations = static_cast<int>(summary.iterations.size());
+  s.converged = summary.termination_type == ceres::CONVERGENCE;
+  return s;
+}
+
+BaStats RefinePose(SE3* T_C_W, const std::vector<Eigen::Vector3d>& points_W, const std::vector<Eigen::Vector2d>& x,
+                   const BaOptions& o, std::vector<double>* residual_px) {
+  BaProblem pb;
+  pb.poses = {*T_C_W};
+  pb.points = points_W;
+  pb.point_fixed.assign(points_W.size(), true);
+  pb.observations.reserve(x.size());
+  for (size_t i = 0; i < x.size(); ++i) pb.observations.push_back({0, static_cast<int>(i), x[i]});
+  const BaStats s = SolveBundleAdjustment(&pb, o);
+  *T_C_W = pb.poses[0];
+  if (residual_px) *residual_px = pb.residual_px;
+  return s;
+}
+
+}  // namespace tenax

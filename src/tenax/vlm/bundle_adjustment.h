@@ -1,0 +1,50 @@
+#pragma once
+// Reprojection-error optimisation with Ceres: motion-only refinement of one camera pose against
+// fixed points, and (local) bundle adjustment of several poses and points together. Poses are
+// T_C_W (world to camera, OpenCV axes); observations are normalized image coordinates (z = 1) and
+// residuals are scaled by a focal length, so thresholds are in pixels. Robust (Huber) loss.
+//
+//   BaProblem p;  p.poses = {...}; p.points = {...}; p.observations = {{pose, point, x}, ...};
+//   BaStats s = SolveBundleAdjustment(&p, BaOptions{});
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tenax/geometry/se3.h"
+
+namespace tenax {
+
+struct BaOptions {
+  double focal_px = 500.0;
+  double huber_px = 2.5;
+  int max_iterations = 10;
+  int threads = 1;
+};
+
+struct BaStats {
+  double initial_rmse_px = 0.0, final_rmse_px = 0.0;
+  int iterations = 0;
+  bool converged = false;
+};
+
+struct BaProblem {
+  struct Observation {
+    int pose = 0, point = 0;
+    Eigen::Vector2d x;  // normalized
+  };
+  std::vector<SE3> poses;        // T_C_W
+  std::vector<bool> pose_fixed;  // same size as poses (missing = free)
+  std::vector<Eigen::Vector3d> points;
+  std::vector<bool> point_fixed;
+  std::vector<Observation> observations;
+  std::vector<double> residual_px;  // per observation, after solving
+};
+
+BaStats SolveBundleAdjustment(BaProblem* problem, const BaOptions& options);
+
+// Motion-only: refines T_C_W against fixed points; fills `residual_px` per pair when given.
+BaStats RefinePose(SE3* T_C_W, const std::vector<Eigen::Vector3d>& points_W, const std::vector<Eigen::Vector2d>& x,
+                   const BaOptions& options, std::vector<double>* residual_px = nullptr);
+
+}  // namespace tenax

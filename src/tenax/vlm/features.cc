@@ -1,0 +1,60 @@
+#include "tenax/vlm/features.h"
+
+#include <algorithm>
+
+namespace tenax {
+
+Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& o, const cv::Mat& mask) {
+  Features out;
+  if (gray.empty()) return out;
+  const double area_scale = static_cast<double>(gray.total()) / (640.0 * 480.0);
+  const int target = std::max(50, static_cast<int>(o.max_features * std::min(1.0, std::sqrt(area_scale))));
+  const int edge = 19;  // ORB's patch needs 31 x 31 pixels around a corner at every level
+  cv::Ptr<cv::ORB> orb = cv::ORB::create(target * 3, o.scale_factor, o.levels, edge, 0, 2, cv::ORB::HARRIS_SCORE, 31,
+                                         o.fast_threshold);
+  std::vector<cv::KeyPoint> all;
+  orb->detect(gray, all, mask);
+
+  const int cells = o.grid_cols * o.grid_rows;
+  const double cw = static_cast<double>(gray.cols) / o.grid_cols, ch = static_cast<double>(gray.rows) / o.grid_rows;
+  std::vector<std::vector<cv::KeyPoint>> grid(cells);
+  auto cell_of = [&](const cv::Point2f& p) {
+    const int cx = std::clamp(static_cast<int>(p.x / cw), 0, o.grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(p.y / ch), 0, o.grid_rows - 1);
+    return cy * o.grid_cols + cx;
+  };
+  for (const auto& k : all) grid[cell_of(k.pt)].push_back(k);
+
+  // Cells short of corners retry FAST at a lower threshold on the full-resolution image.
+  const int per_cell = std::max(1, target / cells);
+  for (int c = 0; c < cells; ++c) {
+    if (static_cast<int>(grid[c].size()) >= per_cell / 2) continue;
+    const int x0 = static_cast<int>((c % o.grid_cols) * cw), y0 = static_cast<int>((c / o.grid_cols) * ch);
+    const cv::Rect cell = cv::Rect(x0, y0, static_cast<int>(cw) + 1, static_cast<int>(ch) + 1) &
+                          cv::Rect(edge, edge, gray.cols - 2 * edge, gray.rows - 2 * edge);
+    if (cell.width <= 6 || cell.height <= 6) continue;
+    std::vector<cv::KeyPoint> extra;
+    cv::FAST(gray(cell), extra, o.min_fast_threshold, true);
+    for (auto& k : extra) {
+      k.pt += cv::Point2f(static_cast<float>(cell.x), static_cast<float>(cell.y));
+      if (!mask.empty() && !mask.at<uint8_t>(cvRound(k.pt.y), cvRound(k.pt.x))) continue;
+      k.octave = 0;  // full resolution; no orientation (angle -1): a ground robot hardly rolls
+      k.size = 31;
+      grid[c].push_back(k);
+    }
+  }
+
+  // The strongest per_cell of each cell, then the left-over budget to the strongest of the rest.
+  std::vector<cv::KeyPoint> kept, rest;
+  for (auto& g : grid) {
+    std::sort(g.begin(), g.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+    for (size_t i = 0; i < g.size(); ++i) (static_cast<int>(i) < per_cell ? kept : rest).push_back(g[i]);
+  }
+  std::sort(rest.begin(), rest.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+  for (size_t i = 0; i < rest.size() && static_cast<int>(kept.size()) < target; ++i) kept.push_back(rest[i]);
+  orb->compute(gray, kept, out.descriptors);  // drops corners too close to the border
+  out.keypoints = std::move(kept);
+  return out;
+}
+
+}  // namespace tenax

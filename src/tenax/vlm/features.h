@@ -1,0 +1,36 @@
+#pragma once
+// ORB features spread over the image: OpenCV's ORB detector over the whole image pyramid, then a
+// grid that keeps the strongest corners of every cell, so that texture-rich corners do not take
+// all the features (tracking and triangulation need them spread out).
+//
+//   Features f = DetectGridOrb(gray, FeatureOptions{});
+//   // f.keypoints[i] has descriptor row f.descriptors.row(i) (32 bytes)
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+namespace tenax {
+
+struct FeatureOptions {
+  int max_features = 1000;  // at 640 x 480; scaled with the image area
+  int grid_cols = 8;
+  int grid_rows = 6;
+  int fast_threshold = 20;
+  int min_fast_threshold = 7;  // cells with too few corners retry at this threshold
+  int levels = 4;
+  float scale_factor = 1.2f;
+};
+
+struct Features {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;  // CV_8U, one 32-byte row per keypoint
+};
+
+// Detects and describes up to max_features (scaled to the image size) corners of a grayscale
+// image, at most max/cells + a share of the left-over per grid cell. `mask`, when given, is 8-bit
+// and non-zero where features may be found.
+Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& options, const cv::Mat& mask = cv::Mat());
+
+}  // namespace tenax

@@ -1,0 +1,152 @@
+#pragma once
+// The monocular SLAM front-end (paper Sec. 4.1): KLT tracking of map points from frame to frame,
+// PnP RANSAC from a constant-velocity prediction and a Ceres motion-only refinement; two-view
+// initialisation; keyframes chosen by the paper's multi-layer test (layer 1: optical-flow distance
+// to the last keyframe; layer 2: the global-descriptor test, in KeyframeSelector); triangulation of
+// new points at each keyframe; local bundle adjustment over the latest keyframes; culling of
+// points that stop fitting. Metric scale from the known camera height over the floor when a ground
+// mask comes with the frames.
+//
+//   FrontEnd fe(camera, FrontEndOptions{});
+//   for (frame : frames) { TrackResult r = fe.Track(gray, t, ground_mask); ... }
+//
+// Each frame's state is ok, weak or lost, with a reason. After a loss the front-end starts a new
+// map (a new segment); the back-end (submaps) builds on that.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "tenax/camera/pinhole_camera.h"
+#include "tenax/geometry/se3.h"
+#include "tenax/vlm/bundle_adjustment.h"
+#include "tenax/vlm/features.h"
+#include "tenax/vlm/map.h"
+#include "tenax/vlm/two_view.h"
+
+namespace tenax {
+
+enum class TrackingState { kInitializing, kOk, kWeak, kLost };
+const char* TrackingStateName(TrackingState s);
+
+struct FrontEndOptions {
+  FeatureOptions features;
+  TwoViewOptions two_view;
+  int max_tracks = 500;                // at 640 x 480; scaled with the image width
+  double min_track_spacing_px = 12.0;  // new tracks this far from existing ones (640 px wide)
+  int klt_window = 21;
+  int klt_levels = 3;
+  double klt_fb_max_px = 1.0;          // forward-backward consistency
+  double pnp_threshold_px = 2.5;
+  int ok_inliers = 60;                 // at least this many inliers: ok
+  int weak_inliers = 15;               // at least this many: weak; fewer: lost
+  // Layer 1 of keyframe selection: the median optical-flow distance of the tracks since the last
+  // keyframe, as a fraction of the image width; or the tracked map points fell below this share
+  // of the last keyframe's.
+  double keyframe_flow = 0.05;
+  double keyframe_tracked_ratio = 0.6;
+  double init_flow = 0.06;             // median flow (fraction of width) before trying to initialise
+  int init_max_frames = 60;            // a reference frame older than this is replaced
+  double min_parallax_deg = 1.0;       // to triangulate a new point
+  double max_reprojection_px = 3.0;    // a new point's and a BA observation's limit
+  int local_ba_keyframes = 8;
+  int ba_iterations = 8;
+  double camera_height_m = 0.0;        // > 0: make the map metric from the floor (needs masks)
+  int min_ground_points = 40;
+  // Frames darker / brighter than these means, or with less texture (grey-level standard
+  // deviation), are marked lost at once.
+  double min_mean = 8.0, max_mean = 247.0, min_stddev = 4.0;
+};
+
+struct StageTimes {
+  double klt_ms = 0, pose_ms = 0, keyframe_ms = 0, ba_ms = 0, init_ms = 0;
+};
+
+struct TrackResult {
+  TrackingState state = TrackingState::kInitializing;
+  std::string reason;         // why weak / lost / still initialising
+  std::optional<SE3> T_W_C;   // in the current segment's map frame, when localised
+  int segment = 0;            // increments at each re-initialisation after a loss
+  bool keyframe = false;
+  bool initialized_now = false;
+  bool rescaled = false;      // the map was made metric (or corrected) at this frame
+  int tracked = 0;            // map points followed by KLT into this frame
+  int inliers = 0;
+  double flow_px = 0.0;       // median flow since the last keyframe
+  StageTimes times;
+};
+
+struct FrontEndStats {
+  int frames = 0, keyframes = 0, initializations = 0, losses = 0, bad_frames = 0;
+  int layer1_rejected = 0;  // frames the flow test turned away (no further keyframe work)
+  int layer1_passed = 0;
+  int points_created = 0, points_culled = 0;
+  int rescales = 0;
+  double last_scale_factor = 1.0;
+};
+
+class FrontEnd {
+ public:
+  FrontEnd(const PinholeCamera& camera, FrontEndOptions options);
+
+  // One frame: 8-bit gray at the calibration's size, its time, optional ground mask (255 = floor).
+  TrackResult Track(const cv::Mat& gray, double t, const cv::Mat& ground_mask = cv::Mat());
+
+  const Map& map() const { return map_; }
+  const FrontEndStats& stats() const { return stats_; }
+  const PinholeCamera& camera() const { return camera_; }
+  bool metric() const { return metric_; }
+
+ private:
+  struct FeatureTrack {
+    cv::Point2f uv;
+    int point = -1;          // map point, or -1 while a candidate
+    int origin_kf = -1;      // candidate: the keyframe it was detected in
+    int origin_feature = -1; // ... and the keypoint there
+    Eigen::Vector2d x_origin;
+    cv::Point2f uv_last_kf;  // where it was at the last keyframe (layer 1 flow)
+    bool at_last_kf = false;
+  };
+
+  std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
+  void TrackKlt(const std::vector<cv::Mat>& pyramid, const cv::Mat& gray, StageTimes* times);
+  TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
+  void StartInitialization(const cv::Mat& gray, double t);
+  bool EstimatePose(SE3* T_C_W, int* inliers, std::string* reason);
+  void MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult* r);
+  void AddNewTracks(const Keyframe& kf);
+  void LocalBundleAdjustment();
+  bool UpdateScale();
+  void DropBadTracks();
+  void Reset();
+  Eigen::Vector2d Normalized(const cv::Point2f& uv) const;
+  bool IsGround(const cv::Mat& mask, const cv::Point2f& uv) const;
+
+  PinholeCamera camera_;
+  FrontEndOptions o_;
+  double focal_ = 500.0;
+  Map map_;
+  FrontEndStats stats_;
+  std::vector<FeatureTrack> tracks_;
+  std::vector<cv::Mat> prev_pyramid_;
+  double last_t_ = -1e300;
+  bool initialized_ = false;
+  int segment_ = 0;
+  // Initialisation reference.
+  cv::Mat ref_gray_;
+  double ref_t_ = 0.0;
+  int ref_frames_ = 0;
+  Features ref_features_;
+  cv::Mat ref_mask_;
+  // Motion model.
+  SE3 T_C_W_last_, velocity_;  // velocity_ = T_C_W_last * T_C_W_before^-1
+  bool have_velocity_ = false;
+  int tracked_at_last_kf_ = 0;
+  int frame_index_ = 0;
+  bool metric_ = false;
+  int keyframes_since_scale_ = 0;
+};
+
+}  // namespace tenax

@@ -1,0 +1,82 @@
+#include "tenax/vlm/front_end.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "tenax/geometry/alignment.h"
+#include "tenax/sim/sim_frame_source.h"
+
+namespace tenax {
+namespace {
+
+// A short drive in the default world (a forward arc), tracked frame by frame; the estimate is
+// compared with the truth after Sim(3) alignment, and the map's metric scale with 1.
+TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
+  SimOptions o;
+  o.camera.width = 320;
+  o.camera.height = 240;
+  auto sim = Simulator::Create(*ResolveWorld("default"), o);
+  ASSERT_TRUE(sim) << sim.error().message;
+  SimulatorFrameSource source(std::move(*sim), std::make_unique<ScriptDriver>(std::vector<DriveSegment>{{0.25, -0.1, 10.0}}),
+                              FaultSchedule(), 10.0, nullptr);
+  FrontEndOptions fo;
+  fo.camera_height_m = o.camera.height_m;
+  FrontEnd fe(source.camera(), fo);
+  std::vector<Eigen::Vector3d> est, truth;
+  int lost = 0, ok = 0;
+  double path = 0.0;
+  while (true) {
+    auto f = source.Next();
+    ASSERT_TRUE(f);
+    if (!*f) break;
+    cv::Mat gray;
+    cv::cvtColor((*f)->image, gray, cv::COLOR_BGR2GRAY);
+    const TrackResult r = fe.Track(gray, (*f)->t, (*f)->ground_mask);
+    lost += r.state == TrackingState::kLost;
+    ok += r.state == TrackingState::kOk;
+    if (r.T_W_C && fe.metric()) {
+      if (!truth.empty()) path += ((*f)->T_W_C->translation() - truth.back()).norm();
+      est.push_back(r.T_W_C->translation());
+      truth.push_back((*f)->T_W_C->translation());
+    }
+  }
+  EXPECT_EQ(lost, 0);
+  EXPECT_GT(ok, 120);
+  ASSERT_GT(est.size(), 100u);
+  EXPECT_GT(fe.stats().keyframes, 5);
+  EXPECT_GT(fe.stats().layer1_rejected, fe.stats().layer1_passed);  // most frames are not keyframes
+  auto S = AlignUmeyama(est, truth, true);
+  ASSERT_TRUE(S);
+  const double ate = AlignedRmse(est, truth, *S);
+  EXPECT_LT(ate, 0.02 * path) << "ATE " << ate << " m over " << path << " m";
+  EXPECT_NEAR(S->scale(), 1.0, 0.05);  // the map is metric from the floor
+}
+
+TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
+  const PinholeCamera cam = PinholeCamera::FromFovY(160, 120, M_PI / 3);
+  FrontEnd fe(cam, FrontEndOptions{});
+  cv::Mat noise(120, 160, CV_8UC1);
+  cv::randu(noise, 0, 255);
+  EXPECT_EQ(fe.Track(noise, 0.0).state, TrackingState::kInitializing);
+  auto reason = [&](const cv::Mat& m, double t) {
+    const TrackResult r = fe.Track(m, t);
+    EXPECT_EQ(r.state, TrackingState::kLost);
+    return r.reason;
+  };
+  EXPECT_NE(reason(cv::Mat(120, 160, CV_8UC1, cv::Scalar(0)), 0.1).find("too dark"), std::string::npos);
+  EXPECT_NE(reason(cv::Mat(120, 160, CV_8UC1, cv::Scalar(255)), 0.2).find("saturated"), std::string::npos);
+  EXPECT_NE(reason(cv::Mat(120, 160, CV_8UC1, cv::Scalar(128)), 0.3).find("textureless"), std::string::npos);
+  EXPECT_NE(reason(noise, 0.3).find("timestamp"), std::string::npos);
+  EXPECT_NE(reason(cv::Mat(100, 100, CV_8UC1, cv::Scalar(9)), 0.4).find("calibration"), std::string::npos);
+  EXPECT_NE(reason(cv::Mat(), 0.5).find("empty"), std::string::npos);
+  cv::Mat blurred;
+  cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 25);
+  const TrackResult b = fe.Track(blurred, 0.6);  // blurred to a smooth grey: no texture left
+  EXPECT_EQ(b.state, TrackingState::kLost);
+  EXPECT_NE(b.reason.find("textureless"), std::string::npos) << b.reason;
+  EXPECT_EQ(fe.stats().bad_frames, 7);
+  EXPECT_NE(fe.Track(noise, 0.7).state, TrackingState::kLost);  // and a good frame after them is taken
+}
+
+}  // namespace
+}  // namespace tenax

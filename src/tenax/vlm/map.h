@@ -1,0 +1,71 @@
+#pragma once
+// The monocular map the front-end builds: keyframes (pose T_C_W, ORB features, the map points
+// they observe) and map points (position in the map frame W, a descriptor, observations).
+// Owned by one thread at a time (the front-end; the back-end later takes snapshots).
+
+#include <map>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "tenax/geometry/se3.h"
+#include "tenax/vlm/features.h"
+
+namespace tenax {
+
+struct PointObservation {
+  int keyframe = -1;
+  Eigen::Vector2d x;  // normalized image coordinates (undistorted, z = 1)
+};
+
+struct MapPoint {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  cv::Mat descriptor;  // 1 x 32, CV_8U
+  std::vector<PointObservation> observations;
+  int ground_votes = 0;  // observations whose pixel the ground mask called floor
+  bool bad = false;
+};
+
+struct Keyframe {
+  int id = -1;
+  int frame_index = -1;
+  double t = 0.0;
+  SE3 T_C_W;
+  Features features;
+  std::vector<int> point_of_feature;  // per keypoint: the map point it sees, or -1
+  std::vector<int> points;            // every map point observed from this keyframe
+};
+
+class Map {
+ public:
+  int AddKeyframe(Keyframe keyframe);  // assigns and returns the id
+  int AddPoint(MapPoint point);        // returns the id
+  void AddObservation(int point, int keyframe, const Eigen::Vector2d& x);
+  // Removes one observation; a point left with fewer than two becomes bad.
+  void RemoveObservation(int point, int keyframe);
+
+  Keyframe* keyframe(int id);
+  const Keyframe* keyframe(int id) const;
+  MapPoint* point(int id);
+  const MapPoint* point(int id) const;
+  const std::map<int, Keyframe>& keyframes() const { return keyframes_; }
+  const std::unordered_map<int, MapPoint>& points() const { return points_; }
+  int last_keyframe() const { return keyframes_.empty() ? -1 : keyframes_.rbegin()->first; }
+  int good_points() const;
+
+  // Keyframes sharing at least `min_shared` points with `id`, most shared first.
+  std::vector<int> Covisible(int id, int min_shared) const;
+  // Multiplies all positions (points, keyframe centres) by s about the origin: a change of units.
+  void Scale(double s);
+  void Clear();
+
+ private:
+  std::map<int, Keyframe> keyframes_;
+  std::unordered_map<int, MapPoint> points_;
+  int next_keyframe_ = 0, next_point_ = 0;
+};
+
+}  // namespace tenax
