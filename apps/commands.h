@@ -21,6 +21,7 @@ void AddWorldCommand(CLI::App& app, Action* action);
 void AddDatasetCommand(CLI::App& app, Action* action);
 void AddSegmentCommand(CLI::App& app, Action* action);
 void AddDriveCommand(CLI::App& app, Action* action);
+void AddSlamCommand(CLI::App& app, Action* action);
 // `tenax segment render` (training data), added by AddSegmentCommand.
 void AddSegmentRenderCommand(CLI::App& segment, Action* action);
 

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   tenax::app::AddDatasetCommand(app, &action);
   tenax::app::AddSegmentCommand(app, &action);
   tenax::app::AddDriveCommand(app, &action);
+  tenax::app::AddSlamCommand(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

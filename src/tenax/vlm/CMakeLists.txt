@@ -1,7 +1,7 @@
 tenax_add_module(vlm
-  SOURCES features.cc two_view.cc bundle_adjustment.cc map.cc ground_scale.cc front_end.cc
-  PUBLIC_DEPS tenax::camera tenax::geometry opencv_core opencv_features2d
-  PRIVATE_DEPS opencv_imgproc opencv_calib3d opencv_video Ceres::ceres)
+  SOURCES features.cc two_view.cc bundle_adjustment.cc map.cc ground_scale.cc front_end.cc slam_runner.cc
+  PUBLIC_DEPS tenax::camera tenax::geometry tenax::io tenax::common opencv_core opencv_features2d
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_video Ceres::ceres)
 tenax_add_test(vlm_test
   SOURCES two_view_test.cc front_end_test.cc ground_scale_test.cc
   DEPS tenax::vlm tenax::sim opencv_imgproc opencv_imgcodecs opencv_calib3d)

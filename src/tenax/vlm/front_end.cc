@@ -243,29 +243,49 @@ bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
     *reason = std::to_string(obj.size()) + " map points tracked";
     return false;
   }
-  // RANSAC from minimal samples (EPnP), without the motion prior: a prior seeding OpenCV's
-  // iterative refinement was seen to converge to poses that put the inliers behind the camera.
-  cv::Mat rvec, tvec, R;
-  std::vector<int> in;
+  // RANSAC from minimal samples, without the motion prior (a prior seeding OpenCV's iterative
+  // refinement was seen to converge to poses that put the inliers behind the camera). OpenCV's
+  // reprojection test does not look at depth, so a mirrored pose can "explain" points behind it:
+  // only inliers in front of the camera count. AP3P first; EPnP when AP3P's pose fails that test.
   const double thr = o_.pnp_threshold_px / focal_;
-  const bool ok = cv::solvePnPRansac(obj, img, cv::Mat::eye(3, 3, CV_64F), cv::Mat(), rvec, tvec, false, 100, thr, 0.99,
-                                     in, cv::SOLVEPNP_ITERATIVE);
-  if (!ok || static_cast<int>(in.size()) < o_.weak_inliers) {
-    *reason = "PnP found " + std::to_string(in.size()) + " inliers of " + std::to_string(obj.size());
-    *inliers = static_cast<int>(in.size());
-    return false;
-  }
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(tvec, te);
-  SE3 T(Re, te);
   std::vector<Eigen::Vector3d> pts;
   std::vector<Eigen::Vector2d> xs;
-  for (int k : in) {
-    pts.emplace_back(obj[k].x, obj[k].y, obj[k].z);
-    xs.emplace_back(img[k].x, img[k].y);
+  SE3 T;
+  int ransac_inliers = 0;
+  for (const int method : {cv::SOLVEPNP_AP3P, cv::SOLVEPNP_EPNP}) {
+    cv::Mat rvec, tvec, R;
+    std::vector<int> in;
+    const bool ok =
+        cv::solvePnPRansac(obj, img, cv::Mat::eye(3, 3, CV_64F), cv::Mat(), rvec, tvec, false, 100, thr, 0.99, in, method);
+    if (!ok || static_cast<int>(in.size()) < o_.weak_inliers) continue;
+    cv::Rodrigues(rvec, R);
+    Eigen::Matrix3d Re;
+    Eigen::Vector3d te;
+    cv::cv2eigen(R, Re);
+    cv::cv2eigen(tvec, te);
+    const SE3 candidate(Re, te);
+    std::vector<Eigen::Vector3d> cand_pts;
+    std::vector<Eigen::Vector2d> cand_xs;
+    for (int k : in) {
+      const Eigen::Vector3d p(obj[k].x, obj[k].y, obj[k].z), c = candidate * p;
+      const Eigen::Vector2d x(img[k].x, img[k].y);
+      if (c.z() <= 0 || focal_ * (c.head<2>() / c.z() - x).norm() > o_.pnp_threshold_px) continue;
+      cand_pts.push_back(p);
+      cand_xs.push_back(x);
+    }
+    ransac_inliers = std::max(ransac_inliers, static_cast<int>(in.size()));
+    if (cand_pts.size() > pts.size()) {
+      pts.swap(cand_pts);
+      xs.swap(cand_xs);
+      T = candidate;
+    }
+    if (static_cast<int>(pts.size()) >= o_.ok_inliers) break;
+  }
+  if (static_cast<int>(pts.size()) < o_.weak_inliers) {
+    *reason = "PnP: " + std::to_string(pts.size()) + " inliers in front of the camera (RANSAC " +
+              std::to_string(ransac_inliers) + " of " + std::to_string(obj.size()) + ")";
+    *inliers = static_cast<int>(pts.size());
+    return false;
   }
   BaOptions bo;
   bo.focal_px = focal_;
@@ -502,11 +522,13 @@ bool FrontEnd::UpdateScale() {
   if (!(o_.camera_height_m > 0)) return false;
   // Until the map is metric, try at every keyframe; then correct drift every 5 keyframes.
   if (metric_ && keyframes_since_scale_ < 5) return false;
+  // The floor points of the whole map (a well-conditioned plane fit) against the recent keyframes'
+  // heights: measured here, fitting only the recent keyframes' own points was noisier (scale error
+  // 10 % against 6 % on a 60 s default-world drive).
   std::vector<Eigen::Vector3d> ground, centres;
   for (const auto& [id, p] : map_.points()) {
     if (!p.bad && p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
   }
-  // Recent keyframes only: the floor seen now, the cameras that saw it.
   const auto& kfs = map_.keyframes();
   int n = 0;
   for (auto it = kfs.rbegin(); it != kfs.rend() && n < 10; ++it, ++n) centres.push_back(it->second.T_C_W.Inverse().translation());

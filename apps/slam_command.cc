@@ -1,0 +1,62 @@
+// tenax slam: the VLM front-end over a dataset, with trajectory, events, plots and metrics.
+
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "tenax/io/frame_source.h"
+#include "tenax/vlm/slam_runner.h"
+
+namespace tenax::app {
+namespace {
+
+// The folder of a "kind:DIR" or bare DIR spec (for options.yaml next to a simulator recording).
+std::filesystem::path SpecFolder(const std::string& spec) {
+  const auto colon = spec.find(':');
+  return colon == std::string::npos ? std::filesystem::path(spec) : std::filesystem::path(spec.substr(colon + 1));
+}
+
+}  // namespace
+
+void AddSlamCommand(CLI::App& app, Action* action) {
+  struct Args {
+    std::string dataset, camera, mode = "serial", out;
+    double camera_height = -1.0;
+    int max_features = 0;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("slam", "Monocular visual localization and mapping over a dataset");
+  cmd->add_option("--dataset", a->dataset, "tum:DIR, euroc:DIR, kitti:DIR, images:DIR, video:FILE, or a DIR with FORMAT")
+      ->required();
+  cmd->add_option("--camera", a->camera, "calibration file (default: found in the dataset folder)");
+  cmd->add_option("--mode", a->mode, "serial (pfb and pmc: not yet)")
+      ->check(CLI::IsMember({"serial", "pfb", "pmc"}))
+      ->capture_default_str();
+  cmd->add_option("--camera-height", a->camera_height,
+                  "camera height above a flat floor, metres, to make the map metric (needs ground masks; default: "
+                  "the recording's options.yaml if any, else unknown)");
+  cmd->add_option("--max-features", a->max_features, "ORB features per keyframe at 640x480 (default 1000)");
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->callback([=] {
+    *action = [=]() -> int {
+      std::optional<std::filesystem::path> camera;
+      if (!a->camera.empty()) camera = a->camera;
+      auto source = OpenDataset(a->dataset, camera);
+      if (!source) return Fail(source.error().message);
+      SlamOptions o;
+      o.mode = a->mode;
+      o.dataset_name = a->dataset;
+      if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
+      if (a->camera_height >= 0) {
+        o.front_end.camera_height_m = a->camera_height;
+      } else if (auto h = RecordedCameraHeight(SpecFolder(a->dataset))) {
+        o.front_end.camera_height_m = *h;
+      }
+      auto m = RunSlam(**source, o, a->out);
+      if (!m) return Fail(m.error().message);
+      return 0;
+    };
+  });
+}
+
+}  // namespace tenax::app

@@ -1,0 +1,111 @@
+// The VLM front-end's targets (issue 4): on 2-minute simulator sequences without faults in the
+// shipped worlds (a seeded random walk, 640 x 480), ate_rmse_m <= 1 % of the path and
+// scale_error <= 3 %; the front-end's frame rate; and every real sequence in ../shared/data
+// (tracking kept, ATE reported). Prints one row per sequence; outputs go to --out.
+//
+//   build/bench/slam_targets_bench [--seconds 120] [--width 640 --height 480] [--seed 1]
+//                                  [--out out/bench_slam] [--real 1]
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tenax/io/frame_source.h"
+#include "tenax/sim/sim_frame_source.h"
+#include "tenax/vlm/slam_runner.h"
+
+namespace {
+
+void PrintRow(const std::string& name, const nlohmann::json& m, bool sim) {
+  auto num = [&](const char* k) { return m.contains(k) && m[k].is_number() ? m[k].get<double>() : -1.0; };
+  const double ate_pct = num("ate_percent_of_path"), scale_err = num("scale_error");
+  std::string verdict;
+  if (sim) {
+    const bool ok = ate_pct >= 0 && ate_pct <= 1.0 && scale_err >= 0 && scale_err <= 0.03;
+    verdict = ok ? "" : "  <- misses a target";
+  }
+  std::printf("%-22s %6d %6d %5d %7.1f %8.2f %8.3f %7.2f %8.3f%s\n", name.c_str(), m["frames"].get<int>(),
+              m["frames_localized"].get<int>(), m["tracking_lost_count"].get<int>(), num("fps"), num("path_length_m"),
+              num("ate_rmse_m"), ate_pct, scale_err, verdict.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 120;
+  int width = 640, height = 480, real = 1;
+  uint64_t seed = 1;
+  std::string out = "out/bench_slam";
+  static const char* const kFlags[] = {"--seconds", "--width", "--height", "--seed", "--out", "--real"};
+  for (int i = 1; i < argc; i += 2) {
+    bool listed = false;
+    for (const char* f : kFlags) listed = listed || std::strcmp(argv[i], f) == 0;
+    if (!listed || i + 1 >= argc) {
+      std::fprintf(stderr,
+                   "usage: slam_targets_bench [--seconds 120] [--width 640 --height 480] [--seed 1] "
+                   "[--out out/bench_slam] [--real 1]\n");
+      return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
+    }
+    const std::string v = argv[i + 1];
+    if (!std::strcmp(argv[i], "--seconds")) seconds = std::stod(v);
+    if (!std::strcmp(argv[i], "--width")) width = std::stoi(v);
+    if (!std::strcmp(argv[i], "--height")) height = std::stoi(v);
+    if (!std::strcmp(argv[i], "--seed")) seed = std::stoull(v);
+    if (!std::strcmp(argv[i], "--out")) out = v;
+    if (!std::strcmp(argv[i], "--real")) real = std::stoi(v);
+  }
+  std::printf("slam targets: serial front-end, %.0f s random walks at %dx%d (seed %llu)\n", seconds, width, height,
+              static_cast<unsigned long long>(seed));
+  std::printf("%-22s %6s %6s %5s %7s %8s %8s %7s %8s\n", "sequence", "frames", "local", "lost", "fps", "path_m",
+              "ate_m", "ate_%", "scale_e");
+  for (const std::string world : {"default", "corridor", "two_rooms"}) {
+    tenax::SimOptions so;
+    so.camera.width = width;
+    so.camera.height = height;
+    so.camera.render_depth = false;
+    auto sim = tenax::Simulator::Create(*tenax::ResolveWorld(world), so);
+    if (!sim) {
+      std::printf("%-22s error: %s\n", world.c_str(), sim.error().message.c_str());
+      continue;
+    }
+    tenax::SimulatorFrameSource source(std::move(*sim), std::make_unique<tenax::RandomWalkDriver>(seed),
+                                       tenax::FaultSchedule(), seconds, nullptr);
+    tenax::SlamOptions o;
+    o.progress = false;
+    o.dataset_name = "sim:" + world;
+    o.front_end.camera_height_m = so.camera.height_m;
+    auto m = tenax::RunSlam(source, o, std::filesystem::path(out) / world);
+    if (!m) {
+      std::printf("%-22s error: %s\n", world.c_str(), m.error().message.c_str());
+      continue;
+    }
+    PrintRow("sim:" + world, *m, true);
+  }
+  if (real) {
+    const std::filesystem::path data = std::filesystem::path(TENAX_SOURCE_DIR) / ".." / "shared" / "data";
+    for (const std::string spec : {"tum:tum_fr3_cabinet58", "euroc:euroc_v101_first30", "kitti:kitti07_160",
+                                   "ecd_slider_hdr_close"}) {
+      const auto colon = spec.find(':');
+      const std::string dir = colon == std::string::npos ? spec : spec.substr(colon + 1);
+      const std::string full = (colon == std::string::npos ? "" : spec.substr(0, colon + 1)) + (data / dir).string();
+      auto source = tenax::OpenDataset(full, std::nullopt);
+      if (!source) {
+        std::printf("%-22s error: %s\n", dir.c_str(), source.error().message.c_str());
+        continue;
+      }
+      tenax::SlamOptions o;
+      o.progress = false;
+      o.dataset_name = spec;
+      auto m = tenax::RunSlam(**source, o, std::filesystem::path(out) / dir);
+      if (!m) {
+        std::printf("%-22s error: %s\n", dir.c_str(), m.error().message.c_str());
+        continue;
+      }
+      PrintRow(dir, *m, false);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,289 @@
+#include "tenax/vlm/slam_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "tenax/common/event_log.h"
+#include "tenax/common/atomic_file.h"
+#include "tenax/common/progress.h"
+#include "tenax/common/yaml_fields.h"
+#include "tenax/geometry/alignment.h"
+#include "tenax/geometry/trajectory.h"
+
+namespace tenax {
+namespace {
+
+struct Sample {
+  double t;
+  int segment;
+  Eigen::Vector3d est, truth;
+  SE3 T_est, T_truth;
+};
+
+struct Evaluation {
+  double ate_sim3 = 0, ate_se3 = 0, rpe_trans = 0, scale = 1, path = 0;
+  int evaluated = 0, segments_aligned = 0;
+  bool have_se3 = false;
+  std::vector<Eigen::Vector3d> aligned, truth;  // for the picture
+};
+
+// Aligns each segment on its own (Sim(3), and SE(3) when metric) and pools the squared errors.
+Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
+  Evaluation ev;
+  std::map<int, std::vector<const Sample*>> by_segment;
+  for (const auto& s : samples) by_segment[s.segment].push_back(&s);
+  double sum_sim3 = 0, sum_se3 = 0, sum_rpe = 0, scale_weighted = 0;
+  int n_rpe = 0;
+  for (const auto& [seg, list] : by_segment) {
+    if (list.size() < 10) continue;
+    std::vector<Eigen::Vector3d> est, truth;
+    for (const Sample* s : list) {
+      est.push_back(s->est);
+      truth.push_back(s->truth);
+    }
+    auto S = AlignUmeyama(est, truth, true);
+    if (!S) continue;
+    ++ev.segments_aligned;
+    for (size_t i = 0; i < est.size(); ++i) {
+      const Eigen::Vector3d a = S->scale() * (S->rotation() * est[i]) + S->translation();
+      sum_sim3 += (a - truth[i]).squaredNorm();
+      ev.aligned.push_back(a);
+      ev.truth.push_back(truth[i]);
+      if (i > 0) ev.path += (truth[i] - truth[i - 1]).norm();
+    }
+    scale_weighted += S->scale() * static_cast<double>(est.size());
+    if (metric) {
+      if (auto R = AlignUmeyama(est, truth, false)) {
+        ev.have_se3 = true;
+        for (size_t i = 0; i < est.size(); ++i) {
+          sum_se3 += (R->rotation() * est[i] + R->translation() - truth[i]).squaredNorm();
+        }
+      }
+    }
+    // RPE: translation error of the motion over about one second, in the aligned scale.
+    size_t j = 0;
+    for (size_t i = 0; i < list.size(); ++i) {
+      while (j < list.size() && list[j]->t < list[i]->t + 1.0) ++j;
+      if (j >= list.size()) break;
+      const SE3 d_est = list[i]->T_est.Inverse() * list[j]->T_est;
+      const SE3 d_true = list[i]->T_truth.Inverse() * list[j]->T_truth;
+      sum_rpe += (S->scale() * d_est.translation() - d_true.translation()).squaredNorm();
+      ++n_rpe;
+    }
+    ev.evaluated += static_cast<int>(est.size());
+  }
+  if (ev.evaluated > 0) {
+    ev.ate_sim3 = std::sqrt(sum_sim3 / ev.evaluated);
+    ev.ate_se3 = std::sqrt(sum_se3 / ev.evaluated);
+    ev.scale = scale_weighted / ev.evaluated;
+  }
+  if (n_rpe > 0) ev.rpe_trans = std::sqrt(sum_rpe / n_rpe);
+  return ev;
+}
+
+// The two main axes of the true path (a top view for a ground robot whatever the dataset's world
+// frame), with the aligned estimate over it.
+cv::Mat DrawTopView(const Evaluation& ev, const std::string& title) {
+  cv::Mat img(600, 600, CV_8UC3, cv::Scalar(255, 255, 255));
+  if (ev.truth.size() < 2) {
+    cv::putText(img, "no aligned trajectory", {20, 300}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {0, 0, 0}, 1, cv::LINE_AA);
+    return img;
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : ev.truth) mean += p;
+  mean /= static_cast<double>(ev.truth.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : ev.truth) C += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  const Eigen::Vector3d a = es.eigenvectors().col(2), b = es.eigenvectors().col(1);
+  auto uv = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d((p - mean).dot(a), (p - mean).dot(b)); };
+  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+  for (const auto* set : {&ev.truth, &ev.aligned}) {
+    for (const auto& p : *set) {
+      const Eigen::Vector2d q = uv(p);
+      lo_x = std::min(lo_x, q.x()), hi_x = std::max(hi_x, q.x()), lo_y = std::min(lo_y, q.y()), hi_y = std::max(hi_y, q.y());
+    }
+  }
+  const double span = std::max({hi_x - lo_x, hi_y - lo_y, 1e-3});
+  const double scale = 500.0 / span;
+  // Centred in the 500 x 500 drawing area below the title.
+  const double off_x = 50 + 0.5 * (500 - (hi_x - lo_x) * scale), off_y = 70 + 0.5 * (500 - (hi_y - lo_y) * scale);
+  auto px = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d q = uv(p);
+    return cv::Point(static_cast<int>(off_x + (q.x() - lo_x) * scale), static_cast<int>(570 - off_y + 70 - (q.y() - lo_y) * scale));
+  };
+  for (size_t i = 1; i < ev.truth.size(); ++i) {
+    cv::line(img, px(ev.truth[i - 1]), px(ev.truth[i]), {60, 160, 60}, 2, cv::LINE_AA);
+    cv::line(img, px(ev.aligned[i - 1]), px(ev.aligned[i]), {200, 80, 20}, 1, cv::LINE_AA);
+  }
+  cv::putText(img, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, "green: ground truth  blue: estimate (Sim(3)-aligned per segment)", {10, 590},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  const double bar = std::pow(10.0, std::floor(std::log10(span / 3)));
+  cv::line(img, {450, 55}, {450 + static_cast<int>(bar * scale), 55}, {0, 0, 0}, 2);
+  cv::putText(img, cv::format("%g m", bar), {450, 47}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  return img;
+}
+
+}  // namespace
+
+std::optional<double> RecordedCameraHeight(const std::filesystem::path& dir) {
+  const auto file = dir / "options.yaml";
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  auto node = LoadYamlFile(file);
+  if (!node) return std::nullopt;
+  const YAML::Node cam = (*node)["camera"];
+  if (!cam || !cam["height_m"]) return std::nullopt;
+  try {
+    return cam["height_m"].as<double>();
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+}
+
+Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const std::filesystem::path& out) {
+  if (o.mode != "serial") {
+    return Error{"--mode " + o.mode + ": only 'serial' is available so far (pfb and pmc come with the back-end threads)"};
+  }
+  if (auto s = EnsureDirectory(out / "plots"); !s) return s.error();
+  EventLog events;
+  if (auto s = events.Open(out / "events.jsonl"); !s) return s.error();
+  FrontEnd fe(source.camera(), o.front_end);
+  events.Write(0.0, "run_start", {{"command", "slam"}, {"dataset", o.dataset_name}, {"mode", o.mode},
+                                  {"camera_height_m", o.front_end.camera_height_m}});
+  Trajectory trajectory;
+  std::vector<Sample> samples;
+  StageTimes sum;
+  int n_frames = 0, localized = 0, ok_frames = 0, weak_frames = 0, with_truth = 0;
+  double track_s = 0.0, first_t = 0.0, last_t = 0.0;
+  TrackingState last_state = TrackingState::kInitializing;
+  ProgressLine progress("slam", 5.0);
+  const int total = source.size();
+  cv::Mat gray;
+  while (true) {
+    auto next = source.Next();
+    if (!next) return next.error();
+    if (!*next) break;
+    const Frame& f = **next;
+    if (n_frames == 0) first_t = f.t;
+    last_t = f.t;
+    if (f.image.channels() == 3) {
+      cv::cvtColor(f.image, gray, cv::COLOR_BGR2GRAY);
+    } else {
+      gray = f.image;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const TrackResult r = fe.Track(gray, f.t, f.ground_mask);
+    track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++n_frames;
+    sum.klt_ms += r.times.klt_ms;
+    sum.pose_ms += r.times.pose_ms;
+    sum.keyframe_ms += r.times.keyframe_ms;
+    sum.ba_ms += r.times.ba_ms;
+    sum.init_ms += r.times.init_ms;
+    ok_frames += r.state == TrackingState::kOk;
+    weak_frames += r.state == TrackingState::kWeak;
+    if (r.initialized_now) {
+      events.Write(f.t, "initialized", {{"segment", r.segment}, {"reason", r.reason}, {"frame", f.index}});
+    }
+    if (r.rescaled) events.Write(f.t, "metric_scale", {{"factor", fe.stats().last_scale_factor}, {"segment", r.segment}});
+    if (r.state != last_state && (r.state == TrackingState::kWeak || r.state == TrackingState::kLost)) {
+      events.Write(f.t, r.state == TrackingState::kLost ? "tracking_lost" : "tracking_weak",
+                   {{"reason", r.reason}, {"frame", f.index}, {"segment", r.segment}, {"inliers", r.inliers}});
+    }
+    last_state = r.state;
+    if (r.T_W_C) {
+      ++localized;
+      trajectory.push_back({f.t, *r.T_W_C});
+      if (f.T_W_C) {
+        ++with_truth;
+        samples.push_back({f.t, r.segment, r.T_W_C->translation(), f.T_W_C->translation(), *r.T_W_C, *f.T_W_C});
+      }
+    }
+    if (o.progress) progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
+                               fe.stats().keyframes, r.segment));
+  }
+  if (o.progress) progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
+                             fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
+  if (auto s = WriteTumTrajectory(out / "trajectory.txt", trajectory); !s) return s.error();
+  Trajectory keyframes;
+  for (const auto& [id, kf] : fe.map().keyframes()) keyframes.push_back({kf.t, kf.T_C_W.Inverse()});
+  if (auto s = WriteTumTrajectory(out / "keyframes.txt", keyframes); !s) return s.error();
+
+  const Evaluation ev = Evaluate(samples, fe.metric());
+  const FrontEndStats& st = fe.stats();
+  nlohmann::json m;
+  m["command"] = "slam";
+  m["dataset"] = o.dataset_name;
+  m["mode"] = o.mode;
+  m["frames"] = n_frames;
+  m["frames_localized"] = localized;
+  m["frames_ok"] = ok_frames;
+  m["frames_weak"] = weak_frames;
+  m["bad_frames"] = st.bad_frames;
+  m["keyframes"] = st.keyframes;
+  m["keyframes_final_map"] = static_cast<int>(fe.map().keyframes().size());
+  m["map_points_final"] = fe.map().good_points();
+  m["points_created"] = st.points_created;
+  m["points_culled"] = st.points_culled;
+  m["initializations"] = st.initializations;
+  m["tracking_lost_count"] = st.losses;
+  m["segments"] = st.initializations;
+  m["fps"] = track_s > 0 ? n_frames / track_s : 0.0;
+  m["sequence_seconds"] = last_t - first_t;
+  const double nf = std::max(1, n_frames);
+  m["klt_ms_mean"] = sum.klt_ms / nf;
+  m["pose_ms_mean"] = sum.pose_ms / nf;
+  m["keyframe_ms_mean"] = sum.keyframe_ms / nf;
+  m["local_ba_ms_mean"] = sum.ba_ms / nf;
+  m["init_ms_mean"] = sum.init_ms / nf;
+  m["keyframe_ms_per_keyframe"] = st.layer1_passed > 0 ? (sum.keyframe_ms + sum.ba_ms) / st.layer1_passed : 0.0;
+  m["layer1_passed"] = st.layer1_passed;
+  m["layer1_rejected"] = st.layer1_rejected;
+  // What layer 1 saves: every frame it turns away would otherwise pay a keyframe's feature
+  // extraction, triangulation and local BA (the mean cost per keyframe measured in this run).
+  m["layer1_saved_ms_estimate"] =
+      st.layer1_passed > 0 ? st.layer1_rejected * (sum.keyframe_ms + sum.ba_ms) / st.layer1_passed : 0.0;
+  m["metric"] = fe.metric();
+  m["camera_height_m"] = o.front_end.camera_height_m;
+  m["rescales"] = st.rescales;
+  m["frames_with_truth"] = with_truth;
+  m["frames_evaluated"] = ev.evaluated;
+  m["segments_evaluated"] = ev.segments_aligned;
+  if (ev.evaluated > 0) {
+    m["path_length_m"] = ev.path;
+    m["ate_rmse_m"] = ev.ate_sim3;
+    m["ate_percent_of_path"] = ev.path > 0 ? 100.0 * ev.ate_sim3 / ev.path : 0.0;
+    m["rpe_trans"] = ev.rpe_trans;
+    m["alignment_scale"] = ev.scale;
+    if (fe.metric() && ev.have_se3) {
+      m["ate_rmse_se3_m"] = ev.ate_se3;
+      m["scale_error"] = std::abs(ev.scale - 1.0);
+    } else {
+      m["ate_rmse_se3_m"] = nullptr;
+      m["scale_error"] = nullptr;
+    }
+  } else {
+    m["path_length_m"] = nullptr;
+    m["ate_rmse_m"] = nullptr;
+  }
+  const std::string title = cv::format("%s  ATE %.3f m over %.1f m, %d losses", o.dataset_name.c_str(), ev.ate_sim3,
+                                       ev.path, st.losses);
+  const cv::Mat top = DrawTopView(ev, title);
+  std::vector<uchar> png;
+  cv::imencode(".png", top, png);
+  if (auto s = WriteFileAtomically(out / "plots" / "top_view.png", std::string(png.begin(), png.end())); !s) {
+    return s.error();
+  }
+  events.Write(last_t, "run_end", {{"frames", n_frames}, {"losses", st.losses}});
+  if (auto s = WriteJsonAtomically(out / "metrics.json", m); !s) return s.error();
+  return m;
+}
+
+}  // namespace tenax

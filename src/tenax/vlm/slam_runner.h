@@ -1,0 +1,38 @@
+#pragma once
+// `tenax slam`: the VLM front-end over a recorded dataset (or any FrameSource), with the outputs
+// every run writes: trajectory.txt and keyframes.txt (TUM), events.jsonl (initialisation, weak
+// and lost tracking with reasons, bad frames), plots/top_view.png (estimate against ground truth)
+// and metrics.json (frames, keyframes, fps, per-stage times, losses, ATE after Sim(3) alignment,
+// ATE after SE(3) alignment when the map is metric, RPE, scale error).
+//
+// After a loss the front-end starts a new map (a segment, in its own frame): the ATE aligns each
+// segment of at least 10 poses on its own and pools the errors (the back-end's submaps will merge
+// them; see issue 5).
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tenax/common/result.h"
+#include "tenax/io/frame_source.h"
+#include "tenax/vlm/front_end.h"
+
+namespace tenax {
+
+struct SlamOptions {
+  FrontEndOptions front_end;
+  std::string mode = "serial";  // serial (pfb and pmc arrive with the back-end threads)
+  bool progress = true;
+  std::string dataset_name;     // for metrics.json
+};
+
+// Runs the front-end over every frame of `source` and writes the outputs into `out`.
+Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& options, const std::filesystem::path& out);
+
+// The camera height above the floor recorded with a simulator dataset (DIR/options.yaml, as
+// written by `tenax simulate`), if there is one.
+std::optional<double> RecordedCameraHeight(const std::filesystem::path& dataset_dir);
+
+}  // namespace tenax
