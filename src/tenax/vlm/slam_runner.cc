@@ -22,13 +22,14 @@ namespace {
 struct Sample {
   double t;
   int segment;
+  bool metric;  // the segment's map was metric at this frame
   Eigen::Vector3d est, truth;
   SE3 T_est, T_truth;
 };
 
 struct Evaluation {
-  double ate_sim3 = 0, ate_se3 = 0, rpe_trans = 0, scale = 1, path = 0;
-  int evaluated = 0, segments_aligned = 0;
+  double ate_sim3 = 0, ate_se3 = 0, rpe_trans = 0, scale = 1, scale_error = 0, path = 0;
+  int evaluated = 0, segments_aligned = 0, metric_evaluated = 0;
   bool have_se3 = false;
   std::vector<Eigen::Vector3d> aligned, truth;  // for the picture
 };
@@ -38,8 +39,8 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
   Evaluation ev;
   std::map<int, std::vector<const Sample*>> by_segment;
   for (const auto& s : samples) by_segment[s.segment].push_back(&s);
-  double sum_sim3 = 0, sum_se3 = 0, sum_rpe = 0, scale_weighted = 0;
-  int n_rpe = 0;
+  double sum_sim3 = 0, sum_se3 = 0, sum_rpe = 0, scale_weighted = 0, scale_error_weighted = 0;
+  int n_rpe = 0, metric_frames = 0;
   for (const auto& [seg, list] : by_segment) {
     if (list.size() < 10) continue;
     std::vector<Eigen::Vector3d> est, truth;
@@ -57,12 +58,24 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
       ev.truth.push_back(truth[i]);
       if (i > 0) ev.path += (truth[i] - truth[i - 1]).norm();
     }
-    scale_weighted += S->scale() * static_cast<double>(est.size());
-    if (metric) {
-      if (auto R = AlignUmeyama(est, truth, false)) {
+    // Metric figures from the frames where this segment's map was metric: their Sim(3) scale (the
+    // scale error) and their SE(3) alignment.
+    std::vector<Eigen::Vector3d> est_m, truth_m;
+    for (const Sample* s : list) {
+      if (!s->metric) continue;
+      est_m.push_back(s->est);
+      truth_m.push_back(s->truth);
+    }
+    if (metric && est_m.size() >= 10) {
+      auto Sm = AlignUmeyama(est_m, truth_m, true);
+      auto R = AlignUmeyama(est_m, truth_m, false);
+      if (Sm && R) {
         ev.have_se3 = true;
-        for (size_t i = 0; i < est.size(); ++i) {
-          sum_se3 += (R->rotation() * est[i] + R->translation() - truth[i]).squaredNorm();
+        scale_weighted += Sm->scale() * static_cast<double>(est_m.size());
+        scale_error_weighted += std::abs(Sm->scale() - 1.0) * static_cast<double>(est_m.size());
+        metric_frames += static_cast<int>(est_m.size());
+        for (size_t i = 0; i < est_m.size(); ++i) {
+          sum_se3 += (R->rotation() * est_m[i] + R->translation() - truth_m[i]).squaredNorm();
         }
       }
     }
@@ -80,8 +93,12 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
   }
   if (ev.evaluated > 0) {
     ev.ate_sim3 = std::sqrt(sum_sim3 / ev.evaluated);
-    ev.ate_se3 = std::sqrt(sum_se3 / ev.evaluated);
-    ev.scale = scale_weighted / ev.evaluated;
+  }
+  if (metric_frames > 0) {
+    ev.ate_se3 = std::sqrt(sum_se3 / metric_frames);
+    ev.scale = scale_weighted / metric_frames;
+    ev.scale_error = scale_error_weighted / metric_frames;
+    ev.metric_evaluated = metric_frames;
   }
   if (n_rpe > 0) ev.rpe_trans = std::sqrt(sum_rpe / n_rpe);
   return ev;
@@ -203,7 +220,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       trajectory.push_back({f.t, *r.T_W_C});
       if (f.T_W_C) {
         ++with_truth;
-        samples.push_back({f.t, r.segment, r.T_W_C->translation(), f.T_W_C->translation(), *r.T_W_C, *f.T_W_C});
+        samples.push_back(
+            {f.t, r.segment, fe.metric(), r.T_W_C->translation(), f.T_W_C->translation(), *r.T_W_C, *f.T_W_C});
       }
     }
     if (o.progress) progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
@@ -216,7 +234,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   for (const auto& [id, kf] : fe.map().keyframes()) keyframes.push_back({kf.t, kf.T_C_W.Inverse()});
   if (auto s = WriteTumTrajectory(out / "keyframes.txt", keyframes); !s) return s.error();
 
-  const Evaluation ev = Evaluate(samples, fe.metric());
+  const Evaluation ev = Evaluate(samples, o.front_end.camera_height_m > 0);
   const FrontEndStats& st = fe.stats();
   nlohmann::json m;
   m["command"] = "slam";
@@ -262,9 +280,10 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     m["ate_percent_of_path"] = ev.path > 0 ? 100.0 * ev.ate_sim3 / ev.path : 0.0;
     m["rpe_trans"] = ev.rpe_trans;
     m["alignment_scale"] = ev.scale;
-    if (fe.metric() && ev.have_se3) {
+    m["frames_evaluated_metric"] = ev.metric_evaluated;
+    if (ev.have_se3) {
       m["ate_rmse_se3_m"] = ev.ate_se3;
-      m["scale_error"] = std::abs(ev.scale - 1.0);
+      m["scale_error"] = ev.scale_error;  // |Sim(3) scale - 1| per metric segment, frame-weighted
     } else {
       m["ate_rmse_se3_m"] = nullptr;
       m["scale_error"] = nullptr;
