@@ -25,6 +25,7 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   if (!(omega_max > 0)) return fail("omega_max must be positive");
   if (!(recovery_min_deg > 0 && recovery_max_deg >= recovery_min_deg)) return fail("recovery angles must satisfy 0 < min <= max");
   if (!(camera_height_m > 0.02)) return fail("camera_height_m must be positive");
+  if (!(reorient_min_s >= 0 && reorient_max_s >= reorient_min_s)) return fail("need 0 <= reorient_min_s <= reorient_max_s");
   if (!(camera_pitch_deg > 0 && camera_pitch_deg < 80)) return fail("camera_pitch_deg must be in (0, 80): the floor must be seen");
   if (!(min_obstacle_height_m >= 0 && min_obstacle_height_m < camera_height_m)) {
     return fail("min_obstacle_height_m must be in [0, camera_height_m)");
@@ -79,6 +80,9 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("recovery_rate", &o->recovery_rate);
   f.Get("recovery_min_deg", &o->recovery_min_deg);
   f.Get("recovery_max_deg", &o->recovery_max_deg);
+  f.Get("reorient_min_s", &o->reorient_min_s);
+  f.Get("reorient_max_s", &o->reorient_max_s);
+  f.Get("stuck_window_s", &o->stuck_window_s);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
   f.Get("weak_omega_max", &o->weak_omega_max);
@@ -207,6 +211,18 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     memory_.Move(last_v_, last_omega_, dt);
     memory_.Add(ObstacleFeet(obstacles));
   }
+  // The motion commanded over the last period enters the stuck window.
+  if (o_.stuck_window_s > 0.0 && dt > 0.0) {
+    const size_t capacity = static_cast<size_t>(std::ceil(o_.stuck_window_s / dt));
+    const std::pair<double, double> step{std::abs(last_v_) * dt, last_omega_ * dt};
+    if (recent_motion_.size() < capacity) {
+      recent_motion_.push_back(step);
+    } else {
+      recent_motion_[recent_next_ % recent_motion_.size()] = step;
+    }
+    ++recent_next_;
+    recent_time_ += dt;
+  }
   c.weak_tracking = health.tracked_features >= 0 && health.tracked_features < o_.weak_features;
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
@@ -224,9 +240,47 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     ++recoveries_;
     c.recovery_started = true;
   }
+  // Stuck (see the options): little travel and little net turn over the recent window.
+  if (o_.stuck_window_s > 0.0 && recovery_left_ <= 0.0 && recent_time_ >= o_.stuck_window_s) {
+    double travel = 0.0, turn = 0.0;
+    for (const auto& [d, a] : recent_motion_) {
+      travel += d;
+      turn += a;
+    }
+    if (travel < 0.05 && std::abs(turn) < M_PI / 2) {
+      std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
+      std::bernoulli_distribution left(0.5);
+      recovery_left_ = angle(rng_) * M_PI / 180.0;
+      recovery_sign_ = left(rng_) ? 1.0 : -1.0;
+      reorienting_ = true;
+      ++stuck_turns_;
+      c.stuck_turn_started = true;
+      recent_motion_.clear();
+      recent_next_ = 0;
+      recent_time_ = 0.0;
+    }
+  }
+  // Random re-orientation after a random spell of goal driving (see the options).
+  if (o_.reorient_max_s > 0.0 && c.plan.has_goal && recovery_left_ <= 0.0) {
+    if (reorient_after_ < 0.0) {
+      std::uniform_real_distribution<double> spell(o_.reorient_min_s, o_.reorient_max_s);
+      reorient_after_ = spell(rng_);
+    }
+    if (goal_time_ >= reorient_after_) {
+      std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
+      std::bernoulli_distribution left(0.5);
+      recovery_left_ = angle(rng_) * M_PI / 180.0;
+      reorienting_ = true;  // turned whole: the early exit below is for recoveries from "no ground"
+      recovery_sign_ = left(rng_) ? 1.0 : -1.0;
+      ++reorientations_;
+      c.reorient_started = true;
+      goal_time_ = 0.0;
+      reorient_after_ = -1.0;
+    }
+  }
   if (recovery_left_ > 0.0) {
     const double turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= min_free;
-    if (!turned_so_far_ok || recovery_left_ > M_PI) {
+    if (reorienting_ || !turned_so_far_ok || recovery_left_ > M_PI) {
       const double rate = c.weak_tracking ? std::min(o_.recovery_rate, omega_cap) : o_.recovery_rate;
       recovery_left_ -= rate * dt;
       c.mode = ControlCommand::Mode::kRecovery;
@@ -240,6 +294,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     }
     recovery_left_ = 0.0;
   }
+  reorienting_ = false;
 
   // Signed bearing of the goal: left of the image centre is positive (turn left).
   const double scale = camera_.width > 0 ? static_cast<double>(camera_.width) / mask.cols : 1.0;
@@ -281,6 +336,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     c.memory_stop = true;
     if (std::abs(omega) < 0.3) omega = (error >= 0 ? 1.0 : -1.0) * std::min(o_.blocked_turn_rate, omega_cap);
   }
+  if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt;
   c.memory_nearest = memory_.NearestDistance();
   c.v = v;
   c.omega = omega;

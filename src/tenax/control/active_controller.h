@@ -12,6 +12,7 @@
 // Stateful (PID memory, an ongoing recovery), deterministic per seed; one caller.
 
 #include <cstdint>
+#include <utility>
 #include <random>
 #include <string>
 #include <vector>
@@ -66,6 +67,17 @@ struct ActiveControllerOptions {
   double recovery_rate = 0.8;      // rad/s of the recovery rotation
   double recovery_min_deg = 90.0;  // the random recovery angle is uniform in [min, max], random sign
   double recovery_max_deg = 270.0;
+  // Beyond the paper: after driving towards goals for a random time, uniform in
+  // [reorient_min_s, reorient_max_s] (seeded), the robot turns by a random angle as in a recovery.
+  // A deterministic controller without localization in a static room settles into a loop it
+  // cannot know it repeats; random re-orientation breaks it (as coverage robots' random bounces).
+  // 0 disables.
+  double reorient_min_s = 40.0;
+  double reorient_max_s = 120.0;
+  // Stuck: over the last stuck_window_s the robot went less than 5 cm and its heading moved less
+  // than 90 deg net (dithering between "blocked" and "held by the memory", turning left and right
+  // in turn). It then turns whole by a random angle (90-270 deg) to look elsewhere. 0 disables.
+  double stuck_window_s = 8.0;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak
   double weak_omega_max = 0.45;    // rad/s cap while weak (arcs, not spins)
@@ -85,6 +97,8 @@ struct ControlCommand {
   double free_ahead = 0.0;  // free corridor ahead of the base centre, metres (0 when none seen)
   bool weak_tracking = false;
   bool recovery_started = false;  // a new recovery began at this step
+  bool reorient_started = false;  // a random re-orientation began at this step
+  bool stuck_turn_started = false; // a turn out of a stuck spell began at this step
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
@@ -100,6 +114,8 @@ class ActiveController {
   ControlCommand Step(const cv::Mat& mask, const TrackingHealth& health, double dt);
 
   int recoveries() const { return recoveries_; }
+  int reorientations() const { return reorientations_; }
+  int stuck_turns() const { return stuck_turns_; }
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
   // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
@@ -138,6 +154,15 @@ class ActiveController {
   double recovery_left_ = 0.0;  // radians still to turn
   double recovery_sign_ = 1.0;
   int recoveries_ = 0;
+  int reorientations_ = 0;
+  double goal_time_ = 0.0;       // seconds driven towards goals since the last turn
+  double reorient_after_ = -1.0; // the current random interval (< 0: not drawn yet)
+  bool reorienting_ = false;     // the turn under way is a re-orientation (turned whole)
+  int stuck_turns_ = 0;
+  // The last stuck_window_s of commanded motion: (|v| dt, omega dt) per step.
+  std::vector<std::pair<double, double>> recent_motion_;
+  size_t recent_next_ = 0;
+  double recent_time_ = 0.0;
 };
 
 }  // namespace tenax

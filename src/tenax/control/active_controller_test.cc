@@ -87,6 +87,32 @@ TEST(ActiveController, AFlatBlobInTheFloorDoesNotBlockTheWay) {
   EXPECT_EQ(cv::countNonZero(c.StandingObstacles(m)(cv::Rect(0, 30, kW, kH - 30))), 0);
 }
 
+TEST(ActiveController, ReorientsByARandomTurnAfterARandomSpellOfDriving) {
+  ActiveControllerOptions o;
+  o.use_memory = false;
+  o.reorient_min_s = 10.0;
+  o.reorient_max_s = 20.0;
+  ActiveController c(Camera(), o);
+  const cv::Mat open = Floor(30);
+  double t = 0.0, turned = 0.0, started_at = -1.0;
+  for (int i = 0; i < 15 * 60 && c.reorientations() < 2; ++i, t += kDt) {
+    const ControlCommand cmd = c.Step(open, {}, kDt);
+    if (cmd.reorient_started && started_at < 0) started_at = t;
+    if (started_at >= 0 && c.reorientations() == 1 && cmd.mode == ControlCommand::Mode::kRecovery) {
+      turned += std::abs(cmd.omega) * kDt;
+    }
+  }
+  EXPECT_GE(started_at, 10.0 - kDt);
+  EXPECT_LE(started_at, 20.0 + kDt);
+  EXPECT_GE(turned, M_PI / 2 - 0.1);  // turned whole, even with open floor all the way
+  EXPECT_LE(turned, 1.5 * M_PI + 0.1);
+  EXPECT_EQ(c.recoveries(), 0);  // not a "no ground" recovery
+  ActiveControllerOptions off = o;
+  off.reorient_max_s = off.reorient_min_s = 0.0;
+  ActiveController never(Camera(), off);
+  for (int i = 0; i < 15 * 60; ++i) EXPECT_FALSE(never.Step(open, {}, kDt).reorient_started);
+}
+
 TEST(ActiveController, NoGroundStartsASeededRandomRecoveryRotation) {
   const cv::Mat none(kH, kW, CV_8UC1, cv::Scalar(0));
   double turned[2] = {0, 0};

@@ -103,6 +103,16 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     control_s += Seconds(t1, t2);
     ++frames;
     const Eigen::Vector3d p = truth.T_W_B.translation();
+    if (c.reorient_started) {
+      events.Write(f.t, "reorient_start", {{"reason", "random re-orientation after a spell of goal driving"},
+                                           {"x", p.x()},
+                                           {"y", p.y()}});
+    }
+    if (c.stuck_turn_started) {
+      events.Write(f.t, "stuck_turn_start", {{"reason", "under 5 cm and 90 deg net motion in the stuck window"},
+                                             {"x", p.x()},
+                                             {"y", p.y()}});
+    }
     if (c.recovery_started) {
       events.Write(f.t, "recovery_start", {{"reason", "no ground"}, {"x", p.x()}, {"y", p.y()}});
       markers.push_back({p.x(), p.y(), PlanMarker::Kind::kRecovery});
@@ -179,6 +189,8 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   m["translating_fraction"] = frames ? static_cast<double>(translating) / frames : 0.0;
   m["distance_m"] = distance;
   m["recoveries"] = controller.recoveries();
+  m["reorientations"] = controller.reorientations();
+  m["stuck_turns"] = controller.stuck_turns();
   m["coverage_seen"] = coverage.seen_fraction();
   m["coverage_visited"] = coverage.visited_fraction();
   m["reachable_cells"] = coverage.reachable();
