@@ -92,7 +92,12 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
 }
 
 ActiveController::ActiveController(const PinholeCamera& camera, ActiveControllerOptions options)
-    : memory_(options.memory), camera_(camera), o_(options), planner_(options.planner), rng_(options.seed) {}
+    : memory_(options.memory),
+      camera_(camera),
+      o_(options),
+      planner_(options.planner),
+      rng_(options.seed),
+      stuck_(options.stuck_window_s) {}
 
 void ActiveController::PrepareRows(int w, int h) const {
   if (w == rows_w_ && h == rows_h_) return;
@@ -212,17 +217,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     memory_.Add(ObstacleFeet(obstacles));
   }
   // The motion commanded over the last period enters the stuck window.
-  if (o_.stuck_window_s > 0.0 && dt > 0.0) {
-    const size_t capacity = static_cast<size_t>(std::ceil(o_.stuck_window_s / dt));
-    const std::pair<double, double> step{std::abs(last_v_) * dt, last_omega_ * dt};
-    if (recent_motion_.size() < capacity) {
-      recent_motion_.push_back(step);
-    } else {
-      recent_motion_[recent_next_ % recent_motion_.size()] = step;
-    }
-    ++recent_next_;
-    recent_time_ += dt;
-  }
+  const bool stuck = stuck_.Update(last_v_, last_omega_, dt);
   c.weak_tracking = health.tracked_features >= 0 && health.tracked_features < o_.weak_features;
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
@@ -240,25 +235,15 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     ++recoveries_;
     c.recovery_started = true;
   }
-  // Stuck (see the options): little travel and little net turn over the recent window.
-  if (o_.stuck_window_s > 0.0 && recovery_left_ <= 0.0 && recent_time_ >= o_.stuck_window_s) {
-    double travel = 0.0, turn = 0.0;
-    for (const auto& [d, a] : recent_motion_) {
-      travel += d;
-      turn += a;
-    }
-    if (travel < 0.05 && std::abs(turn) < M_PI / 2) {
-      std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
-      std::bernoulli_distribution left(0.5);
-      recovery_left_ = angle(rng_) * M_PI / 180.0;
-      recovery_sign_ = left(rng_) ? 1.0 : -1.0;
-      reorienting_ = true;
-      ++stuck_turns_;
-      c.stuck_turn_started = true;
-      recent_motion_.clear();
-      recent_next_ = 0;
-      recent_time_ = 0.0;
-    }
+  // Stuck (see the options): a whole turn by a random angle, to look elsewhere.
+  if (stuck && recovery_left_ <= 0.0) {
+    std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
+    std::bernoulli_distribution left(0.5);
+    recovery_left_ = angle(rng_) * M_PI / 180.0;
+    recovery_sign_ = left(rng_) ? 1.0 : -1.0;
+    reorienting_ = true;
+    ++stuck_turns_;
+    c.stuck_turn_started = true;
   }
   // Random re-orientation after a random spell of goal driving (see the options).
   if (o_.reorient_max_s > 0.0 && c.plan.has_goal && recovery_left_ <= 0.0) {

@@ -12,7 +12,6 @@
 // Stateful (PID memory, an ongoing recovery), deterministic per seed; one caller.
 
 #include <cstdint>
-#include <utility>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,6 +22,7 @@
 #include "tenax/common/yaml_fields.h"
 #include "tenax/control/goal_planner.h"
 #include "tenax/control/obstacle_memory.h"
+#include "tenax/control/stuck_detector.h"
 
 namespace tenax {
 
@@ -159,10 +159,7 @@ class ActiveController {
   double reorient_after_ = -1.0; // the current random interval (< 0: not drawn yet)
   bool reorienting_ = false;     // the turn under way is a re-orientation (turned whole)
   int stuck_turns_ = 0;
-  // The last stuck_window_s of commanded motion: (|v| dt, omega dt) per step.
-  std::vector<std::pair<double, double>> recent_motion_;
-  size_t recent_next_ = 0;
-  double recent_time_ = 0.0;
+  StuckDetector stuck_;
 };
 
 }  // namespace tenax
