@@ -204,6 +204,15 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
   return feet;
 }
 
+void ActiveController::StartTurn(bool whole) {
+  std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
+  std::bernoulli_distribution left(0.5);
+  recovery_left_ = angle(rng_) * M_PI / 180.0;
+  recovery_sign_ = left(rng_) ? 1.0 : -1.0;
+  // A whole turn (re-orientation, stuck) skips the early exit that recoveries from "no ground" have.
+  reorienting_ = whole;
+}
+
 ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHealth& health, double dt) {
   ControlCommand c;
   cv::Mat mask = mask_in;
@@ -228,20 +237,13 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // under way is finished first, unless plenty of ground is back after a quarter turn.
   const bool plenty = c.plan.ground_pixels > 0.1 * mask.total();
   if (!c.plan.has_goal && recovery_left_ <= 0.0) {
-    std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
-    std::bernoulli_distribution left(0.5);
-    recovery_left_ = angle(rng_) * M_PI / 180.0;
-    recovery_sign_ = left(rng_) ? 1.0 : -1.0;
+    StartTurn(false);
     ++recoveries_;
     c.recovery_started = true;
   }
   // Stuck (see the options): a whole turn by a random angle, to look elsewhere.
   if (stuck && recovery_left_ <= 0.0) {
-    std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
-    std::bernoulli_distribution left(0.5);
-    recovery_left_ = angle(rng_) * M_PI / 180.0;
-    recovery_sign_ = left(rng_) ? 1.0 : -1.0;
-    reorienting_ = true;
+    StartTurn(true);
     ++stuck_turns_;
     c.stuck_turn_started = true;
   }
@@ -252,11 +254,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       reorient_after_ = spell(rng_);
     }
     if (goal_time_ >= reorient_after_) {
-      std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
-      std::bernoulli_distribution left(0.5);
-      recovery_left_ = angle(rng_) * M_PI / 180.0;
-      reorienting_ = true;  // turned whole: the early exit below is for recoveries from "no ground"
-      recovery_sign_ = left(rng_) ? 1.0 : -1.0;
+      StartTurn(true);
       ++reorientations_;
       c.reorient_started = true;
       goal_time_ = 0.0;

@@ -133,6 +133,8 @@ class ActiveController {
   // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
   void PrepareRows(int width, int height) const;
   double FreeAheadOf(const cv::Mat& obstacles) const;
+  // Starts a rotation by a seeded random angle (recovery_min_deg..max, random side).
+  void StartTurn(bool whole);
   // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
   // obstacle pixel.
   std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles) const;
