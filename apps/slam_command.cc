@@ -8,15 +8,6 @@
 #include "tenax/vlm/slam_runner.h"
 
 namespace tenax::app {
-namespace {
-
-// The folder of a "kind:DIR" or bare DIR spec (for options.yaml next to a simulator recording).
-std::filesystem::path SpecFolder(const std::string& spec) {
-  const auto colon = spec.find(':');
-  return colon == std::string::npos ? std::filesystem::path(spec) : std::filesystem::path(spec.substr(colon + 1));
-}
-
-}  // namespace
 
 void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
@@ -49,7 +40,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
       if (a->camera_height >= 0) {
         o.front_end.camera_height_m = a->camera_height;
-      } else if (auto h = RecordedCameraHeight(SpecFolder(a->dataset))) {
+      } else if (auto h = RecordedCameraHeight(DatasetLocation(a->dataset))) {
         o.front_end.camera_height_m = *h;
       }
       auto m = RunSlam(**source, o, a->out);

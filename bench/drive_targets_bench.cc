@@ -30,8 +30,6 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s", usage);
       return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
     }
-  }
-  for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--minutes")) minutes = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--worlds")) worlds = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--segmenter")) segmenter = argv[i + 1];

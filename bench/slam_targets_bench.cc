@@ -86,12 +86,12 @@ int main(int argc, char** argv) {
   }
   if (real) {
     const std::filesystem::path data = std::filesystem::path(TENAX_SOURCE_DIR) / ".." / "shared" / "data";
-    for (const std::string spec : {"tum:tum_fr3_cabinet58", "euroc:euroc_v101_first30", "kitti:kitti07_160",
-                                   "ecd_slider_hdr_close"}) {
-      const auto colon = spec.find(':');
-      const std::string dir = colon == std::string::npos ? spec : spec.substr(colon + 1);
-      const std::string full = (colon == std::string::npos ? "" : spec.substr(0, colon + 1)) + (data / dir).string();
-      auto source = tenax::OpenDataset(full, std::nullopt);
+    // (kind prefix, folder); the ECD folder names its kind in FORMAT.
+    const std::pair<std::string, std::string> sequences[] = {
+        {"tum:", "tum_fr3_cabinet58"}, {"euroc:", "euroc_v101_first30"}, {"kitti:", "kitti07_160"}, {"", "ecd_slider_hdr_close"}};
+    for (const auto& [kind, dir] : sequences) {
+      const std::string spec = kind + dir;
+      auto source = tenax::OpenDataset(kind + (data / dir).string(), std::nullopt);
       if (!source) {
         std::printf("%-22s error: %s\n", dir.c_str(), source.error().message.c_str());
         continue;

@@ -231,7 +231,6 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
   c.free_ahead = FreeAheadOf(obstacles);
-  const double min_free = o_.min_free_ahead_m;
 
   // Algorithm 1, line 2: no ground -> recovery motion (a rotation by a random angle). A recovery
   // under way is finished first, unless plenty of ground is back after a quarter turn.
@@ -262,7 +261,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     }
   }
   if (recovery_left_ > 0.0) {
-    const double turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= min_free;
+    const bool turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead_m;
     if (reorienting_ || !turned_so_far_ok || recovery_left_ > M_PI) {
       const double rate = c.weak_tracking ? std::min(o_.recovery_rate, omega_cap) : o_.recovery_rate;
       recovery_left_ -= rate * dt;
@@ -293,8 +292,9 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   const double goal_distance = (c.plan.goal - c.plan.origin).norm() / mask.rows;
   double v = o_.v_max * std::min(1.0, goal_distance / o_.goal_full_speed) * std::max(0.0, std::cos(error));
   // Never faster than the free corridor allows.
-  v *= std::clamp((c.free_ahead - min_free) / std::max(o_.slow_free_ahead_m - min_free, 1e-6), 0.25, 1.0);
-  if (c.free_ahead < min_free) {
+  v *= std::clamp((c.free_ahead - o_.min_free_ahead_m) / std::max(o_.slow_free_ahead_m - o_.min_free_ahead_m, 1e-6),
+                  0.25, 1.0);
+  if (c.free_ahead < o_.min_free_ahead_m) {
     // Too little free ground ahead: no forward motion, turn towards the goal.
     c.mode = ControlCommand::Mode::kBlocked;
     v = 0.0;

@@ -9,6 +9,7 @@
 //   memory.Add(points_B);                    // obstacle feet seen in this frame
 //   if (!memory.ArcIsFree(v, omega, 1.2, 0.28)) v = 0;   // turn on the spot instead
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,7 +21,7 @@ namespace tenax {
 // (a robot turning on the spot for a while must still remember the obstacle beside it).
 struct ObstacleMemoryOptions {
   double max_travel_m = 3.0;
-  double max_turn_rad = 4.0 * 3.14159265358979;  // two full turns
+  double max_turn_rad = 4.0 * M_PI;  // two full turns
   double max_age_s = 60.0;
   double max_range_m = 3.0;    // ... or when this far from the robot
   size_t max_points = 4000;

@@ -12,15 +12,11 @@ bool StuckDetector::Update(double v, double omega, double dt) {
   travel_ += s.travel;
   turn_ += s.turn;
   // Drop the oldest steps beyond the window.
-  while (head_ < steps_.size() && time_ - steps_[head_].dt >= window_s_) {
-    time_ -= steps_[head_].dt;
-    travel_ -= steps_[head_].travel;
-    turn_ -= steps_[head_].turn;
-    ++head_;
-  }
-  if (head_ > 1024) {
-    steps_.erase(steps_.begin(), steps_.begin() + static_cast<long>(head_));
-    head_ = 0;
+  while (!steps_.empty() && time_ - steps_.front().dt >= window_s_) {
+    time_ -= steps_.front().dt;
+    travel_ -= steps_.front().travel;
+    turn_ -= steps_.front().turn;
+    steps_.pop_front();
   }
   if (time_ + 1e-9 < window_s_) return false;
   const bool stuck = travel_ < max_travel_m_ && std::abs(turn_) < max_net_turn_rad_;
@@ -30,7 +26,6 @@ bool StuckDetector::Update(double v, double omega, double dt) {
 
 void StuckDetector::Reset() {
   steps_.clear();
-  head_ = 0;
   time_ = travel_ = turn_ = 0.0;
 }
 

@@ -7,8 +7,7 @@
 //   StuckDetector stuck(8.0);
 //   if (stuck.Update(v, omega, dt)) StartEscapeTurn();
 
-#include <cstddef>
-#include <vector>
+#include <deque>
 
 namespace tenax {
 
@@ -27,8 +26,7 @@ class StuckDetector {
     double travel, turn, dt;
   };
   double window_s_, max_travel_m_, max_net_turn_rad_;
-  std::vector<Step> steps_;
-  size_t head_ = 0;  // oldest step once the ring is full
+  std::deque<Step> steps_;  // the window, oldest first
   double time_ = 0.0, travel_ = 0.0, turn_ = 0.0;
 };
 

@@ -362,16 +362,27 @@ void ReadDatasetOptions(YamlFields& f, DatasetOptions* o) {
   if (!(o->default_fps > 0)) f.Fail("default_fps", "must be positive");
 }
 
+namespace {
+
+const std::set<std::string> kKinds = {"tum", "euroc", "kitti", "images", "video"};
+
+// "kind:LOCATION" with a known kind, else ("", spec).
+std::pair<std::string, std::string> SplitSpec(const std::string& spec) {
+  const auto colon = spec.find(':');
+  if (colon != std::string::npos && kKinds.count(spec.substr(0, colon))) {
+    return {spec.substr(0, colon), spec.substr(colon + 1)};
+  }
+  return {"", spec};
+}
+
+}  // namespace
+
+fs::path DatasetLocation(const std::string& spec) { return SplitSpec(spec).second; }
+
 Result<std::unique_ptr<FrameSource>> OpenDataset(const std::string& spec, const std::optional<fs::path>& camera_file,
                                                  const DatasetOptions& options) {
-  std::string kind, location;
-  const auto colon = spec.find(':');
-  static const std::set<std::string> kKinds = {"tum", "euroc", "kitti", "images", "video"};
-  if (colon != std::string::npos && kKinds.count(spec.substr(0, colon))) {
-    kind = spec.substr(0, colon);
-    location = spec.substr(colon + 1);
-  } else {
-    location = spec;
+  auto [kind, location] = SplitSpec(spec);
+  if (kind.empty()) {
     const fs::path format = fs::path(location) / "FORMAT";
     std::ifstream in(format);
     if (!(in >> kind) || !kKinds.count(kind)) {

@@ -45,12 +45,13 @@ Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& o, const cv::M
   }
 
   // The strongest per_cell of each cell, then the left-over budget to the strongest of the rest.
+  const auto strongest_first = [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; };
   std::vector<cv::KeyPoint> kept, rest;
   for (auto& g : grid) {
-    std::sort(g.begin(), g.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+    std::sort(g.begin(), g.end(), strongest_first);
     for (size_t i = 0; i < g.size(); ++i) (static_cast<int>(i) < per_cell ? kept : rest).push_back(g[i]);
   }
-  std::sort(rest.begin(), rest.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+  std::sort(rest.begin(), rest.end(), strongest_first);
   for (size_t i = 0; i < rest.size() && static_cast<int>(kept.size()) < target; ++i) kept.push_back(rest[i]);
   orb->compute(gray, kept, out.descriptors);  // drops corners too close to the border
   out.keypoints = std::move(kept);

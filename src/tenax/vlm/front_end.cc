@@ -48,6 +48,10 @@ Eigen::Vector2d FrontEnd::Normalized(const cv::Point2f& uv) const {
   return camera_.Unproject({uv.x, uv.y}).head<2>();
 }
 
+int FrontEnd::LinkedTracks() const {
+  return static_cast<int>(std::count_if(tracks_.begin(), tracks_.end(), [](const FeatureTrack& x) { return x.point >= 0; }));
+}
+
 bool FrontEnd::IsGround(const cv::Mat& mask, const cv::Point2f& uv) const {
   if (mask.empty()) return false;
   const int x = cvRound(uv.x), y = cvRound(uv.y);
@@ -76,7 +80,7 @@ void FrontEnd::Reset() {
   initialized_ = false;
   have_velocity_ = false;
   metric_ = false;
-  ref_gray_.release();
+  have_reference_ = false;
   keyframes_since_scale_ = 0;
 }
 
@@ -120,7 +124,7 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& pyr, const cv::Mat& gray, St
 }
 
 void FrontEnd::StartInitialization(const cv::Mat& gray, double t) {
-  ref_gray_ = gray.clone();
+  have_reference_ = true;
   ref_t_ = t;
   ref_frames_ = 0;
   ref_features_ = DetectGridOrb(gray, o_.features);
@@ -131,7 +135,6 @@ void FrontEnd::StartInitialization(const cv::Mat& gray, double t) {
     tr.origin_feature = static_cast<int>(i);
     tr.x_origin = Normalized(tr.uv);
     tr.uv_last_kf = tr.uv;
-    tr.at_last_kf = true;
     tracks_.push_back(tr);
   }
 }
@@ -139,7 +142,7 @@ void FrontEnd::StartInitialization(const cv::Mat& gray, double t) {
 TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r) {
   const auto t0 = Clock::now();
   r.state = TrackingState::kInitializing;
-  if (ref_gray_.empty() || tracks_.size() < static_cast<size_t>(o_.two_view.min_points) ||
+  if (!have_reference_ || tracks_.size() < static_cast<size_t>(o_.two_view.min_points) ||
       ++ref_frames_ > o_.init_max_frames) {
     StartInitialization(gray, t);
     ref_mask_ = mask.empty() ? cv::Mat() : mask.clone();
@@ -166,8 +169,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
     return r;
   }
   // The map: keyframe 0 at the origin, keyframe 1 at the two-view pose (unit baseline).
-  Map fresh;
-  map_ = std::move(fresh);
+  map_ = Map();
   Keyframe k0;
   k0.frame_index = frame_index_ - ref_frames_;
   k0.t = ref_t_;
@@ -207,11 +209,8 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   ++stats_.initializations;
   stats_.keyframes += 2;
   AddNewTracks(*map_.keyframe(id1));
-  for (auto& tr : tracks_) {
-    tr.uv_last_kf = tr.uv;
-    tr.at_last_kf = true;
-  }
-  tracked_at_last_kf_ = static_cast<int>(std::count_if(tracks_.begin(), tracks_.end(), [](const FeatureTrack& x) { return x.point >= 0; }));
+  for (auto& tr : tracks_) tr.uv_last_kf = tr.uv;
+  tracked_at_last_kf_ = LinkedTracks();
   r.rescaled = UpdateScale();
   r.state = TrackingState::kOk;
   r.initialized_now = true;
@@ -412,7 +411,6 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
     ++created;
   }
   stats_.points_created += created;
-  // Candidates whose origin left the local window without enough parallax are dropped.
   AddNewTracks(*k);
   r->times.keyframe_ms = Ms(t0, Clock::now());
   const auto t1 = Clock::now();
@@ -420,11 +418,8 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   DropBadTracks();
   T_C_W_last_ = map_.keyframe(id)->T_C_W;
   r->times.ba_ms = Ms(t1, Clock::now());
-  for (auto& tr : tracks_) {
-    tr.uv_last_kf = tr.uv;
-    tr.at_last_kf = true;
-  }
-  tracked_at_last_kf_ = static_cast<int>(std::count_if(tracks_.begin(), tracks_.end(), [](const FeatureTrack& x) { return x.point >= 0; }));
+  for (auto& tr : tracks_) tr.uv_last_kf = tr.uv;
+  tracked_at_last_kf_ = LinkedTracks();
   ++stats_.keyframes;
   ++keyframes_since_scale_;
   r->keyframe = true;
@@ -461,16 +456,12 @@ void FrontEnd::LocalBundleAdjustment() {
     return i;
   };
   for (int k : window) add_pose(k, k == first_kf);
-  // With only two keyframes, the second is fixed too: monocular BA would otherwise shrink the map.
-  if (kfs.size() == 2) pb.pose_fixed.assign(pb.poses.size(), true);
-  std::vector<int> point_list;
   std::vector<std::pair<int, int>> obs_ids;  // (point id, keyframe id) per observation
   for (int p : point_ids) {
     const MapPoint* mp = map_.point(p);
     const int j = static_cast<int>(pb.points.size());
     pb.points.push_back(mp->p_W);
     point_index[p] = j;
-    point_list.push_back(p);
     for (const auto& o : mp->observations) {
       const bool local = in_window.count(o.keyframe) > 0;
       const int i = add_pose(o.keyframe, !local || o.keyframe == first_kf);
@@ -479,7 +470,8 @@ void FrontEnd::LocalBundleAdjustment() {
     }
   }
   if (kfs.size() == 2) {
-    // Two views, both fixed: only the points move (structure-only refinement).
+    // Two views, both fixed: only the points move (structure-only refinement); monocular BA
+    // would otherwise shrink the young map.
     pb.pose_fixed.assign(pb.poses.size(), true);
   }
   BaOptions bo;
@@ -573,7 +565,7 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
   SE3 T;
   std::string why;
   int inliers = 0;
-  r.tracked = static_cast<int>(std::count_if(tracks_.begin(), tracks_.end(), [](const FeatureTrack& x) { return x.point >= 0; }));
+  r.tracked = LinkedTracks();
   const bool posed = EstimatePose(&T, &inliers, &why);
   r.times.pose_ms = Ms(t0, Clock::now());
   r.inliers = inliers;
@@ -596,7 +588,7 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
   std::vector<double> flow;
   int linked = 0;
   for (const auto& tr : tracks_) {
-    if (tr.at_last_kf) flow.push_back(cv::norm(tr.uv - tr.uv_last_kf));
+    flow.push_back(cv::norm(tr.uv - tr.uv_last_kf));
     linked += tr.point >= 0;
   }
   r.flow_px = MedianOf(flow);

@@ -106,8 +106,7 @@ class FrontEnd {
     int origin_kf = -1;      // candidate: the keyframe it was detected in
     int origin_feature = -1; // ... and the keypoint there
     Eigen::Vector2d x_origin;
-    cv::Point2f uv_last_kf;  // where it was at the last keyframe (layer 1 flow)
-    bool at_last_kf = false;
+    cv::Point2f uv_last_kf;  // where it was at the last keyframe, or where it began (layer 1 flow)
   };
 
   std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
@@ -120,6 +119,7 @@ class FrontEnd {
   void LocalBundleAdjustment();
   bool UpdateScale();
   void DropBadTracks();
+  int LinkedTracks() const;  // tracks that follow a map point
   void Reset();
   Eigen::Vector2d Normalized(const cv::Point2f& uv) const;
   bool IsGround(const cv::Mat& mask, const cv::Point2f& uv) const;
@@ -135,7 +135,7 @@ class FrontEnd {
   bool initialized_ = false;
   int segment_ = 0;
   // Initialisation reference.
-  cv::Mat ref_gray_;
+  bool have_reference_ = false;
   double ref_t_ = 0.0;
   int ref_frames_ = 0;
   Features ref_features_;

@@ -23,7 +23,6 @@ struct Sample {
   double t;
   int segment;
   bool metric;  // the segment's map was metric at this frame
-  Eigen::Vector3d est, truth;
   SE3 T_est, T_truth;
 };
 
@@ -45,14 +44,14 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
     if (list.size() < 10) continue;
     std::vector<Eigen::Vector3d> est, truth;
     for (const Sample* s : list) {
-      est.push_back(s->est);
-      truth.push_back(s->truth);
+      est.push_back(s->T_est.translation());
+      truth.push_back(s->T_truth.translation());
     }
     auto S = AlignUmeyama(est, truth, true);
     if (!S) continue;
     ++ev.segments_aligned;
     for (size_t i = 0; i < est.size(); ++i) {
-      const Eigen::Vector3d a = S->scale() * (S->rotation() * est[i]) + S->translation();
+      const Eigen::Vector3d a = *S * est[i];
       sum_sim3 += (a - truth[i]).squaredNorm();
       ev.aligned.push_back(a);
       ev.truth.push_back(truth[i]);
@@ -63,8 +62,8 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
     std::vector<Eigen::Vector3d> est_m, truth_m;
     for (const Sample* s : list) {
       if (!s->metric) continue;
-      est_m.push_back(s->est);
-      truth_m.push_back(s->truth);
+      est_m.push_back(s->T_est.translation());
+      truth_m.push_back(s->T_truth.translation());
     }
     if (metric && est_m.size() >= 10) {
       auto Sm = AlignUmeyama(est_m, truth_m, true);
@@ -74,9 +73,8 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
         scale_weighted += Sm->scale() * static_cast<double>(est_m.size());
         scale_error_weighted += std::abs(Sm->scale() - 1.0) * static_cast<double>(est_m.size());
         metric_frames += static_cast<int>(est_m.size());
-        for (size_t i = 0; i < est_m.size(); ++i) {
-          sum_se3 += (R->rotation() * est_m[i] + R->translation() - truth_m[i]).squaredNorm();
-        }
+        const double rmse = AlignedRmse(est_m, truth_m, *R);
+        sum_se3 += rmse * rmse * static_cast<double>(est_m.size());
       }
     }
     // RPE: translation error of the motion over about one second, in the aligned scale.
@@ -220,8 +218,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       trajectory.push_back({f.t, *r.T_W_C});
       if (f.T_W_C) {
         ++with_truth;
-        samples.push_back(
-            {f.t, r.segment, fe.metric(), r.T_W_C->translation(), f.T_W_C->translation(), *r.T_W_C, *f.T_W_C});
+        samples.push_back({f.t, r.segment, fe.metric(), *r.T_W_C, *f.T_W_C});
       }
     }
     if (o.progress) progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
