@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   tenax::app::AddSegmentCommand(app, &action);
   tenax::app::AddDriveCommand(app, &action);
   tenax::app::AddSlamCommand(app, &action);
+  tenax::app::AddVocabularyCommand(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -11,7 +11,7 @@ namespace tenax::app {
 
 void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
-    std::string dataset, camera, mode = "serial", out;
+    std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
     double camera_height = -1.0;
     int max_features = 0;
   };
@@ -20,12 +20,15 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--dataset", a->dataset, "tum:DIR, euroc:DIR, kitti:DIR, images:DIR, video:FILE, or a DIR with FORMAT")
       ->required();
   cmd->add_option("--camera", a->camera, "calibration file (default: found in the dataset folder)");
-  cmd->add_option("--mode", a->mode, "serial (pfb and pmc: not yet)")
+  cmd->add_option("--mode", a->mode,
+                  "serial (one thread), pfb (front-end and back-end threads) or pmc (pfb + constraints in parallel)")
       ->check(CLI::IsMember({"serial", "pfb", "pmc"}))
       ->capture_default_str();
   cmd->add_option("--camera-height", a->camera_height,
                   "camera height above a flat floor, metres, to make the map metric (needs ground masks; default: "
                   "the recording's options.yaml if any, else unknown)");
+  cmd->add_option("--vocabulary", a->vocabulary, "bag-of-words vocabulary for layer 2 and place recognition, or 'none'")
+      ->capture_default_str();
   cmd->add_option("--max-features", a->max_features, "ORB features per keyframe at 640x480 (default 1000)");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
@@ -35,7 +38,8 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       auto source = OpenDataset(a->dataset, camera);
       if (!source) return Fail(source.error().message);
       SlamOptions o;
-      o.mode = a->mode;
+      o.front_end.mode = *ParseExecutionMode(a->mode);
+      o.vocabulary = a->vocabulary == "none" ? "" : a->vocabulary;
       o.dataset_name = a->dataset;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
       if (a->camera_height >= 0) {

@@ -9,7 +9,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev
   libceres-dev
   libmujoco-dev libosmesa6-dev libqhull-dev  # mujoco's CMake config names qhull's headers
-  libtbb-dev
+  libtbb-dev zlib1g-dev
   libcli11-dev libyaml-cpp-dev libspdlog-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -6,6 +6,8 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tenax/common/shipped_file.h"
+
 namespace tenax {
 namespace {
 namespace fs = std::filesystem;
@@ -147,22 +149,6 @@ class CnnSegmenter : public GroundSegmenter {
   std::string name_;
 };
 
-fs::path FindModel(const std::string& model) {
-  const fs::path p(model);
-  if (p.is_absolute() || fs::exists(p)) return p;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (const fs::path& base : {exe.parent_path() / ".." / "share" / "tenax", exe.parent_path() / ".."}) {
-      if (fs::exists(base / p)) return base / p;
-    }
-  }
-#ifdef TENAX_SOURCE_ROOT
-  if (fs::exists(fs::path(TENAX_SOURCE_ROOT) / p)) return fs::path(TENAX_SOURCE_ROOT) / p;
-#endif
-  return p;
-}
-
 }  // namespace
 
 void ReadSegmenterOptions(YamlFields& f, SegmenterOptions* o) {
@@ -187,7 +173,7 @@ Result<std::unique_ptr<GroundSegmenter>> MakeGroundSegmenter(const std::string& 
   if (kind == "cnn" || kind.rfind("onnx:", 0) == 0) {
     CnnSegmenterOptions cnn = o.cnn;
     if (kind != "cnn") cnn.model = kind.substr(5);
-    const fs::path path = FindModel(cnn.model);
+    const fs::path path = FindShippedFile(cnn.model);
     if (!fs::exists(path)) return Error{cnn.model + ": ONNX model file does not exist"};
     cv::dnn::Net net;
     try {

@@ -112,4 +112,30 @@ BaStats RefinePose(SE3* T_C_W, const std::vector<Eigen::Vector3d>& points_W, con
   return s;
 }
 
+Eigen::Matrix<double, 6, 6> PoseInformation(const SE3& T_C_W, const std::vector<Eigen::Vector3d>& points_W,
+                                            const std::vector<Eigen::Vector2d>& x, double focal_px) {
+  Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Zero();
+  if (points_W.empty() || points_W.size() != x.size()) return info;
+  Eigen::Vector4d q = T_C_W.rotation().coeffs();
+  Eigen::Vector3d t = T_C_W.translation();
+  std::vector<Eigen::Vector3d> p = points_W;
+  ceres::Problem problem;
+  for (size_t i = 0; i < p.size(); ++i) {
+    auto* cost = new ceres::AutoDiffCostFunction<Reprojection, 2, 4, 3, 3>(new Reprojection(x[i], focal_px));
+    problem.AddResidualBlock(cost, nullptr, q.data(), t.data(), p[i].data());
+    problem.SetParameterBlockConstant(p[i].data());
+  }
+  problem.SetManifold(q.data(), new ceres::EigenQuaternionManifold);
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = {q.data(), t.data()};
+  ceres::CRSMatrix J;
+  if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &J)) return info;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
+  for (int r = 0; r < J.num_rows; ++r) {
+    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) dense(r, J.cols[k]) = J.values[k];
+  }
+  if (dense.cols() == 6) info = dense.transpose() * dense;
+  return info;
+}
+
 }  // namespace tenax

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include "tenax/geometry/se3.h"
 
@@ -46,5 +47,10 @@ BaStats SolveBundleAdjustment(BaProblem* problem, const BaOptions& options);
 // Motion-only: refines T_C_W against fixed points; fills `residual_px` per pair when given.
 BaStats RefinePose(SE3* T_C_W, const std::vector<Eigen::Vector3d>& points_W, const std::vector<Eigen::Vector2d>& x,
                    const BaOptions& options, std::vector<double>* residual_px = nullptr);
+
+// The information matrix JᵀJ (σ = 1 px) of T_C_W observed through these fixed points, in Ceres's
+// tangent space: rotation as EigenQuaternionManifold's left perturbation, then translation.
+Eigen::Matrix<double, 6, 6> PoseInformation(const SE3& T_C_W, const std::vector<Eigen::Vector3d>& points_W,
+                                            const std::vector<Eigen::Vector2d>& x, double focal_px);
 
 }  // namespace tenax

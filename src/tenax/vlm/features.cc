@@ -1,6 +1,7 @@
 #include "tenax/vlm/features.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tenax {
 
@@ -38,7 +39,7 @@ Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& o, const cv::M
     for (auto& k : extra) {
       k.pt += cv::Point2f(static_cast<float>(cell.x), static_cast<float>(cell.y));
       if (!mask.empty() && !mask.at<uint8_t>(cvRound(k.pt.y), cvRound(k.pt.x))) continue;
-      k.octave = 0;  // full resolution; no orientation (angle -1): a ground robot hardly rolls
+      k.octave = 0;  // full resolution
       k.size = 31;
       grid[c].push_back(k);
     }
@@ -53,8 +54,29 @@ Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& o, const cv::M
   }
   std::sort(rest.begin(), rest.end(), strongest_first);
   for (size_t i = 0; i < rest.size() && static_cast<int>(kept.size()) < target; ++i) kept.push_back(rest[i]);
+  // Upright descriptors: a ground robot's camera hardly rolls, and every keypoint described the
+  // same way (detected corners, FAST fallbacks, described track positions) can be matched with
+  // every other; ORB's intensity-centroid angle would make them incomparable.
+  for (auto& k : kept) k.angle = 0.0f;
   orb->compute(gray, kept, out.descriptors);  // drops corners too close to the border
   out.keypoints = std::move(kept);
+  return out;
+}
+
+Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points, const FeatureOptions& o,
+                    const std::vector<int>& octaves) {
+  Features out;
+  if (gray.empty() || points.empty()) return out;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int octave = octaves.size() == points.size() ? std::clamp(octaves[i], 0, o.levels - 1) : 0;
+    cv::KeyPoint k(points[i], 31.0f * std::pow(o.scale_factor, static_cast<float>(octave)), 0.0f);
+    k.octave = octave;
+    k.class_id = static_cast<int>(i);
+    out.keypoints.push_back(k);
+  }
+  cv::Ptr<cv::ORB> orb = cv::ORB::create(static_cast<int>(points.size()), o.scale_factor, o.levels, 19, 0, 2,
+                                         cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
+  orb->compute(gray, out.keypoints, out.descriptors);
   return out;
 }
 

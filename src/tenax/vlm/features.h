@@ -33,4 +33,12 @@ struct Features {
 // and non-zero where features may be found.
 Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& options, const cv::Mat& mask = cv::Mat());
 
+// ORB descriptors at given points (full resolution, no orientation, like the grid's FAST
+// fallback): for image positions that must be described, such as tracked map points without a
+// detected corner nearby. Points too close to the border are dropped; each returned keypoint's
+// class_id is the index of its point in `points`.
+// `octaves` (same size, or empty for level 0) chooses each point's pyramid level.
+Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points, const FeatureOptions& options,
+                    const std::vector<int>& octaves = {});
+
 }  // namespace tenax

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
+#include <tbb/parallel_invoke.h>
 
 #include "tenax/vlm/ground_scale.h"
 
@@ -36,7 +38,33 @@ const char* TrackingStateName(TrackingState s) {
   return "?";
 }
 
-FrontEnd::FrontEnd(const PinholeCamera& camera, FrontEndOptions options) : camera_(camera), o_(options) {
+const char* ExecutionModeName(ExecutionMode m) {
+  switch (m) {
+    case ExecutionMode::kSerial: return "serial";
+    case ExecutionMode::kPfb: return "pfb";
+    case ExecutionMode::kPmc: return "pmc";
+  }
+  return "?";
+}
+
+std::optional<ExecutionMode> ParseExecutionMode(const std::string& name) {
+  for (ExecutionMode m : {ExecutionMode::kSerial, ExecutionMode::kPfb, ExecutionMode::kPmc}) {
+    if (name == ExecutionModeName(m)) return m;
+  }
+  return std::nullopt;
+}
+
+FrontEnd::~FrontEnd() {
+  if (job_done_.valid()) job_done_.wait();
+}
+
+std::shared_ptr<const KeyframeView> FrontEnd::view(int keyframe) const {
+  auto it = views_.find(keyframe);
+  return it == views_.end() ? nullptr : it->second;
+}
+
+FrontEnd::FrontEnd(const PinholeCamera& camera, FrontEndOptions options, std::shared_ptr<const Vocabulary> vocabulary)
+    : camera_(camera), o_(options), vocabulary_(std::move(vocabulary)) {
   focal_ = 0.5 * (camera_.fx + camera_.fy);
   o_.two_view.focal_px = focal_;
   const double w = camera_.width > 0 ? camera_.width : 640.0;
@@ -75,6 +103,7 @@ std::optional<std::string> FrontEnd::CheckFrame(const cv::Mat& gray, double t) c
 }
 
 void FrontEnd::Reset() {
+  CollectMappingJob(/*discard=*/true, nullptr);
   map_.Clear();
   tracks_.clear();
   initialized_ = false;
@@ -169,7 +198,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
     return r;
   }
   // The map: keyframe 0 at the origin, keyframe 1 at the two-view pose (unit baseline).
-  map_ = Map();
+  map_.Clear();
   Keyframe k0;
   k0.frame_index = frame_index_ - ref_frames_;
   k0.t = ref_t_;
@@ -188,6 +217,8 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
     MapPoint p;
     p.p_W = init->points_C0[i];
     p.descriptor = ref_features_.descriptors.row(tr.origin_feature).clone();
+    p.octave = ref_features_.keypoints[tr.origin_feature].octave;
+    p.reference_distance = p.p_W.norm();
     p.ground_votes = IsGround(ref_mask_, ref_features_.keypoints[tr.origin_feature].pt) + IsGround(mask, tr.uv);
     const int pid = map_.AddPoint(std::move(p));
     map_.AddObservation(pid, id0, tr.x_origin);
@@ -202,7 +233,22 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   Keyframe* kf1 = map_.keyframe(id1);
   kf1->features = DetectGridOrb(gray, o_.features);
   kf1->point_of_feature.assign(kf1->features.keypoints.size(), -1);
-  LocalBundleAdjustment();
+  // Bags of words from the detected corners only, as for every frame layer 2 looks at.
+  const BowVector bow1 = vocabulary_ ? vocabulary_->Transform(kf1->features.descriptors) : BowVector{};
+  AttachTracksToFeatures(kf1, gray);
+  // Both keyframes go to place recognition; keyframe 1's job (structure-only BA, the constraint
+  // to keyframe 0, loops to older segments) is applied at once: tracking starts on its result.
+  for (int id : {id0, id1}) views_[id] = MakeView(*map_.keyframe(id));
+  const BowVector bow0 = vocabulary_ ? vocabulary_->Transform(map_.keyframe(id0)->features.descriptors) : BowVector{};
+  std::vector<std::shared_ptr<const KeyframeView>> refs = {view(id0)};
+  for (auto& v : ReferenceKeyframes(id1, bow1)) refs.push_back(v);
+  if (vocabulary_) {
+    places_.Add(id0, bow0);
+    places_.Add(id1, bow1);
+  }
+  r.references = static_cast<int>(refs.size()) - 1;
+  LaunchMappingJob(PrepareMappingJob(id1, std::move(refs), true), &r.times);
+  CollectMappingJob(false, &r.times);
   T_C_W_last_ = map_.keyframe(id1)->T_C_W;
   have_velocity_ = false;
   initialized_ = true;
@@ -281,6 +327,36 @@ bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
     if (static_cast<int>(pts.size()) >= o_.ok_inliers) break;
   }
   if (static_cast<int>(pts.size()) < o_.weak_inliers) {
+    // RANSAC found no pose with the points in front (a mirrored pose "explained" them, as seen
+    // on near-planar structure while turning): refine the motion model's prediction instead, as
+    // ORB-SLAM's tracking with the motion model does, and keep it if enough points fit.
+    SE3 guess = have_velocity_ ? velocity_ * T_C_W_last_ : T_C_W_last_;
+    std::vector<Eigen::Vector3d> all_pts;
+    std::vector<Eigen::Vector2d> all_xs;
+    for (size_t k = 0; k < obj.size(); ++k) {
+      all_pts.emplace_back(obj[k].x, obj[k].y, obj[k].z);
+      all_xs.emplace_back(img[k].x, img[k].y);
+    }
+    BaOptions bo;
+    bo.focal_px = focal_;
+    bo.huber_px = o_.pnp_threshold_px;
+    bo.max_iterations = 10;
+    std::vector<double> residual;
+    RefinePose(&guess, all_pts, all_xs, bo, &residual);
+    std::vector<Eigen::Vector3d> cand_pts;
+    std::vector<Eigen::Vector2d> cand_xs;
+    for (size_t k = 0; k < all_pts.size(); ++k) {
+      if ((guess * all_pts[k]).z() <= 0 || residual[k] > o_.pnp_threshold_px) continue;
+      cand_pts.push_back(all_pts[k]);
+      cand_xs.push_back(all_xs[k]);
+    }
+    if (cand_pts.size() > pts.size()) {
+      pts.swap(cand_pts);
+      xs.swap(cand_xs);
+      T = guess;
+    }
+  }
+  if (static_cast<int>(pts.size()) < o_.weak_inliers) {
     *reason = "PnP: " + std::to_string(pts.size()) + " inliers in front of the camera (RANSAC " +
               std::to_string(ransac_inliers) + " of " + std::to_string(obj.size()) + ")";
     *inliers = static_cast<int>(pts.size());
@@ -345,34 +421,77 @@ void FrontEnd::AddNewTracks(const Keyframe& kf) {
   }
 }
 
-void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult* r) {
+void FrontEnd::AttachTracksToFeatures(Keyframe* k, const cv::Mat& gray) {
+  // Every tracked map point gets a keypoint of this keyframe, at the pyramid level its distance
+  // predicts: a detected corner within 2 px at that level if there is a free one, else a
+  // descriptor of its own computed where the track is. Every map point the keyframe observes can
+  // then be matched by descriptor (constraints, place recognition) at a comparable scale.
+  const cv::Size size = gray.size();
+  cv::Mat kp_index(size, CV_32S, cv::Scalar(-1));
+  for (size_t i = 0; i < k->features.keypoints.size(); ++i) {
+    const cv::Point2f p = k->features.keypoints[i].pt;
+    kp_index.at<int>(std::clamp(cvRound(p.y), 0, size.height - 1), std::clamp(cvRound(p.x), 0, size.width - 1)) =
+        static_cast<int>(i);
+  }
+  const Eigen::Vector3d centre = k->T_C_W.Inverse().translation();
+  const double log_scale = std::log(static_cast<double>(o_.features.scale_factor));
+  std::vector<cv::Point2f> undescribed;
+  std::vector<int> undescribed_point, undescribed_octave;
+  for (const auto& tr : tracks_) {
+    if (tr.point < 0) continue;
+    const MapPoint* mp = map_.point(tr.point);
+    if (!mp) continue;
+    const double d = (mp->p_W - centre).norm();
+    const int octave = d > 0 && mp->reference_distance > 0
+                           ? std::clamp(static_cast<int>(std::lround(mp->octave + std::log(mp->reference_distance / d) / log_scale)),
+                                        0, o_.features.levels - 1)
+                           : mp->octave;
+    bool found = false;
+    for (int dy = -2; dy <= 2 && !found; ++dy) {
+      for (int dx = -2; dx <= 2 && !found; ++dx) {
+        const int x = cvRound(tr.uv.x) + dx, y = cvRound(tr.uv.y) + dy;
+        if (x < 0 || y < 0 || x >= size.width || y >= size.height) continue;
+        const int i = kp_index.at<int>(y, x);
+        if (i >= 0 && k->point_of_feature[i] < 0 && k->features.keypoints[i].octave == octave) {
+          k->point_of_feature[i] = tr.point;
+          found = true;
+        }
+      }
+    }
+    if (!found) {
+      undescribed.push_back(tr.uv);
+      undescribed_point.push_back(tr.point);
+      undescribed_octave.push_back(octave);
+    }
+  }
+  Features extra = DescribeAt(gray, undescribed, o_.features, undescribed_octave);
+  if (extra.keypoints.empty()) return;
+  for (const cv::KeyPoint& kp : extra.keypoints) {
+    k->features.keypoints.push_back(kp);
+    k->point_of_feature.push_back(undescribed_point[kp.class_id]);
+  }
+  if (k->features.descriptors.empty()) {
+    k->features.descriptors = extra.descriptors;
+  } else {
+    cv::vconcat(k->features.descriptors, extra.descriptors, k->features.descriptors);
+  }
+}
+
+void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
+                            TrackResult* r) {
+  // The previous keyframe's mapping job is applied first, then the scale, then this keyframe.
+  CollectMappingJob(false, &r->times);
+  r->rescaled = UpdateScale();
   const auto t0 = Clock::now();
+  const int last_kf = map_.last_keyframe();
   Keyframe kf;
   kf.frame_index = frame_index_;
   kf.t = t;
   kf.T_C_W = T_C_W_last_;
-  kf.features = DetectGridOrb(gray, o_.features);
+  kf.features = std::move(features);
   kf.point_of_feature.assign(kf.features.keypoints.size(), -1);
   const int id = map_.AddKeyframe(std::move(kf));
   Keyframe* k = map_.keyframe(id);
-  // Tracked map points get an observation here; their keypoint (if one is within 2 px) is linked.
-  cv::Mat kp_index(gray.rows, gray.cols, CV_32S, cv::Scalar(-1));
-  for (size_t i = 0; i < k->features.keypoints.size(); ++i) {
-    const cv::Point2f p = k->features.keypoints[i].pt;
-    kp_index.at<int>(std::clamp(cvRound(p.y), 0, gray.rows - 1), std::clamp(cvRound(p.x), 0, gray.cols - 1)) =
-        static_cast<int>(i);
-  }
-  auto nearby_keypoint = [&](const cv::Point2f& p) {
-    for (int dy = -2; dy <= 2; ++dy) {
-      for (int dx = -2; dx <= 2; ++dx) {
-        const int x = cvRound(p.x) + dx, y = cvRound(p.y) + dy;
-        if (x < 0 || y < 0 || x >= gray.cols || y >= gray.rows) continue;
-        const int i = kp_index.at<int>(y, x);
-        if (i >= 0) return i;
-      }
-    }
-    return -1;
-  };
   const SE3 T_C_W = k->T_C_W;
   const Eigen::Vector3d c_now = T_C_W.Inverse().translation();
   int created = 0;
@@ -381,8 +500,6 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
     if (tr.point >= 0) {
       map_.AddObservation(tr.point, id, x);
       if (MapPoint* p = map_.point(tr.point)) p->ground_votes += IsGround(mask, tr.uv);
-      const int f = nearby_keypoint(tr.uv);
-      if (f >= 0 && k->point_of_feature[f] < 0) k->point_of_feature[f] = tr.point;
       continue;
     }
     // A candidate: triangulate it from its origin keyframe when the parallax is enough.
@@ -400,41 +517,99 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
     MapPoint mp;
     mp.p_W = p;
     mp.descriptor = origin->features.descriptors.row(tr.origin_feature).clone();
+    mp.octave = origin->features.keypoints[tr.origin_feature].octave;
+    mp.reference_distance = (p - c_origin).norm();
     mp.ground_votes = IsGround(mask, tr.uv);
     const int pid = map_.AddPoint(std::move(mp));
     map_.AddObservation(pid, tr.origin_kf, tr.x_origin);
     map_.AddObservation(pid, id, x);
     map_.keyframe(tr.origin_kf)->point_of_feature[tr.origin_feature] = pid;
-    const int f = nearby_keypoint(tr.uv);
-    if (f >= 0 && k->point_of_feature[f] < 0) k->point_of_feature[f] = pid;
     tr.point = pid;
     ++created;
   }
+  AttachTracksToFeatures(k, gray);
   stats_.points_created += created;
   AddNewTracks(*k);
+  // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and
+  // loop constraints to the reference keyframes, with the local bundle adjustment.
+  views_[id] = MakeView(*k);
+  std::vector<std::shared_ptr<const KeyframeView>> refs;
+  if (auto last = view(last_kf)) refs.push_back(last);
+  const bool sequential = !refs.empty();
+  for (auto& v : ReferenceKeyframes(id, bow)) refs.push_back(v);
+  r->references = static_cast<int>(refs.size()) - (sequential ? 1 : 0);
+  if (vocabulary_) places_.Add(id, std::move(bow));
+  auto job = PrepareMappingJob(id, std::move(refs), sequential);
   r->times.keyframe_ms = Ms(t0, Clock::now());
-  const auto t1 = Clock::now();
-  LocalBundleAdjustment();
-  DropBadTracks();
-  T_C_W_last_ = map_.keyframe(id)->T_C_W;
-  r->times.ba_ms = Ms(t1, Clock::now());
+  job->apply_at_frame = frame_index_ + o_.mapping_delay_frames;
+  LaunchMappingJob(std::move(job), &r->times);
+  if (o_.mapping_delay_frames <= 0) CollectMappingJob(false, &r->times);
   for (auto& tr : tracks_) tr.uv_last_kf = tr.uv;
   tracked_at_last_kf_ = LinkedTracks();
   ++stats_.keyframes;
   ++keyframes_since_scale_;
   r->keyframe = true;
-  r->rescaled = UpdateScale();
 }
 
-void FrontEnd::LocalBundleAdjustment() {
-  // The window: the latest local_ba_keyframes keyframes; keyframes outside it that see the
-  // window's points are held fixed, and so is the map's first keyframe (the gauge).
+std::shared_ptr<const KeyframeView> FrontEnd::MakeView(const Keyframe& kf) const {
+  auto v = std::make_shared<KeyframeView>();
+  v->id = kf.id;
+  v->segment = segment_;
+  v->t = kf.t;
+  v->T_C_W = kf.T_C_W;
+  v->keypoints = kf.features.keypoints;
+  v->descriptors = kf.features.descriptors.clone();
+  v->point_of_feature = kf.point_of_feature;
+  v->p_C.assign(kf.point_of_feature.size(), Eigen::Vector3d::Zero());
+  for (size_t i = 0; i < kf.point_of_feature.size(); ++i) {
+    const MapPoint* p = kf.point_of_feature[i] >= 0 ? map_.point(kf.point_of_feature[i]) : nullptr;
+    if (!p || p->bad) {
+      v->point_of_feature[i] = -1;
+      continue;
+    }
+    v->p_C[i] = kf.T_C_W * p->p_W;
+  }
+  return v;
+}
+
+std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(int keyframe, const BowVector& bow) const {
+  std::vector<std::shared_ptr<const KeyframeView>> refs;
+  if (!vocabulary_ || bow.empty() || o_.reference_keyframes <= 0) return refs;
+  // The keyframes of the local window (this segment's latest) are the new keyframe's neighbours,
+  // not places to recognise; as in ORB-SLAM, a candidate must score at least as well as the least
+  // similar of them (an adaptive threshold, so no absolute score is tuned).
+  std::set<int> recent;
+  double min_score = 1.0;
+  const auto& kfs = map_.keyframes();
+  for (auto it = kfs.rbegin(); it != kfs.rend() && static_cast<int>(recent.size()) <= o_.local_ba_keyframes; ++it) {
+    recent.insert(it->first);
+    if (it->first == keyframe) continue;
+    if (const BowVector* b = places_.bow(it->first)) min_score = std::min(min_score, Vocabulary::Score(bow, *b));
+  }
+  if (recent.size() <= 1) min_score = 0.0;
+  const auto hits = places_.Query(bow, o_.reference_keyframes, [&](int k) { return !recent.count(k) && k != keyframe; });
+  for (const PlaceMatch& h : hits) {
+    if (h.score < min_score) continue;
+    if (auto v = view(h.keyframe)) refs.push_back(v);
+  }
+  return refs;
+}
+
+std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
+                                                                  std::vector<std::shared_ptr<const KeyframeView>> refs,
+                                                                  bool first_is_sequential) const {
+  auto job = std::make_unique<MappingJob>();
+  job->current = view(keyframe);
+  job->references = std::move(refs);
+  job->first_is_sequential = first_is_sequential;
+  // The bundle adjustment window: the latest local_ba_keyframes keyframes; keyframes outside it
+  // that see the window's points are held fixed, and so is the map's first keyframe (the gauge).
   const auto& kfs = map_.keyframes();
   std::vector<int> window;
   for (auto it = kfs.rbegin(); it != kfs.rend() && static_cast<int>(window.size()) < o_.local_ba_keyframes; ++it) {
     window.push_back(it->first);
   }
-  if (window.size() < 2) return;
+  if (window.size() < 2) return job;
   const int first_kf = kfs.begin()->first;
   std::set<int> in_window(window.begin(), window.end());
   std::set<int> point_ids;
@@ -444,8 +619,8 @@ void FrontEnd::LocalBundleAdjustment() {
       if (mp && !mp->bad) point_ids.insert(p);
     }
   }
-  BaProblem pb;
-  std::map<int, int> pose_index, point_index;
+  BaProblem& pb = job->ba;
+  std::map<int, int> pose_index;
   auto add_pose = [&](int k, bool fixed) {
     auto it = pose_index.find(k);
     if (it != pose_index.end()) return it->second;
@@ -456,17 +631,16 @@ void FrontEnd::LocalBundleAdjustment() {
     return i;
   };
   for (int k : window) add_pose(k, k == first_kf);
-  std::vector<std::pair<int, int>> obs_ids;  // (point id, keyframe id) per observation
   for (int p : point_ids) {
     const MapPoint* mp = map_.point(p);
     const int j = static_cast<int>(pb.points.size());
     pb.points.push_back(mp->p_W);
-    point_index[p] = j;
+    job->points.push_back({p, j});
     for (const auto& o : mp->observations) {
       const bool local = in_window.count(o.keyframe) > 0;
       const int i = add_pose(o.keyframe, !local || o.keyframe == first_kf);
       pb.observations.push_back({i, j, o.x});
-      obs_ids.push_back({p, o.keyframe});
+      job->obs_ids.push_back({p, o.keyframe});
     }
   }
   if (kfs.size() == 2) {
@@ -474,27 +648,107 @@ void FrontEnd::LocalBundleAdjustment() {
     // would otherwise shrink the young map.
     pb.pose_fixed.assign(pb.poses.size(), true);
   }
-  BaOptions bo;
-  bo.focal_px = focal_;
-  bo.huber_px = o_.max_reprojection_px;
-  bo.max_iterations = o_.ba_iterations;
-  SolveBundleAdjustment(&pb, bo);
   for (const auto& [k, i] : pose_index) {
-    if (!pb.pose_fixed[i]) map_.keyframe(k)->T_C_W = pb.poses[i];
+    if (!pb.pose_fixed[i]) job->free_poses.push_back({k, i});
   }
-  for (const auto& [p, j] : point_index) map_.point(p)->p_W = pb.points[j];
+  return job;
+}
+
+void FrontEnd::RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& o, double focal) {
+  auto bundle_adjust = [&] {
+    const auto t0 = Clock::now();
+    if (!job->ba.observations.empty()) {
+      BaOptions bo;
+      bo.focal_px = focal;
+      bo.huber_px = o.max_reprojection_px;
+      bo.max_iterations = o.ba_iterations;
+      SolveBundleAdjustment(&job->ba, bo);
+    }
+    job->ba_ms = Ms(t0, Clock::now());
+  };
+  auto build_constraints = [&] {
+    const auto t0 = Clock::now();
+    if (job->current && !job->references.empty()) {
+      job->constraints = BuildConstraints(camera, *job->current, job->references, job->first_is_sequential,
+                                          o.constraints, o.mode == ExecutionMode::kPmc);
+    }
+    job->constraints_ms = Ms(t0, Clock::now());
+  };
+  if (o.mode == ExecutionMode::kPmc) {
+    tbb::parallel_invoke(bundle_adjust, build_constraints);
+  } else {
+    bundle_adjust();
+    build_constraints();
+  }
+}
+
+void FrontEnd::LaunchMappingJob(std::unique_ptr<MappingJob> job, StageTimes* times) {
+  CollectMappingJob(false, times);
+  job_ = std::move(job);
+  MappingJob* j = job_.get();
+  if (o_.mode == ExecutionMode::kSerial) {
+    const auto t0 = Clock::now();
+    RunMappingJob(j, camera_, o_, focal_);
+    if (times) times->mapping_ms += Ms(t0, Clock::now());
+    return;
+  }
+  job_done_ = std::async(std::launch::async, [this, j] { RunMappingJob(j, camera_, o_, focal_); });
+}
+
+void FrontEnd::CollectMappingJob(bool discard, StageTimes* times) {
+  if (!job_) return;
+  if (job_done_.valid()) {
+    const auto t0 = Clock::now();
+    job_done_.get();
+    if (times) times->mapping_ms += Ms(t0, Clock::now());
+  }
+  std::unique_ptr<MappingJob> job = std::move(job_);
+  ++stats_.jobs;
+  stats_.ba_ms_total += job->ba_ms;
+  stats_.constraints_ms_total += job->constraints_ms;
+  for (const Constraint& c : job->constraints) {
+    if (c.kind == ConstraintKind::kSequential) {
+      ++stats_.sequential;
+      stats_.sequential_verified += c.verified;
+    } else {
+      ++stats_.loop_candidates;
+      stats_.loops_verified += c.verified;
+    }
+    constraints_.push_back(c);
+  }
+  if (discard || job->ba.residual_px.size() != job->ba.observations.size()) return;
+  const BaProblem& pb = job->ba;
+  for (const auto& [k, i] : job->free_poses) {
+    Keyframe* kf = map_.keyframe(k);
+    if (!kf) continue;
+    // The live pose keeps its place relative to the job's keyframe, which the BA moved.
+    if (job->current && k == job->current->id) T_C_W_last_ = T_C_W_last_ * kf->T_C_W.Inverse() * pb.poses[i];
+    kf->T_C_W = pb.poses[i];
+  }
+  for (const auto& [p, j] : job->points) {
+    if (MapPoint* mp = map_.point(p)) mp->p_W = pb.points[j];
+  }
   // Observations that no longer fit are removed; points left with fewer than two are culled.
   int culled = 0;
   for (size_t k = 0; k < pb.observations.size(); ++k) {
     if (pb.residual_px[k] > 2.0 * o_.max_reprojection_px) {
-      MapPoint* mp = map_.point(obs_ids[k].first);
+      MapPoint* mp = map_.point(job->obs_ids[k].first);
+      if (!mp) continue;
       const bool was_bad = mp->bad;
-      map_.RemoveObservation(obs_ids[k].first, obs_ids[k].second);
+      map_.RemoveObservation(job->obs_ids[k].first, job->obs_ids[k].second);
       culled += !was_bad && mp->bad;
     }
   }
   stats_.points_culled += culled;
+  DropBadTracks();
+  // The window's keyframes are seen again as they are now (refined poses and points) by later
+  // constraints; the old snapshots stay valid for any job still holding them.
+  for (const auto& [k, i] : job->free_poses) {
+    if (const Keyframe* kf = map_.keyframe(k)) views_[k] = MakeView(*kf);
+  }
 }
+
+void FrontEnd::Finish() { CollectMappingJob(false, nullptr); }
 
 void FrontEnd::DropBadTracks() {
   std::vector<FeatureTrack> kept;
@@ -512,25 +766,59 @@ void FrontEnd::DropBadTracks() {
 
 bool FrontEnd::UpdateScale() {
   if (!(o_.camera_height_m > 0)) return false;
-  // Until the map is metric, try at every keyframe; then correct drift every 5 keyframes.
-  if (metric_ && keyframes_since_scale_ < 5) return false;
-  // The floor points of the whole map (a well-conditioned plane fit) against the recent keyframes'
-  // heights: measured here, fitting only the recent keyframes' own points was noisier (scale error
-  // 10 % against 6 % on a 60 s default-world drive).
-  std::vector<Eigen::Vector3d> ground, centres;
-  for (const auto& [id, p] : map_.points()) {
-    if (!p.bad && p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
-  }
-  const auto& kfs = map_.keyframes();
-  int n = 0;
-  for (auto it = kfs.rbegin(); it != kfs.rend() && n < 10; ++it, ++n) centres.push_back(it->second.T_C_W.Inverse().translation());
-  auto s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
+  // Until the map is metric, try at every keyframe with the whole (young) map, and scale it all.
+  // Then correct drift every scale_every keyframes, locally: monocular scale drifts slowly, so the
+  // old part of a metric map stays right and only the latest keyframes are off. Their scale is
+  // seen in the floor points made since the oldest of them (points triangulated at the drifted
+  // scale lie s times too far below the cameras); the correction scales those keyframes and
+  // points about the oldest one's centre, so the trajectory stays continuous there.
+  if (metric_ && keyframes_since_scale_ < o_.scale_every) return false;
   keyframes_since_scale_ = 0;
+  const auto& kfs = map_.keyframes();
+  std::vector<int> recent;
+  for (auto it = kfs.rbegin(); it != kfs.rend() && static_cast<int>(recent.size()) < o_.scale_keyframes; ++it) {
+    recent.push_back(it->first);
+  }
+  if (recent.empty()) return false;
+  const int pivot = metric_ ? recent.back() : kfs.begin()->first;
+  auto first_seen = [](const MapPoint& p) {
+    int k = std::numeric_limits<int>::max();
+    for (const auto& o : p.observations) k = std::min(k, o.keyframe);
+    return k;
+  };
+  std::vector<Eigen::Vector3d> ground, centres;
+  std::vector<int> moved_points;
+  for (const auto& [id, p] : map_.points()) {
+    if (p.bad || first_seen(p) < pivot) continue;
+    moved_points.push_back(id);
+    if (p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
+  }
+  for (int k : recent) centres.push_back(map_.keyframe(k)->T_C_W.Inverse().translation());
+  auto s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
   if (!s) return false;
-  // A metric map is corrected only when it drifted by more than 2 %.
-  if (metric_ && std::abs(s->scale - 1.0) < 0.02) return false;
-  map_.Scale(s->scale);
-  T_C_W_last_ = SE3(T_C_W_last_.rotation(), T_C_W_last_.translation() * s->scale);
+  if (!metric_) {
+    map_.Scale(s->scale);
+    T_C_W_last_ = SE3(T_C_W_last_.rotation(), T_C_W_last_.translation() * s->scale);
+  } else {
+    // A metric map is corrected only when the latest part drifted by more than 2 %.
+    if (std::abs(s->scale - 1.0) < 0.02) return false;
+    const Eigen::Vector3d c = map_.keyframe(pivot)->T_C_W.Inverse().translation();
+    auto rescale_pose = [&](const SE3& T_C_W) {
+      const Eigen::Vector3d centre = c + s->scale * (T_C_W.Inverse().translation() - c);
+      return SE3(T_C_W.rotation(), -(T_C_W.rotation() * centre));
+    };
+    for (int k : recent) {
+      if (k == pivot) continue;
+      Keyframe* kf = map_.keyframe(k);
+      kf->T_C_W = rescale_pose(kf->T_C_W);
+    }
+    for (int id : moved_points) {
+      MapPoint* p = map_.point(id);
+      p->p_W = c + s->scale * (p->p_W - c);
+      p->reference_distance *= s->scale;
+    }
+    T_C_W_last_ = rescale_pose(T_C_W_last_);
+  }
   velocity_ = SE3(velocity_.rotation(), velocity_.translation() * s->scale);
   metric_ = true;
   ++stats_.rescales;
@@ -561,6 +849,8 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
     ++frame_index_;
     return r;
   }
+  // The last keyframe's mapping job is applied at a fixed frame after it (see ExecutionMode).
+  if (job_ && frame_index_ >= job_->apply_at_frame) CollectMappingJob(false, &r.times);
   const auto t0 = Clock::now();
   SE3 T;
   std::string why;
@@ -592,11 +882,28 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
     linked += tr.point >= 0;
   }
   r.flow_px = MedianOf(flow);
-  const bool layer1 = r.flow_px > o_.keyframe_flow * gray.cols || linked < o_.keyframe_tracked_ratio * tracked_at_last_kf_ ||
-                      r.state == TrackingState::kWeak;
+  const bool needed = linked < o_.keyframe_tracked_ratio * tracked_at_last_kf_ || r.state == TrackingState::kWeak;
+  const bool layer1 = r.flow_px > o_.keyframe_flow * gray.cols || needed;
   if (layer1) {
     ++stats_.layer1_passed;
-    MakeKeyframe(gray, t, ground_mask, &r);
+    // Layer 2: the frame's global descriptor (bag of words) against every keyframe.
+    const auto t1 = Clock::now();
+    Features features = DetectGridOrb(gray, o_.features);
+    BowVector bow = vocabulary_ ? vocabulary_->Transform(features.descriptors) : BowVector{};
+    bool novel = true;
+    if (vocabulary_ && !needed) {
+      const auto best = places_.Query(bow, 1);
+      novel = best.empty() || best.front().score < o_.layer2_max_similarity;
+    }
+    r.times.descriptor_ms = Ms(t1, Clock::now());
+    stats_.descriptor_ms_total += r.times.descriptor_ms;
+    if (novel) {
+      MakeKeyframe(gray, t, ground_mask, std::move(features), std::move(bow), &r);
+    } else {
+      ++stats_.layer2_rejected;
+      r.layer2_rejected = true;
+      for (auto& tr : tracks_) tr.uv_last_kf = tr.uv;  // the flow test restarts from this frame
+    }
   } else {
     ++stats_.layer1_rejected;
   }

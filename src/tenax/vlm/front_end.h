@@ -13,6 +13,9 @@
 // Each frame's state is ok, weak or lost, with a reason. After a loss the front-end starts a new
 // map (a new segment); the back-end (submaps) builds on that.
 
+#include <future>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,14 +25,28 @@
 #include "tenax/camera/pinhole_camera.h"
 #include "tenax/geometry/se3.h"
 #include "tenax/vlm/bundle_adjustment.h"
+#include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/features.h"
+#include "tenax/vlm/keyframe_database.h"
 #include "tenax/vlm/map.h"
 #include "tenax/vlm/two_view.h"
+#include "tenax/vlm/vocabulary.h"
 
 namespace tenax {
 
 enum class TrackingState { kInitializing, kOk, kWeak, kLost };
 const char* TrackingStateName(TrackingState s);
+
+// Where the keyframe work runs (paper Table 4). In every mode the mapping job of keyframe k (local
+// bundle adjustment and the constraints) reads a snapshot taken when k is made, and its result is
+// applied when keyframe k+1 is made (or at Finish): the three modes compute the same thing and
+// differ only in time.
+//   serial: the job runs at once on the tracking thread;
+//   pfb:    on a back-end thread while tracking goes on (front-end and back-end in parallel);
+//   pmc:    pfb, and within the job the bundle adjustment and each constraint run in parallel (oneTBB).
+enum class ExecutionMode { kSerial, kPfb, kPmc };
+const char* ExecutionModeName(ExecutionMode m);
+std::optional<ExecutionMode> ParseExecutionMode(const std::string& name);
 
 struct FrontEndOptions {
   FeatureOptions features;
@@ -53,15 +70,31 @@ struct FrontEndOptions {
   double max_reprojection_px = 3.0;    // a new point's and a BA observation's limit
   int local_ba_keyframes = 8;
   int ba_iterations = 8;
+  // Layer 2 (needs a vocabulary): a frame that passed layer 1 on flow distance alone does not
+  // become a keyframe when its bag of words scores at least this against some keyframe (that view
+  // is already in the map); it then becomes the flow reference instead. Frames sent by the
+  // tracked-ratio or weak-tracking tests are never turned away (tracking needs them).
+  double layer2_max_similarity = 0.5;
+  int reference_keyframes = 3;         // K: loop candidates per keyframe from place recognition
+  ConstraintOptions constraints;
+  ExecutionMode mode = ExecutionMode::kSerial;
+  // A keyframe's mapping job is applied this many frames after it (after that frame's KLT, before
+  // its pose), in every mode: the back-end thread has that long before tracking waits for it.
+  int mapping_delay_frames = 1;
   double camera_height_m = 0.0;        // > 0: make the map metric from the floor (needs masks)
   int min_ground_points = 40;
+  int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
+  int scale_every = 5;                 // keyframes between scale checks once the map is metric
   // Frames darker / brighter than these means, or with less texture (grey-level standard
   // deviation), are marked lost at once.
   double min_mean = 8.0, max_mean = 247.0, min_stddev = 4.0;
 };
 
 struct StageTimes {
-  double klt_ms = 0, pose_ms = 0, keyframe_ms = 0, ba_ms = 0, init_ms = 0;
+  double klt_ms = 0, pose_ms = 0, init_ms = 0;
+  double descriptor_ms = 0;  // layer 2: ORB features and bag of words of a frame that passed layer 1
+  double keyframe_ms = 0;    // triangulation, new tracks, place-recognition query, job snapshot
+  double mapping_ms = 0;     // on this thread: the job itself (serial) or waiting for it (pfb/pmc)
 };
 
 struct TrackResult {
@@ -72,6 +105,8 @@ struct TrackResult {
   bool keyframe = false;
   bool initialized_now = false;
   bool rescaled = false;      // the map was made metric (or corrected) at this frame
+  bool layer2_rejected = false;
+  int references = 0;         // loop candidates sent to the constraint builder
   int tracked = 0;            // map points followed by KLT into this frame
   int inliers = 0;
   double flow_px = 0.0;       // median flow since the last keyframe
@@ -82,6 +117,12 @@ struct FrontEndStats {
   int frames = 0, keyframes = 0, initializations = 0, losses = 0, bad_frames = 0;
   int layer1_rejected = 0;  // frames the flow test turned away (no further keyframe work)
   int layer1_passed = 0;
+  int layer2_rejected = 0;  // frames the global-descriptor test turned away
+  double descriptor_ms_total = 0.0;  // spent on layer-2 descriptors
+  // Mapping jobs (local BA + constraints), wherever they ran.
+  int jobs = 0;
+  double ba_ms_total = 0.0, constraints_ms_total = 0.0;
+  int sequential = 0, sequential_verified = 0, loop_candidates = 0, loops_verified = 0;
   int points_created = 0, points_culled = 0;
   int rescales = 0;
   double last_scale_factor = 1.0;
@@ -89,11 +130,22 @@ struct FrontEndStats {
 
 class FrontEnd {
  public:
-  FrontEnd(const PinholeCamera& camera, FrontEndOptions options);
+  // Without a vocabulary there is no layer 2 and no place recognition (sequential constraints only).
+  FrontEnd(const PinholeCamera& camera, FrontEndOptions options, std::shared_ptr<const Vocabulary> vocabulary = nullptr);
+  ~FrontEnd();
+  FrontEnd(const FrontEnd&) = delete;
+  FrontEnd& operator=(const FrontEnd&) = delete;
 
   // One frame: 8-bit gray at the calibration's size, its time, optional ground mask (255 = floor).
   TrackResult Track(const cv::Mat& gray, double t, const cv::Mat& ground_mask = cv::Mat());
+  // Waits for the last keyframe's mapping job and applies it (call at the end of a sequence).
+  void Finish();
 
+  // Every constraint built so far (sequential and loop, verified or not), in keyframe order.
+  const std::vector<Constraint>& constraints() const { return constraints_; }
+  const KeyframeDatabase& places() const { return places_; }
+  // The snapshot of any keyframe made so far, of any segment; nullptr if unknown.
+  std::shared_ptr<const KeyframeView> view(int keyframe) const;
   const Map& map() const { return map_; }
   const FrontEndStats& stats() const { return stats_; }
   const PinholeCamera& camera() const { return camera_; }
@@ -109,14 +161,37 @@ class FrontEnd {
     cv::Point2f uv_last_kf;  // where it was at the last keyframe, or where it began (layer 1 flow)
   };
 
+  // Local bundle adjustment and constraints of one keyframe, on snapshots (see ExecutionMode).
+  struct MappingJob {
+    BaProblem ba;
+    std::vector<std::pair<int, int>> free_poses;  // (keyframe id, index in ba.poses)
+    std::vector<std::pair<int, int>> points;      // (point id, index in ba.points)
+    std::vector<std::pair<int, int>> obs_ids;     // (point id, keyframe id) per ba observation
+    std::shared_ptr<const KeyframeView> current;
+    std::vector<std::shared_ptr<const KeyframeView>> references;  // [0] the last keyframe, if any
+    bool first_is_sequential = false;
+    int apply_at_frame = 0;
+    std::vector<Constraint> constraints;
+    double ba_ms = 0.0, constraints_ms = 0.0;
+  };
+
   std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
   void TrackKlt(const std::vector<cv::Mat>& pyramid, const cv::Mat& gray, StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
   void StartInitialization(const cv::Mat& gray, double t);
   bool EstimatePose(SE3* T_C_W, int* inliers, std::string* reason);
-  void MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult* r);
+  void MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
+                    TrackResult* r);
+  void AttachTracksToFeatures(Keyframe* kf, const cv::Mat& gray);
   void AddNewTracks(const Keyframe& kf);
-  void LocalBundleAdjustment();
+  std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
+  std::vector<std::shared_ptr<const KeyframeView>> ReferenceKeyframes(int keyframe, const BowVector& bow) const;
+  std::unique_ptr<MappingJob> PrepareMappingJob(int keyframe, std::vector<std::shared_ptr<const KeyframeView>> refs,
+                                                bool first_is_sequential) const;
+  static void RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& options, double focal);
+  void LaunchMappingJob(std::unique_ptr<MappingJob> job, StageTimes* times);
+  // Waits for the pending job; applies its BA result to the map unless `discard`; keeps its constraints.
+  void CollectMappingJob(bool discard, StageTimes* times);
   bool UpdateScale();
   void DropBadTracks();
   int LinkedTracks() const;  // tracks that follow a map point
@@ -126,6 +201,12 @@ class FrontEnd {
 
   PinholeCamera camera_;
   FrontEndOptions o_;
+  std::shared_ptr<const Vocabulary> vocabulary_;
+  KeyframeDatabase places_;
+  std::map<int, std::shared_ptr<const KeyframeView>> views_;
+  std::vector<Constraint> constraints_;
+  std::unique_ptr<MappingJob> job_;
+  std::future<void> job_done_;
   double focal_ = 500.0;
   Map map_;
   FrontEndStats stats_;

@@ -88,7 +88,10 @@ std::vector<int> Map::Covisible(int id, int min_shared) const {
 }
 
 void Map::Scale(double s) {
-  for (auto& [id, p] : points_) p.p_W *= s;
+  for (auto& [id, p] : points_) {
+    p.p_W *= s;
+    p.reference_distance *= s;
+  }
   for (auto& [id, k] : keyframes_) k.T_C_W = SE3(k.T_C_W.rotation(), k.T_C_W.translation() * s);
 }
 

@@ -24,6 +24,11 @@ struct PointObservation {
 struct MapPoint {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   cv::Mat descriptor;  // 1 x 32, CV_8U
+  // The pyramid level of the corner the point was made from, and its distance from that camera:
+  // other keyframes describe the point at the level its distance predicts (as ORB-SLAM's
+  // PredictScale), so that its descriptors stay comparable.
+  int octave = 0;
+  double reference_distance = 0.0;
   std::vector<PointObservation> observations;
   int ground_votes = 0;  // observations whose pixel the ground mask called floor
   bool bad = false;

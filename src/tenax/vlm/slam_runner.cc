@@ -12,6 +12,7 @@
 #include "tenax/common/event_log.h"
 #include "tenax/common/atomic_file.h"
 #include "tenax/common/progress.h"
+#include "tenax/common/shipped_file.h"
 #include "tenax/common/yaml_fields.h"
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
@@ -163,15 +164,23 @@ std::optional<double> RecordedCameraHeight(const std::filesystem::path& dir) {
 }
 
 Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const std::filesystem::path& out) {
-  if (o.mode != "serial") {
-    return Error{"--mode " + o.mode + ": only 'serial' is available so far (pfb and pmc come with the back-end threads)"};
+  std::shared_ptr<const Vocabulary> vocabulary;
+  std::string vocabulary_path;
+  if (!o.vocabulary.empty()) {
+    vocabulary_path = FindShippedFile(o.vocabulary).string();
+    auto v = Vocabulary::Load(vocabulary_path);
+    if (!v) return v.error();
+    vocabulary = std::make_shared<const Vocabulary>(std::move(*v));
   }
   if (auto s = EnsureDirectory(out / "plots"); !s) return s.error();
   EventLog events;
   if (auto s = events.Open(out / "events.jsonl"); !s) return s.error();
-  FrontEnd fe(source.camera(), o.front_end);
-  events.Write(0.0, "run_start", {{"command", "slam"}, {"dataset", o.dataset_name}, {"mode", o.mode},
-                                  {"camera_height_m", o.front_end.camera_height_m}});
+  const char* mode = ExecutionModeName(o.front_end.mode);
+  FrontEnd fe(source.camera(), o.front_end, vocabulary);
+  events.Write(0.0, "run_start", {{"command", "slam"}, {"dataset", o.dataset_name}, {"mode", mode},
+                                  {"vocabulary", vocabulary_path}, {"camera_height_m", o.front_end.camera_height_m}});
+  size_t constraints_seen = 0;
+  std::map<double, SE3> truth_at;  // ground-truth camera poses by frame time (loop checks)
   Trajectory trajectory;
   std::vector<Sample> samples;
   StageTimes sum;
@@ -200,8 +209,18 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     sum.klt_ms += r.times.klt_ms;
     sum.pose_ms += r.times.pose_ms;
     sum.keyframe_ms += r.times.keyframe_ms;
-    sum.ba_ms += r.times.ba_ms;
+    sum.mapping_ms += r.times.mapping_ms;
+    sum.descriptor_ms += r.times.descriptor_ms;
     sum.init_ms += r.times.init_ms;
+    for (; constraints_seen < fe.constraints().size(); ++constraints_seen) {
+      const Constraint& c = fe.constraints()[constraints_seen];
+      if (c.kind == ConstraintKind::kLoop && c.verified) {
+        const auto from = fe.view(c.from), to = fe.view(c.to);
+        events.Write(f.t, "loop_constraint", {{"from", c.from}, {"to", c.to}, {"inliers", c.inliers},
+                                              {"from_segment", from ? from->segment : -1},
+                                              {"to_segment", to ? to->segment : -1}, {"scale", c.scale}});
+      }
+    }
     ok_frames += r.state == TrackingState::kOk;
     weak_frames += r.state == TrackingState::kWeak;
     if (r.initialized_now) {
@@ -213,6 +232,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
                    {{"reason", r.reason}, {"frame", f.index}, {"segment", r.segment}, {"inliers", r.inliers}});
     }
     last_state = r.state;
+    if (f.T_W_C && !f.gt_position_only) truth_at[f.t] = *f.T_W_C;
     if (r.T_W_C) {
       ++localized;
       trajectory.push_back({f.t, *r.T_W_C});
@@ -224,6 +244,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (o.progress) progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
                                fe.stats().keyframes, r.segment));
   }
+  fe.Finish();
   if (o.progress) progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
                              fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
   if (auto s = WriteTumTrajectory(out / "trajectory.txt", trajectory); !s) return s.error();
@@ -231,12 +252,33 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   for (const auto& [id, kf] : fe.map().keyframes()) keyframes.push_back({kf.t, kf.T_C_W.Inverse()});
   if (auto s = WriteTumTrajectory(out / "keyframes.txt", keyframes); !s) return s.error();
 
+  std::string constraint_lines;
+  for (const Constraint& c : fe.constraints()) {
+    const auto from = fe.view(c.from), to = fe.view(c.to);
+    nlohmann::json j = {{"kind", ConstraintKindName(c.kind)}, {"from", c.from}, {"to", c.to},
+                        {"t_from", from ? from->t : 0.0}, {"t_to", to ? to->t : 0.0}, {"verified", c.verified},
+                        {"matches", c.matches}, {"inliers", c.inliers}, {"rmse_px", c.rmse_px}, {"build_ms", c.build_ms}};
+    if (c.verified) {
+      const Eigen::Vector3d t = c.T_to_from.translation();
+      const Eigen::Quaterniond q = c.T_to_from.rotation();
+      j["T_to_from"] = {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+      j["scale"] = c.scale_known ? nlohmann::json(c.scale) : nlohmann::json(nullptr);
+      std::vector<double> info(c.information.data(), c.information.data() + 36);
+      j["information"] = info;
+    } else {
+      j["reason"] = c.reason;
+    }
+    constraint_lines += j.dump() + "\n";
+  }
+  if (auto s = WriteFileAtomically(out / "constraints.jsonl", constraint_lines); !s) return s.error();
+
   const Evaluation ev = Evaluate(samples, o.front_end.camera_height_m > 0);
   const FrontEndStats& st = fe.stats();
   nlohmann::json m;
   m["command"] = "slam";
   m["dataset"] = o.dataset_name;
-  m["mode"] = o.mode;
+  m["mode"] = mode;
+  m["vocabulary"] = vocabulary_path;
   m["frames"] = n_frames;
   m["frames_localized"] = localized;
   m["frames_ok"] = ok_frames;
@@ -255,16 +297,46 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   const double nf = std::max(1, n_frames);
   m["klt_ms_mean"] = sum.klt_ms / nf;
   m["pose_ms_mean"] = sum.pose_ms / nf;
+  m["descriptor_ms_mean"] = sum.descriptor_ms / nf;
   m["keyframe_ms_mean"] = sum.keyframe_ms / nf;
-  m["local_ba_ms_mean"] = sum.ba_ms / nf;
+  m["mapping_ms_mean"] = sum.mapping_ms / nf;  // on the tracking thread: the job (serial) or the wait
   m["init_ms_mean"] = sum.init_ms / nf;
-  m["keyframe_ms_per_keyframe"] = st.layer1_passed > 0 ? (sum.keyframe_ms + sum.ba_ms) / st.layer1_passed : 0.0;
+  const double jobs = std::max(1, st.jobs);
+  m["mapping_jobs"] = st.jobs;
+  m["local_ba_ms_per_job"] = st.ba_ms_total / jobs;
+  m["constraints_ms_per_job"] = st.constraints_ms_total / jobs;
   m["layer1_passed"] = st.layer1_passed;
   m["layer1_rejected"] = st.layer1_rejected;
-  // What layer 1 saves: every frame it turns away would otherwise pay a keyframe's feature
-  // extraction, triangulation and local BA (the mean cost per keyframe measured in this run).
-  m["layer1_saved_ms_estimate"] =
-      st.layer1_passed > 0 ? st.layer1_rejected * (sum.keyframe_ms + sum.ba_ms) / st.layer1_passed : 0.0;
+  m["layer2_passed"] = st.layer1_passed - st.layer2_rejected;
+  m["layer2_rejected"] = st.layer2_rejected;
+  // What each layer saves, from the mean costs measured in this run: a frame layer 1 turns away
+  // skips the descriptors (ORB + bag of words, the paper's point); a frame layer 2 turns away
+  // skips a keyframe's triangulation, snapshot and mapping job.
+  const double descriptor_ms = st.layer1_passed > 0 ? st.descriptor_ms_total / st.layer1_passed : 0.0;
+  const int made = std::max(1, st.layer1_passed - st.layer2_rejected);
+  const double keyframe_cost_ms = (sum.keyframe_ms + st.ba_ms_total + st.constraints_ms_total) / made;
+  m["descriptor_ms_per_layer1_pass"] = descriptor_ms;
+  m["keyframe_ms_per_keyframe"] = keyframe_cost_ms;
+  m["layer1_saved_ms_estimate"] = st.layer1_rejected * descriptor_ms;
+  m["layer2_saved_ms_estimate"] = st.layer2_rejected * keyframe_cost_ms;
+  m["constraints_sequential"] = st.sequential;
+  m["constraints_sequential_verified"] = st.sequential_verified;
+  m["loop_candidates"] = st.loop_candidates;
+  m["loop_constraints_verified"] = st.loops_verified;
+  // Verified loops checked against the ground truth: the relative rotation (scale-free) within
+  // 5 degrees of the true one.
+  int loops_checked = 0, loops_correct = 0;
+  for (const Constraint& c : fe.constraints()) {
+    if (c.kind != ConstraintKind::kLoop || !c.verified) continue;
+    const auto from = fe.view(c.from), to = fe.view(c.to);
+    if (!from || !to || !truth_at.count(from->t) || !truth_at.count(to->t)) continue;
+    const SE3 truth = truth_at.at(to->t).Inverse() * truth_at.at(from->t);
+    const double err = Eigen::AngleAxisd(truth.rotation().inverse() * c.T_to_from.rotation()).angle();
+    ++loops_checked;
+    loops_correct += err < 5.0 * M_PI / 180.0;
+  }
+  m["loop_constraints_checked"] = loops_checked;
+  m["loop_constraints_correct"] = loops_correct;
   m["metric"] = fe.metric();
   m["camera_height_m"] = o.front_end.camera_height_m;
   m["rescales"] = st.rescales;

@@ -2,8 +2,9 @@
 // `tenax slam`: the VLM front-end over a recorded dataset (or any FrameSource), with the outputs
 // every run writes: trajectory.txt and keyframes.txt (TUM), events.jsonl (initialisation, weak
 // and lost tracking with reasons, bad frames), plots/top_view.png (estimate against ground truth)
-// and metrics.json (frames, keyframes, fps, per-stage times, losses, ATE after Sim(3) alignment,
-// ATE after SE(3) alignment when the map is metric, RPE, scale error).
+// constraints.jsonl (every sequential and loop constraint the builder tried), and metrics.json
+// (frames, keyframes, fps, per-stage times, losses, keyframe layers, constraints, ATE after Sim(3)
+// alignment, ATE after SE(3) alignment when the map is metric, RPE, scale error).
 //
 // After a loss the front-end starts a new map (a segment, in its own frame): the ATE aligns each
 // segment of at least 10 poses on its own and pools the errors (the back-end's submaps will merge
@@ -22,8 +23,10 @@
 namespace tenax {
 
 struct SlamOptions {
-  FrontEndOptions front_end;
-  std::string mode = "serial";  // serial (pfb and pmc arrive with the back-end threads)
+  FrontEndOptions front_end;  // front_end.mode: serial, pfb or pmc
+  // The bag-of-words vocabulary for layer 2 and place recognition (a shipped file is found from
+  // the working folder, the install or the source tree); empty: none (no layer 2, no loops).
+  std::string vocabulary = "models/orb_vocabulary.tnxv";
   bool progress = true;
   std::string dataset_name;     // for metrics.json
 };

@@ -1,0 +1,179 @@
+#include "tenax/vlm/constraint_builder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <unordered_map>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/features2d.hpp>
+#include <tbb/parallel_for.h>
+
+#include "tenax/vlm/bundle_adjustment.h"
+
+namespace tenax {
+namespace {
+
+struct Correspondences {
+  std::vector<Eigen::Vector3d> p_ref;  // in the reference camera's frame
+  std::vector<Eigen::Vector2d> x_cur;  // normalized, in the current keyframe
+  std::vector<int> cur_feature;
+};
+
+// Sequential: the map points both keyframes see.
+Correspondences ByMapPoint(const KeyframeView& cur, const KeyframeView& ref) {
+  std::unordered_map<int, int> ref_feature_of_point;
+  for (size_t i = 0; i < ref.point_of_feature.size(); ++i) {
+    if (ref.point_of_feature[i] >= 0) ref_feature_of_point[ref.point_of_feature[i]] = static_cast<int>(i);
+  }
+  Correspondences c;
+  for (size_t i = 0; i < cur.point_of_feature.size(); ++i) {
+    auto it = ref_feature_of_point.find(cur.point_of_feature[i]);
+    if (cur.point_of_feature[i] < 0 || it == ref_feature_of_point.end()) continue;
+    c.p_ref.push_back(ref.p_C[it->second]);
+    c.cur_feature.push_back(static_cast<int>(i));
+  }
+  return c;
+}
+
+// Loop: the current keyframe's descriptors against the reference's features that carry a point,
+// nearest neighbour with the ratio test, one match per reference feature (the closest).
+Correspondences ByDescriptor(const KeyframeView& cur, const KeyframeView& ref, const ConstraintOptions& o) {
+  Correspondences c;
+  std::vector<int> ref_rows;
+  for (size_t i = 0; i < ref.point_of_feature.size(); ++i) {
+    if (ref.point_of_feature[i] >= 0) ref_rows.push_back(static_cast<int>(i));
+  }
+  if (ref_rows.size() < 2 || cur.descriptors.rows < 2) return c;
+  cv::Mat ref_desc(static_cast<int>(ref_rows.size()), 32, CV_8U);
+  for (size_t k = 0; k < ref_rows.size(); ++k) ref.descriptors.row(ref_rows[k]).copyTo(ref_desc.row(static_cast<int>(k)));
+  cv::BFMatcher matcher(cv::NORM_HAMMING);
+  std::vector<std::vector<cv::DMatch>> knn;
+  matcher.knnMatch(cur.descriptors, ref_desc, knn, 2);
+  std::unordered_map<int, cv::DMatch> best_for_ref;
+  for (const auto& m : knn) {
+    if (m.size() < 2) continue;
+    if (m[0].distance > o.max_descriptor_distance || m[0].distance > o.ratio * m[1].distance) continue;
+    auto it = best_for_ref.find(m[0].trainIdx);
+    if (it == best_for_ref.end() || m[0].distance < it->second.distance) best_for_ref[m[0].trainIdx] = m[0];
+  }
+  std::vector<cv::DMatch> kept;
+  for (const auto& [r, m] : best_for_ref) kept.push_back(m);
+  std::sort(kept.begin(), kept.end(), [](const cv::DMatch& a, const cv::DMatch& b) { return a.queryIdx < b.queryIdx; });
+  for (const auto& m : kept) {
+    c.p_ref.push_back(ref.p_C[ref_rows[m.trainIdx]]);
+    c.cur_feature.push_back(m.queryIdx);
+  }
+  return c;
+}
+
+}  // namespace
+
+const char* ConstraintKindName(ConstraintKind k) { return k == ConstraintKind::kSequential ? "sequential" : "loop"; }
+
+Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
+                           ConstraintKind kind, const ConstraintOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Constraint out;
+  out.kind = kind;
+  out.from = cur.id;
+  out.to = ref.id;
+  auto done = [&](std::string reason) {
+    out.reason = std::move(reason);
+    out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  };
+  Correspondences c = kind == ConstraintKind::kSequential ? ByMapPoint(cur, ref) : ByDescriptor(cur, ref, o);
+  out.matches = static_cast<int>(c.p_ref.size());
+  if (out.matches < o.min_matches) return done(std::to_string(out.matches) + " matches (< " + std::to_string(o.min_matches) + ")");
+  std::vector<cv::Point3f> object;
+  for (size_t i = 0; i < c.p_ref.size(); ++i) {
+    const Eigen::Vector3d& p = c.p_ref[i];
+    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    const cv::Point2f uv = cur.keypoints[c.cur_feature[i]].pt;
+    c.x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
+  }
+  // PnP on normalized coordinates (identity intrinsics), so distortion is handled once.
+  std::vector<cv::Point2f> normalized;
+  for (const auto& x : c.x_cur) normalized.emplace_back(static_cast<float>(x.x()), static_cast<float>(x.y()));
+  const double f = std::max(camera.fx, camera.fy);
+  cv::Mat rvec, tvec;
+  std::vector<int> inliers;
+  const bool ok = cv::solvePnPRansac(object, normalized, cv::Mat::eye(3, 3, CV_64F), cv::Mat(), rvec, tvec, false,
+                                     o.ransac_iterations, static_cast<float>(o.threshold_px / f), 0.99, inliers,
+                                     cv::SOLVEPNP_AP3P);
+  if (!ok || static_cast<int>(inliers.size()) < o.min_inliers) {
+    return done(std::to_string(inliers.size()) + " PnP inliers (< " + std::to_string(o.min_inliers) + ")");
+  }
+  cv::Mat Rcv;
+  cv::Rodrigues(rvec, Rcv);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  cv::cv2eigen(Rcv, R);
+  cv::cv2eigen(tvec, t);
+  SE3 T_cur_ref(R, t);
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector2d> xs;
+  for (int i : inliers) {
+    if ((T_cur_ref * c.p_ref[i]).z() <= 0) continue;  // OpenCV's inlier test ignores depth
+    pts.push_back(c.p_ref[i]);
+    xs.push_back(c.x_cur[i]);
+  }
+  if (static_cast<int>(pts.size()) < o.min_inliers) return done(std::to_string(pts.size()) + " inliers in front of the camera");
+  BaOptions bo;
+  bo.focal_px = f;
+  bo.huber_px = o.threshold_px;
+  std::vector<double> residual;
+  RefinePose(&T_cur_ref, pts, xs, bo, &residual);
+  std::vector<Eigen::Vector3d> in_pts;
+  std::vector<Eigen::Vector2d> in_xs;
+  std::vector<size_t> in_index;
+  double sum2 = 0.0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (residual[i] > o.threshold_px) continue;
+    in_pts.push_back(pts[i]);
+    in_xs.push_back(xs[i]);
+    sum2 += residual[i] * residual[i];
+  }
+  out.inliers = static_cast<int>(in_pts.size());
+  if (out.inliers < o.min_inliers) return done(std::to_string(out.inliers) + " inliers after refinement");
+  out.rmse_px = std::sqrt(sum2 / out.inliers);
+  out.information = PoseInformation(T_cur_ref, in_pts, in_xs, f);
+  out.T_to_from = T_cur_ref.Inverse();
+  // Scale ratio: the depth of each match that is 3-D in both maps, in reference units over current units.
+  std::vector<double> ratios;
+  for (size_t i = 0; i < c.p_ref.size(); ++i) {
+    const int fi = c.cur_feature[i];
+    if (cur.point_of_feature[fi] < 0) continue;
+    const Eigen::Vector3d in_cur = T_cur_ref * c.p_ref[i];
+    const double e = f * (in_cur.head<2>() / in_cur.z() - c.x_cur[i]).norm();
+    const double d_cur = cur.p_C[fi].norm();
+    if (in_cur.z() <= 0 || e > o.threshold_px || d_cur <= 0) continue;
+    ratios.push_back(in_cur.norm() / d_cur);
+  }
+  if (static_cast<int>(ratios.size()) >= o.min_scale_pairs) {
+    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+    out.scale = ratios[ratios.size() / 2];
+    out.scale_known = true;
+  }
+  out.verified = true;
+  return done("");
+}
+
+std::vector<Constraint> BuildConstraints(const PinholeCamera& camera, const KeyframeView& current,
+                                         const std::vector<std::shared_ptr<const KeyframeView>>& references,
+                                         bool first_is_sequential, const ConstraintOptions& options, bool parallel) {
+  std::vector<Constraint> out(references.size());
+  auto build = [&](size_t i) {
+    const ConstraintKind kind = i == 0 && first_is_sequential ? ConstraintKind::kSequential : ConstraintKind::kLoop;
+    out[i] = BuildConstraint(camera, current, *references[i], kind, options);
+  };
+  if (parallel) {
+    tbb::parallel_for(size_t{0}, references.size(), build);
+  } else {
+    for (size_t i = 0; i < references.size(); ++i) build(i);
+  }
+  return out;
+}
+
+}  // namespace tenax

@@ -1,0 +1,81 @@
+#pragma once
+// Multi-constraint building (paper Sec. 4.1, Fig. 5): for a new keyframe, the constraint to the
+// last keyframe and loop-closure constraints to K reference keyframes from place recognition,
+// each geometrically verified, built one after the other or in parallel (oneTBB). Each
+// constraint is a pure function of two immutable keyframe views, so the serial and parallel
+// builds give the same constraints.
+//
+//   std::vector<Constraint> c = BuildConstraints(camera, current, {&last, &ref1, &ref2}, opts, parallel);
+//
+// Verification: 2-D features of the new keyframe matched to 3-D map points of the reference (by
+// shared map point for the sequential constraint, by ORB descriptor — nearest neighbour, ratio
+// test — for a loop), PnP RANSAC, Ceres motion-only refinement of the relative pose; verified
+// when enough inliers remain. The information matrix is JᵀJ of the refinement's pixel residuals
+// (σ = 1 px) in the tangent space of T_Ccur_Cref (rotation as a left perturbation, then
+// translation). The scale ratio between the two maps comes from the depths of matches that are
+// 3-D in both (needed when the two keyframes are in different submaps).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "tenax/camera/pinhole_camera.h"
+#include "tenax/geometry/se3.h"
+
+namespace tenax {
+
+// What the constraint builder needs of one keyframe, copied when the keyframe is made.
+struct KeyframeView {
+  int id = -1;
+  int segment = 0;  // the map (submap) the keyframe belongs to
+  double t = 0.0;
+  SE3 T_C_W;        // in its segment's frame
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;                 // one 32-byte row per keypoint
+  std::vector<int> point_of_feature;   // map point id per keypoint, or -1
+  std::vector<Eigen::Vector3d> p_C;    // per keypoint: the map point in this camera's frame (when >= 0)
+};
+
+enum class ConstraintKind { kSequential, kLoop };
+const char* ConstraintKindName(ConstraintKind k);
+
+struct Constraint {
+  ConstraintKind kind = ConstraintKind::kSequential;
+  int from = -1;  // the new keyframe
+  int to = -1;    // the last keyframe or a reference keyframe
+  bool verified = false;
+  std::string reason;  // why not verified
+  int matches = 0;     // 2-D–3-D correspondences tried
+  int inliers = 0;
+  SE3 T_to_from;       // T_Cref_Ccur, in the reference map's units
+  double scale = 1.0;  // cur-map units -> ref-map units (S_Cref_Ccur = T_to_from with this scale)
+  bool scale_known = false;
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+  double rmse_px = 0.0;
+  double build_ms = 0.0;
+};
+
+struct ConstraintOptions {
+  double ratio = 0.8;           // nearest / second-nearest descriptor distance
+  int max_descriptor_distance = 64;
+  int min_matches = 20;
+  int min_inliers = 30;
+  double threshold_px = 3.0;
+  int ransac_iterations = 200;
+  int min_scale_pairs = 10;
+};
+
+// One constraint from `current` to `reference`.
+Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& current, const KeyframeView& reference,
+                           ConstraintKind kind, const ConstraintOptions& options);
+
+// The sequential constraint to references[0] (when `first_is_sequential`) and loop constraints to
+// the others, in that order; `parallel` builds them concurrently on oneTBB's threads.
+std::vector<Constraint> BuildConstraints(const PinholeCamera& camera, const KeyframeView& current,
+                                         const std::vector<std::shared_ptr<const KeyframeView>>& references,
+                                         bool first_is_sequential, const ConstraintOptions& options, bool parallel);
+
+}  // namespace tenax

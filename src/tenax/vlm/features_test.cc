@@ -1,0 +1,68 @@
+#include "tenax/vlm/features.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace tenax {
+namespace {
+
+// A textured test image: random blobs and lines, smoothed.
+cv::Mat TexturedImage(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> x(0, 639), y(0, 479), g(0, 255), r(3, 25);
+  cv::Mat img(480, 640, CV_8U, cv::Scalar(128));
+  for (int i = 0; i < 400; ++i) cv::circle(img, {x(rng), y(rng)}, r(rng), cv::Scalar(g(rng)), -1);
+  for (int i = 0; i < 100; ++i) cv::line(img, {x(rng), y(rng)}, {x(rng), y(rng)}, cv::Scalar(g(rng)), 2);
+  cv::GaussianBlur(img, img, {3, 3}, 0.8);
+  return img;
+}
+
+int Hamming(const cv::Mat& a, const cv::Mat& b) { return static_cast<int>(cv::norm(a, b, cv::NORM_HAMMING)); }
+
+TEST(Features, DescriptorRowsBelongToTheirKeypoints) {
+  const cv::Mat img = TexturedImage(3);
+  const Features f = DetectGridOrb(img, FeatureOptions{});
+  ASSERT_GT(f.keypoints.size(), 300u);
+  ASSERT_EQ(f.descriptors.rows, static_cast<int>(f.keypoints.size()));
+  // Describing the full-resolution corners again, one by one, gives the same rows.
+  std::vector<cv::Point2f> at;
+  std::vector<int> row;
+  for (size_t i = 0; i < f.keypoints.size(); ++i) {
+    if (f.keypoints[i].octave != 0) continue;
+    at.push_back(f.keypoints[i].pt);
+    row.push_back(static_cast<int>(i));
+  }
+  ASSERT_GT(at.size(), 100u);
+  const Features again = DescribeAt(img, at, FeatureOptions{});
+  ASSERT_GT(again.keypoints.size(), at.size() * 9 / 10);
+  int same = 0;
+  for (size_t k = 0; k < again.keypoints.size(); ++k) {
+    same += Hamming(again.descriptors.row(static_cast<int>(k)), f.descriptors.row(row[again.keypoints[k].class_id])) == 0;
+  }
+  EXPECT_EQ(same, static_cast<int>(again.keypoints.size()));
+}
+
+TEST(Features, TheSamePointInAShiftedImageHasACloseDescriptor) {
+  const cv::Mat img = TexturedImage(4);
+  cv::Mat shifted;
+  const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, 7, 0, 1, -5);
+  cv::warpAffine(img, shifted, M, img.size());
+  const Features f = DetectGridOrb(img, FeatureOptions{});
+  std::vector<cv::Point2f> moved;
+  for (const auto& k : f.keypoints) moved.push_back(k.pt + cv::Point2f(7, -5));
+  const Features g = DescribeAt(shifted, moved, FeatureOptions{});
+  int close = 0, n = 0;
+  for (size_t k = 0; k < g.keypoints.size(); ++k) {
+    const cv::KeyPoint& original = f.keypoints[g.keypoints[k].class_id];
+    if (original.octave != 0) continue;
+    ++n;
+    close += Hamming(g.descriptors.row(static_cast<int>(k)), f.descriptors.row(g.keypoints[k].class_id)) <= 30;
+  }
+  ASSERT_GT(n, 100);
+  EXPECT_GT(close, n * 9 / 10);
+}
+
+}  // namespace
+}  // namespace tenax
