@@ -13,7 +13,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
     double camera_height = -1.0;
-    int max_features = 0;
+    int max_features = 0, threads = 0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("slam", "Monocular visual localization and mapping over a dataset");
@@ -29,6 +29,8 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "the recording's options.yaml if any, else unknown)");
   cmd->add_option("--vocabulary", a->vocabulary, "bag-of-words vocabulary for layer 2 and place recognition, or 'none'")
       ->capture_default_str();
+  cmd->add_option("--threads", a->threads,
+                  "pmc: threads for the parallel constraints and BA (default: the machine's cores - 1)");
   cmd->add_option("--max-features", a->max_features, "ORB features per keyframe at 640x480 (default 1000)");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
@@ -40,6 +42,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       SlamOptions o;
       o.front_end.mode = *ParseExecutionMode(a->mode);
       o.vocabulary = a->vocabulary == "none" ? "" : a->vocabulary;
+      o.front_end.mapping_threads = a->threads;
       o.dataset_name = a->dataset;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
       if (a->camera_height >= 0) {

@@ -65,4 +65,52 @@ TEST(Cli, DatasetCheckReadsSharedSequences) {
             1);
 }
 
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A short simulator recording tracked in each mode: same trajectory, the files every run writes.
+TEST(Cli, SlamModesGiveTheSameTrajectoryAndWriteTheirOutputs) {
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_slam";
+  fs::remove_all(dir);
+  ASSERT_EQ(RunTenax("simulate --seconds 6 --width 320 --height 240 --no-depth --seed 3 --out " + (dir / "rec").string()), 0);
+  std::string first;
+  for (const char* mode : {"serial", "pfb", "pmc"}) {
+    const fs::path out = dir / mode;
+    ASSERT_EQ(RunTenax(std::string("slam --dataset tum:") + (dir / "rec").string() + " --mode " + mode + " --out " + out.string()),
+              0);
+    for (const char* f : {"metrics.json", "events.jsonl", "trajectory.txt", "keyframes.txt", "constraints.jsonl",
+                          "plots/top_view.png"}) {
+      EXPECT_TRUE(fs::exists(out / f)) << mode << ": " << f;
+    }
+    const std::string metrics = ReadText(out / "metrics.json");
+    EXPECT_NE(metrics.find(std::string("\"mode\": \"") + mode + "\""), std::string::npos) << metrics;
+    EXPECT_NE(metrics.find("\"constraints_sequential_verified\""), std::string::npos);
+    const std::string trajectory = ReadText(out / "trajectory.txt");
+    EXPECT_GT(trajectory.size(), 1000u);
+    if (first.empty()) first = trajectory;
+    EXPECT_EQ(trajectory, first) << mode;
+  }
+  EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --mode fast --out " + (dir / "x").string()), 2);
+  EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --vocabulary /nonexistent.tnxv --out " +
+                     (dir / "x").string()),
+            1);
+}
+
+TEST(Cli, VocabularyBuildWritesAVocabularyThatSlamLoads) {
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_vocabulary";
+  fs::remove_all(dir);
+  ASSERT_EQ(RunTenax("simulate --seconds 3 --width 320 --height 240 --no-depth --out " + (dir / "rec").string()), 0);
+  ASSERT_EQ(RunTenax("vocabulary build --images " + (dir / "rec" / "rgb").string() + " --every 3 --branching 4 --levels 3 --out " +
+                     (dir / "v.tnxv").string()),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "v.tnxv"));
+  EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --vocabulary " + (dir / "v.tnxv").string() +
+                     " --out " + (dir / "slam").string()),
+            0);
+  EXPECT_EQ(RunTenax("vocabulary build --out " + (dir / "w.tnxv").string()), 1);  // nothing to train on
+  EXPECT_EQ(RunTenax("vocabulary build --images /nonexistent --out " + (dir / "w.tnxv").string()), 1);
+}
+
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <thread>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -66,6 +67,11 @@ std::shared_ptr<const KeyframeView> FrontEnd::view(int keyframe) const {
 FrontEnd::FrontEnd(const PinholeCamera& camera, FrontEndOptions options, std::shared_ptr<const Vocabulary> vocabulary)
     : camera_(camera), o_(options), vocabulary_(std::move(vocabulary)) {
   focal_ = 0.5 * (camera_.fx + camera_.fy);
+  if (o_.mode == ExecutionMode::kPmc) {
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    const int threads = o_.mapping_threads > 0 ? o_.mapping_threads : std::max(1, cores - 1);
+    arena_ = std::make_unique<tbb::task_arena>(threads);
+  }
   o_.two_view.focal_px = focal_;
   const double w = camera_.width > 0 ? camera_.width : 640.0;
   o_.max_tracks = std::max(100, static_cast<int>(o_.max_tracks * std::min(1.0, w / 640.0)));
@@ -654,7 +660,8 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
   return job;
 }
 
-void FrontEnd::RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& o, double focal) {
+void FrontEnd::RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& o, double focal,
+                             tbb::task_arena* arena) {
   auto bundle_adjust = [&] {
     const auto t0 = Clock::now();
     if (!job->ba.observations.empty()) {
@@ -674,8 +681,8 @@ void FrontEnd::RunMappingJob(MappingJob* job, const PinholeCamera& camera, const
     }
     job->constraints_ms = Ms(t0, Clock::now());
   };
-  if (o.mode == ExecutionMode::kPmc) {
-    tbb::parallel_invoke(bundle_adjust, build_constraints);
+  if (o.mode == ExecutionMode::kPmc && arena) {
+    arena->execute([&] { tbb::parallel_invoke(bundle_adjust, build_constraints); });
   } else {
     bundle_adjust();
     build_constraints();
@@ -688,11 +695,11 @@ void FrontEnd::LaunchMappingJob(std::unique_ptr<MappingJob> job, StageTimes* tim
   MappingJob* j = job_.get();
   if (o_.mode == ExecutionMode::kSerial) {
     const auto t0 = Clock::now();
-    RunMappingJob(j, camera_, o_, focal_);
+    RunMappingJob(j, camera_, o_, focal_, nullptr);
     if (times) times->mapping_ms += Ms(t0, Clock::now());
     return;
   }
-  job_done_ = std::async(std::launch::async, [this, j] { RunMappingJob(j, camera_, o_, focal_); });
+  job_done_ = std::async(std::launch::async, [this, j] { RunMappingJob(j, camera_, o_, focal_, arena_.get()); });
 }
 
 void FrontEnd::CollectMappingJob(bool discard, StageTimes* times) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <tbb/task_arena.h>
 
 #include "tenax/camera/pinhole_camera.h"
 #include "tenax/geometry/se3.h"
@@ -81,6 +82,9 @@ struct FrontEndOptions {
   // A keyframe's mapping job is applied this many frames after it (after that frame's KLT, before
   // its pose), in every mode: the back-end thread has that long before tracking waits for it.
   int mapping_delay_frames = 1;
+  // pmc: threads for the parallel parts of a mapping job; 0 = one fewer than the machine's cores
+  // (the tracking thread keeps one), at least 1.
+  int mapping_threads = 0;
   double camera_height_m = 0.0;        // > 0: make the map metric from the floor (needs masks)
   int min_ground_points = 40;
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
@@ -188,7 +192,8 @@ class FrontEnd {
   std::vector<std::shared_ptr<const KeyframeView>> ReferenceKeyframes(int keyframe, const BowVector& bow) const;
   std::unique_ptr<MappingJob> PrepareMappingJob(int keyframe, std::vector<std::shared_ptr<const KeyframeView>> refs,
                                                 bool first_is_sequential) const;
-  static void RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& options, double focal);
+  static void RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& options, double focal,
+                            tbb::task_arena* arena);
   void LaunchMappingJob(std::unique_ptr<MappingJob> job, StageTimes* times);
   // Waits for the pending job; applies its BA result to the map unless `discard`; keeps its constraints.
   void CollectMappingJob(bool discard, StageTimes* times);
@@ -207,6 +212,7 @@ class FrontEnd {
   std::vector<Constraint> constraints_;
   std::unique_ptr<MappingJob> job_;
   std::future<void> job_done_;
+  std::unique_ptr<tbb::task_arena> arena_;  // pmc
   double focal_ = 500.0;
   Map map_;
   FrontEndStats stats_;

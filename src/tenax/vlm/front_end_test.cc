@@ -1,13 +1,31 @@
 #include "tenax/vlm/front_end.h"
 
+#include <functional>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "tenax/common/shipped_file.h"
 #include "tenax/geometry/alignment.h"
 #include "tenax/sim/sim_frame_source.h"
 
 namespace tenax {
 namespace {
+
+// Feeds every frame of `source` to `fe` (grey, with its ground mask); `each` sees the frame and
+// its result. False if the source failed.
+bool TrackAll(SimulatorFrameSource& source, FrontEnd& fe,
+              const std::function<void(const Frame&, const TrackResult&)>& each = nullptr) {
+  while (true) {
+    auto f = source.Next();
+    if (!f) return false;
+    if (!*f) return true;
+    cv::Mat gray;
+    cv::cvtColor((*f)->image, gray, cv::COLOR_BGR2GRAY);
+    const TrackResult r = fe.Track(gray, (*f)->t, (*f)->ground_mask);
+    if (each) each(**f, r);
+  }
+}
 
 // A short drive in the default world (a forward arc), tracked frame by frame; the estimate is
 // compared with the truth after Sim(3) alignment, and the map's metric scale with 1.
@@ -25,21 +43,15 @@ TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
   std::vector<Eigen::Vector3d> est, truth;
   int lost = 0, ok = 0;
   double path = 0.0;
-  while (true) {
-    auto f = source.Next();
-    ASSERT_TRUE(f);
-    if (!*f) break;
-    cv::Mat gray;
-    cv::cvtColor((*f)->image, gray, cv::COLOR_BGR2GRAY);
-    const TrackResult r = fe.Track(gray, (*f)->t, (*f)->ground_mask);
+  ASSERT_TRUE(TrackAll(source, fe, [&](const Frame& f, const TrackResult& r) {
     lost += r.state == TrackingState::kLost;
     ok += r.state == TrackingState::kOk;
     if (r.T_W_C && fe.metric()) {
-      if (!truth.empty()) path += ((*f)->T_W_C->translation() - truth.back()).norm();
+      if (!truth.empty()) path += (f.T_W_C->translation() - truth.back()).norm();
       est.push_back(r.T_W_C->translation());
-      truth.push_back((*f)->T_W_C->translation());
+      truth.push_back(f.T_W_C->translation());
     }
-  }
+  }));
   EXPECT_EQ(lost, 0);
   EXPECT_GT(ok, 120);
   ASSERT_GT(est.size(), 100u);
@@ -50,6 +62,42 @@ TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
   const double ate = AlignedRmse(est, truth, *S);
   EXPECT_LT(ate, 0.02 * path) << "ATE " << ate << " m over " << path << " m";
   EXPECT_NEAR(S->scale(), 1.0, 0.05);  // the map is metric from the floor
+}
+
+// Keyframe layers: forward, then back over the same stretch with the same heading. The way back
+// repeats views that are keyframes already, so layer 2 (with the shipped vocabulary) turns some
+// of the frames that layer 1 sent away, and fewer keyframes are made than without it.
+TEST(FrontEnd, Layer2TurnsAwayFramesThatRepeatAKeyframesView) {
+  auto run = [](bool with_vocabulary, FrontEndStats* stats) {
+    SimOptions o;
+    o.camera.width = 320;
+    o.camera.height = 240;
+    auto sim = Simulator::Create(*ResolveWorld("default"), o);
+    ASSERT_TRUE(sim) << sim.error().message;
+    SimulatorFrameSource source(std::move(*sim),
+                                std::make_unique<ScriptDriver>(std::vector<DriveSegment>{{0.25, 0.0, 4.0}, {-0.25, 0.0, 4.0}}),
+                                FaultSchedule(), 8.0, nullptr);
+    std::shared_ptr<const Vocabulary> vocabulary;
+    if (with_vocabulary) {
+      auto v = Vocabulary::Load(FindShippedFile("models/orb_vocabulary.tnxv"));
+      ASSERT_TRUE(v) << v.error().message;
+      vocabulary = std::make_shared<const Vocabulary>(std::move(*v));
+    }
+    FrontEndOptions fo;
+    fo.camera_height_m = o.camera.height_m;
+    FrontEnd fe(source.camera(), fo, vocabulary);
+    ASSERT_TRUE(TrackAll(source, fe));
+    fe.Finish();
+    *stats = fe.stats();
+  };
+  FrontEndStats with, without;
+  run(true, &with);
+  run(false, &without);
+  EXPECT_EQ(without.layer2_rejected, 0);
+  EXPECT_GT(with.layer2_rejected, 0);
+  EXPECT_LT(with.keyframes, without.keyframes);
+  EXPECT_EQ(with.layer1_passed, with.keyframes - with.initializations * 2 + with.layer2_rejected);
+  EXPECT_GT(with.sequential_verified, 0);
 }
 
 TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
