@@ -18,6 +18,7 @@ struct Correspondences {
   std::vector<Eigen::Vector3d> p_ref;  // in the reference camera's frame
   std::vector<Eigen::Vector2d> x_cur;  // normalized, in the current keyframe
   std::vector<int> cur_feature;
+  std::vector<int> ref_feature;
 };
 
 // Sequential: the map points both keyframes see.
@@ -32,6 +33,7 @@ Correspondences ByMapPoint(const KeyframeView& cur, const KeyframeView& ref) {
     if (cur.point_of_feature[i] < 0 || it == ref_feature_of_point.end()) continue;
     c.p_ref.push_back(ref.p_C[it->second]);
     c.cur_feature.push_back(static_cast<int>(i));
+    c.ref_feature.push_back(it->second);
   }
   return c;
 }
@@ -63,6 +65,7 @@ Correspondences ByDescriptor(const KeyframeView& cur, const KeyframeView& ref, c
   for (const auto& m : kept) {
     c.p_ref.push_back(ref.p_C[ref_rows[m.trainIdx]]);
     c.cur_feature.push_back(m.queryIdx);
+    c.ref_feature.push_back(ref_rows[m.trainIdx]);
   }
   return c;
 }
@@ -80,6 +83,7 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   out.to = ref.id;
   auto done = [&](std::string reason) {
     out.reason = std::move(reason);
+    if (!out.verified) out.inlier_features.clear();
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };
@@ -114,10 +118,12 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   SE3 T_cur_ref(R, t);
   std::vector<Eigen::Vector3d> pts;
   std::vector<Eigen::Vector2d> xs;
+  std::vector<int> which;  // index into c
   for (int i : inliers) {
     if ((T_cur_ref * c.p_ref[i]).z() <= 0) continue;  // OpenCV's inlier test ignores depth
     pts.push_back(c.p_ref[i]);
     xs.push_back(c.x_cur[i]);
+    which.push_back(i);
   }
   if (static_cast<int>(pts.size()) < o.min_inliers) return done(std::to_string(pts.size()) + " inliers in front of the camera");
   BaOptions bo;
@@ -127,12 +133,12 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   RefinePose(&T_cur_ref, pts, xs, bo, &residual);
   std::vector<Eigen::Vector3d> in_pts;
   std::vector<Eigen::Vector2d> in_xs;
-  std::vector<size_t> in_index;
   double sum2 = 0.0;
   for (size_t i = 0; i < pts.size(); ++i) {
     if (residual[i] > o.threshold_px) continue;
     in_pts.push_back(pts[i]);
     in_xs.push_back(xs[i]);
+    out.inlier_features.emplace_back(c.cur_feature[which[i]], c.ref_feature[which[i]]);
     sum2 += residual[i] * residual[i];
   }
   out.inliers = static_cast<int>(in_pts.size());

@@ -17,6 +17,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -56,6 +57,9 @@ struct Constraint {
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   double rmse_px = 0.0;
   double build_ms = 0.0;
+  // The inlier correspondences as (feature of `from`, feature of `to`) — the same map point seen
+  // by both keyframes (for re-seeding tracks, and for fusing points when maps merge).
+  std::vector<std::pair<int, int>> inlier_features;
 };
 
 struct ConstraintOptions {

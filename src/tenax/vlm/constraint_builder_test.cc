@@ -73,6 +73,10 @@ TEST(ConstraintBuilder, SequentialAndLoopConstraintsRecoverTheRelativePoseAndSca
     ASSERT_TRUE(c.scale_known);
     EXPECT_NEAR(c.scale, 2.0, 0.02);  // current map units -> reference map units
     EXPECT_LT(c.rmse_px, 1.5);
+    ASSERT_EQ(static_cast<int>(c.inlier_features.size()), c.inliers);
+    for (const auto& [f_cur, f_ref] : c.inlier_features) {
+      EXPECT_EQ(s.cur.point_of_feature[f_cur], s.ref.point_of_feature[f_ref]);  // the same scene point
+    }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(c.information);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);  // every direction of the pose is observed
   }
