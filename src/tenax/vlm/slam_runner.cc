@@ -180,6 +180,17 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   events.Write(0.0, "run_start", {{"command", "slam"}, {"dataset", o.dataset_name}, {"mode", mode},
                                   {"vocabulary", vocabulary_path}, {"camera_height_m", o.front_end.camera_height_m}});
   size_t constraints_seen = 0;
+  // Verified loop constraints become events when the front-end has applied their job.
+  auto write_new_loops = [&](double t) {
+    for (; constraints_seen < fe.constraints().size(); ++constraints_seen) {
+      const Constraint& c = fe.constraints()[constraints_seen];
+      if (c.kind != ConstraintKind::kLoop || !c.verified) continue;
+      const auto from = fe.view(c.from), to = fe.view(c.to);
+      events.Write(t, "loop_constraint", {{"from", c.from}, {"to", c.to}, {"inliers", c.inliers},
+                                          {"from_segment", from ? from->segment : -1},
+                                          {"to_segment", to ? to->segment : -1}, {"scale", c.scale}});
+    }
+  };
   std::map<double, SE3> truth_at;  // ground-truth camera poses by frame time (loop checks)
   Trajectory trajectory;
   std::vector<Sample> samples;
@@ -212,15 +223,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     sum.mapping_ms += r.times.mapping_ms;
     sum.descriptor_ms += r.times.descriptor_ms;
     sum.init_ms += r.times.init_ms;
-    for (; constraints_seen < fe.constraints().size(); ++constraints_seen) {
-      const Constraint& c = fe.constraints()[constraints_seen];
-      if (c.kind == ConstraintKind::kLoop && c.verified) {
-        const auto from = fe.view(c.from), to = fe.view(c.to);
-        events.Write(f.t, "loop_constraint", {{"from", c.from}, {"to", c.to}, {"inliers", c.inliers},
-                                              {"from_segment", from ? from->segment : -1},
-                                              {"to_segment", to ? to->segment : -1}, {"scale", c.scale}});
-      }
-    }
+    write_new_loops(f.t);
     ok_frames += r.state == TrackingState::kOk;
     weak_frames += r.state == TrackingState::kWeak;
     if (r.initialized_now) {
@@ -245,6 +248,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
                                fe.stats().keyframes, r.segment));
   }
   fe.Finish();
+  write_new_loops(last_t);
   if (o.progress) progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
                              fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
   if (auto s = WriteTumTrajectory(out / "trajectory.txt", trajectory); !s) return s.error();
