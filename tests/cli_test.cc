@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 namespace {
 namespace fs = std::filesystem;
@@ -75,7 +76,7 @@ TEST(Cli, SlamModesGiveTheSameTrajectoryAndWriteTheirOutputs) {
   const fs::path dir = fs::temp_directory_path() / "tenax_cli_slam";
   fs::remove_all(dir);
   ASSERT_EQ(RunTenax("simulate --seconds 6 --width 320 --height 240 --no-depth --seed 3 --out " + (dir / "rec").string()), 0);
-  std::string first;
+  std::string first, first_constraints;
   for (const char* mode : {"serial", "pfb", "pmc"}) {
     const fs::path out = dir / mode;
     ASSERT_EQ(RunTenax(std::string("slam --dataset tum:") + (dir / "rec").string() + " --mode " + mode + " --out " + out.string()),
@@ -91,6 +92,12 @@ TEST(Cli, SlamModesGiveTheSameTrajectoryAndWriteTheirOutputs) {
     EXPECT_GT(trajectory.size(), 1000u);
     if (first.empty()) first = trajectory;
     EXPECT_EQ(trajectory, first) << mode;
+    // The same constraints, up to the time each took to build.
+    const std::string constraints =
+        std::regex_replace(ReadText(out / "constraints.jsonl"), std::regex("\"build_ms\":[-0-9.e+]+"), "");
+    EXPECT_NE(constraints.find("\"kind\":\"sequential\""), std::string::npos);
+    if (first_constraints.empty()) first_constraints = constraints;
+    EXPECT_EQ(constraints, first_constraints) << mode;
   }
   EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --mode fast --out " + (dir / "x").string()), 2);
   EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --vocabulary /nonexistent.tnxv --out " +
