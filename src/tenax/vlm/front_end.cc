@@ -593,7 +593,12 @@ std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(in
     if (const BowVector* b = places_.bow(it->first)) min_score = std::min(min_score, Vocabulary::Score(bow, *b));
   }
   if (recent.size() <= 1) min_score = 0.0;
-  const auto hits = places_.Query(bow, o_.reference_keyframes, [&](int k) { return !recent.count(k) && k != keyframe; });
+  // Keyframes that share map points with this one are its neighbours too (the sequential chain
+  // and the bundle adjustment already tie them): a loop is a place met again, not a neighbour.
+  std::set<int> neighbours(recent);
+  for (int k : map_.Covisible(keyframe, o_.loop_min_shared_points)) neighbours.insert(k);
+  const auto hits =
+      places_.Query(bow, o_.reference_keyframes, [&](int k) { return !neighbours.count(k) && k != keyframe; });
   for (const PlaceMatch& h : hits) {
     if (h.score < min_score) continue;
     if (auto v = view(h.keyframe)) refs.push_back(v);

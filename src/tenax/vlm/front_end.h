@@ -77,6 +77,7 @@ struct FrontEndOptions {
   // tracked-ratio or weak-tracking tests are never turned away (tracking needs them).
   double layer2_max_similarity = 0.5;
   int reference_keyframes = 3;         // K: loop candidates per keyframe from place recognition
+  int loop_min_shared_points = 15;     // keyframes sharing this many map points are neighbours, not loops
   ConstraintOptions constraints;
   ExecutionMode mode = ExecutionMode::kSerial;
   // A keyframe's mapping job is applied this many frames after it (after that frame's KLT, before
