@@ -2,12 +2,13 @@
 // The monocular SLAM front-end (paper Sec. 4.1): KLT tracking of map points from frame to frame,
 // PnP RANSAC from a constant-velocity prediction and a Ceres motion-only refinement; two-view
 // initialisation; keyframes chosen by the paper's multi-layer test (layer 1: optical-flow distance
-// to the last keyframe; layer 2: the global-descriptor test, in KeyframeSelector); triangulation of
-// new points at each keyframe; local bundle adjustment over the latest keyframes; culling of
-// points that stop fitting. Metric scale from the known camera height over the floor when a ground
-// mask comes with the frames.
+// to the last keyframe; layer 2: the frame's bag of words against every keyframe); triangulation
+// of new points at each keyframe; per keyframe a mapping job — local bundle adjustment and the
+// constraints to the last keyframe and to place-recognition candidates — run as ExecutionMode
+// says; culling of points that stop fitting. Metric scale from the known camera height over the
+// floor when a ground mask comes with the frames.
 //
-//   FrontEnd fe(camera, FrontEndOptions{});
+//   FrontEnd fe(camera, FrontEndOptions{}, vocabulary);
 //   for (frame : frames) { TrackResult r = fe.Track(gray, t, ground_mask); ... }
 //
 // Each frame's state is ok, weak or lost, with a reason. After a loss the front-end starts a new
@@ -40,8 +41,8 @@ const char* TrackingStateName(TrackingState s);
 
 // Where the keyframe work runs (paper Table 4). In every mode the mapping job of keyframe k (local
 // bundle adjustment and the constraints) reads a snapshot taken when k is made, and its result is
-// applied when keyframe k+1 is made (or at Finish): the three modes compute the same thing and
-// differ only in time.
+// applied mapping_delay_frames frames later (or before the next keyframe, or at Finish): the three
+// modes compute the same thing and differ only in time.
 //   serial: the job runs at once on the tracking thread;
 //   pfb:    on a back-end thread while tracking goes on (front-end and back-end in parallel);
 //   pmc:    pfb, and within the job the bundle adjustment and each constraint run in parallel (oneTBB).
