@@ -72,11 +72,11 @@ void ReadDatasetOptions(YamlFields& fields, DatasetOptions* options);
 // Opens "tum:DIR", "euroc:DIR", "kitti:DIR", "images:DIR" or "video:FILE"; a bare DIR is read with
 // the kind named in DIR/FORMAT. Without `camera_file` the calibration is looked up in the dataset:
 // DIR/camera.yaml, KITTI DIR/calib.txt, EuRoC DIR/mav0/cam0/sensor.yaml, FILE's folder/camera.yaml.
-// The folder (or video file) a dataset spec names: "tum:DIR" -> DIR, a bare DIR -> DIR.
-std::filesystem::path DatasetLocation(const std::string& spec);
-
 Result<std::unique_ptr<FrameSource>> OpenDataset(const std::string& spec,
                                                  const std::optional<std::filesystem::path>& camera_file,
                                                  const DatasetOptions& options = {});
+
+// The folder (or video file) a dataset spec names: "tum:DIR" -> DIR, a bare DIR -> DIR.
+std::filesystem::path DatasetLocation(const std::string& spec);
 
 }  // namespace tenax

@@ -5,11 +5,11 @@
 #include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
 #include <opencv2/features2d.hpp>
 #include <tbb/parallel_for.h>
 
 #include "tenax/vlm/bundle_adjustment.h"
+#include "tenax/vlm/pnp.h"
 
 namespace tenax {
 namespace {
@@ -90,40 +90,26 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   Correspondences c = kind == ConstraintKind::kSequential ? ByMapPoint(cur, ref) : ByDescriptor(cur, ref, o);
   out.matches = static_cast<int>(c.p_ref.size());
   if (out.matches < o.min_matches) return done(std::to_string(out.matches) + " matches (< " + std::to_string(o.min_matches) + ")");
-  std::vector<cv::Point3f> object;
   for (size_t i = 0; i < c.p_ref.size(); ++i) {
-    const Eigen::Vector3d& p = c.p_ref[i];
-    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     const cv::Point2f uv = cur.keypoints[c.cur_feature[i]].pt;
     c.x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
   }
-  // PnP on normalized coordinates (identity intrinsics), so distortion is handled once.
-  std::vector<cv::Point2f> normalized;
-  for (const auto& x : c.x_cur) normalized.emplace_back(static_cast<float>(x.x()), static_cast<float>(x.y()));
   const double f = std::max(camera.fx, camera.fy);
-  cv::Mat rvec, tvec;
-  std::vector<int> inliers;
-  const bool ok = cv::solvePnPRansac(object, normalized, cv::Mat::eye(3, 3, CV_64F), cv::Mat(), rvec, tvec, false,
-                                     o.ransac_iterations, static_cast<float>(o.threshold_px / f), 0.99, inliers,
-                                     cv::SOLVEPNP_AP3P);
-  if (!ok || static_cast<int>(inliers.size()) < o.min_inliers) {
-    return done(std::to_string(inliers.size()) + " PnP inliers (< " + std::to_string(o.min_inliers) + ")");
-  }
-  cv::Mat Rcv;
-  cv::Rodrigues(rvec, Rcv);
-  Eigen::Matrix3d R;
-  Eigen::Vector3d t;
-  cv::cv2eigen(Rcv, R);
-  cv::cv2eigen(tvec, t);
-  SE3 T_cur_ref(R, t);
+  PnpOptions po;
+  po.threshold_px = o.threshold_px;
+  po.focal_px = f;
+  po.iterations = o.ransac_iterations;
+  po.method = cv::SOLVEPNP_AP3P;
+  po.min_inliers = o.min_inliers;
+  const PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
+  if (!pnp.ok) return done(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(o.min_inliers) + ")");
+  SE3 T_cur_ref = pnp.T_C_W;
   std::vector<Eigen::Vector3d> pts;
   std::vector<Eigen::Vector2d> xs;
-  std::vector<int> which;  // index into c
-  for (int i : inliers) {
-    if ((T_cur_ref * c.p_ref[i]).z() <= 0) continue;  // OpenCV's inlier test ignores depth
+  const std::vector<int>& which = pnp.inliers;  // index into c
+  for (int i : which) {
     pts.push_back(c.p_ref[i]);
     xs.push_back(c.x_cur[i]);
-    which.push_back(i);
   }
   if (static_cast<int>(pts.size()) < o.min_inliers) return done(std::to_string(pts.size()) + " inliers in front of the camera");
   BaOptions bo;

@@ -14,6 +14,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include "tenax/vlm/ground_scale.h"
+#include "tenax/vlm/pnp.h"
 
 namespace tenax {
 namespace {
@@ -222,7 +223,6 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
     FeatureTrack tr = tracks_[i];
     MapPoint p;
     p.p_W = init->points_C0[i];
-    p.descriptor = ref_features_.descriptors.row(tr.origin_feature).clone();
     p.octave = ref_features_.keypoints[tr.origin_feature].octave;
     p.reference_distance = p.p_W.norm();
     p.ground_votes = IsGround(ref_mask_, ref_features_.keypoints[tr.origin_feature].pt) + IsGround(mask, tr.uv);
@@ -240,18 +240,13 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   kf1->features = DetectGridOrb(gray, o_.features);
   kf1->point_of_feature.assign(kf1->features.keypoints.size(), -1);
   // Bags of words from the detected corners only, as for every frame layer 2 looks at.
-  const BowVector bow1 = vocabulary_ ? vocabulary_->Transform(kf1->features.descriptors) : BowVector{};
+  BowVector bow1 = vocabulary_ ? vocabulary_->Transform(kf1->features.descriptors) : BowVector{};
   AttachTracksToFeatures(kf1, gray);
   // Both keyframes go to place recognition; keyframe 1's job (structure-only BA, the constraint
   // to keyframe 0, loops to older segments) is applied at once: tracking starts on its result.
-  for (int id : {id0, id1}) views_[id] = MakeView(*map_.keyframe(id));
-  const BowVector bow0 = vocabulary_ ? vocabulary_->Transform(map_.keyframe(id0)->features.descriptors) : BowVector{};
-  std::vector<std::shared_ptr<const KeyframeView>> refs = {view(id0)};
-  for (auto& v : ReferenceKeyframes(id1, bow1)) refs.push_back(v);
-  if (vocabulary_) {
-    places_.Add(id0, bow0);
-    places_.Add(id1, bow1);
-  }
+  views_[id0] = MakeView(*map_.keyframe(id0));
+  std::vector<std::shared_ptr<const KeyframeView>> refs = EnterKeyframe(id1, id0, std::move(bow1));
+  if (vocabulary_) places_.Add(id0, vocabulary_->Transform(map_.keyframe(id0)->features.descriptors));
   r.references = static_cast<int>(refs.size()) - 1;
   LaunchMappingJob(PrepareMappingJob(id1, std::move(refs), true), &r.times);
   CollectMappingJob(false, &r.times);
@@ -276,109 +271,84 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
 }
 
 bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
-  std::vector<cv::Point3d> obj;
-  std::vector<cv::Point2d> img;
-  std::vector<int> idx;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> xs;
+  std::vector<int> idx;  // the track of each point
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const FeatureTrack& tr = tracks_[i];
     if (tr.point < 0) continue;
     const MapPoint* p = map_.point(tr.point);
     if (!p || p->bad) continue;
-    const Eigen::Vector2d x = Normalized(tr.uv);
-    obj.emplace_back(p->p_W.x(), p->p_W.y(), p->p_W.z());
-    img.emplace_back(x.x(), x.y());
+    points.push_back(p->p_W);
+    xs.push_back(Normalized(tr.uv));
     idx.push_back(static_cast<int>(i));
   }
   *inliers = 0;
-  if (obj.size() < 6) {
-    *reason = std::to_string(obj.size()) + " map points tracked";
+  if (points.size() < 6) {
+    *reason = std::to_string(points.size()) + " map points tracked";
     return false;
   }
   // RANSAC from minimal samples, without the motion prior (a prior seeding OpenCV's iterative
-  // refinement was seen to converge to poses that put the inliers behind the camera). OpenCV's
-  // reprojection test does not look at depth, so a mirrored pose can "explain" points behind it:
-  // only inliers in front of the camera count. AP3P first; EPnP when AP3P's pose fails that test.
-  const double thr = o_.pnp_threshold_px / focal_;
-  std::vector<Eigen::Vector3d> pts;
-  std::vector<Eigen::Vector2d> xs;
+  // refinement was seen to converge to poses that put the inliers behind the camera), keeping
+  // only inliers in front of the camera (pnp.h). AP3P first; EPnP when AP3P's pose fails that test.
+  PnpOptions po;
+  po.threshold_px = o_.pnp_threshold_px;
+  po.focal_px = focal_;
+  po.min_inliers = o_.weak_inliers;
+  po.recheck_px = o_.pnp_threshold_px;
   SE3 T;
+  std::vector<int> best;
   int ransac_inliers = 0;
   for (const int method : {cv::SOLVEPNP_AP3P, cv::SOLVEPNP_EPNP}) {
-    cv::Mat rvec, tvec, R;
-    std::vector<int> in;
-    const bool ok =
-        cv::solvePnPRansac(obj, img, cv::Mat::eye(3, 3, CV_64F), cv::Mat(), rvec, tvec, false, 100, thr, 0.99, in, method);
-    if (!ok || static_cast<int>(in.size()) < o_.weak_inliers) continue;
-    cv::Rodrigues(rvec, R);
-    Eigen::Matrix3d Re;
-    Eigen::Vector3d te;
-    cv::cv2eigen(R, Re);
-    cv::cv2eigen(tvec, te);
-    const SE3 candidate(Re, te);
-    std::vector<Eigen::Vector3d> cand_pts;
-    std::vector<Eigen::Vector2d> cand_xs;
-    for (int k : in) {
-      const Eigen::Vector3d p(obj[k].x, obj[k].y, obj[k].z), c = candidate * p;
-      const Eigen::Vector2d x(img[k].x, img[k].y);
-      if (c.z() <= 0 || focal_ * (c.head<2>() / c.z() - x).norm() > o_.pnp_threshold_px) continue;
-      cand_pts.push_back(p);
-      cand_xs.push_back(x);
+    po.method = method;
+    PnpInFront r = SolvePnpInFront(points, xs, po);
+    if (!r.ok) continue;
+    ransac_inliers = std::max(ransac_inliers, r.ransac_inliers);
+    if (r.inliers.size() > best.size()) {
+      best.swap(r.inliers);
+      T = r.T_C_W;
     }
-    ransac_inliers = std::max(ransac_inliers, static_cast<int>(in.size()));
-    if (cand_pts.size() > pts.size()) {
-      pts.swap(cand_pts);
-      xs.swap(cand_xs);
-      T = candidate;
-    }
-    if (static_cast<int>(pts.size()) >= o_.ok_inliers) break;
-  }
-  if (static_cast<int>(pts.size()) < o_.weak_inliers) {
-    // RANSAC found no pose with the points in front (a mirrored pose "explained" them, as seen
-    // on near-planar structure while turning): refine the motion model's prediction instead, as
-    // ORB-SLAM's tracking with the motion model does, and keep it if enough points fit.
-    SE3 guess = have_velocity_ ? velocity_ * T_C_W_last_ : T_C_W_last_;
-    std::vector<Eigen::Vector3d> all_pts;
-    std::vector<Eigen::Vector2d> all_xs;
-    for (size_t k = 0; k < obj.size(); ++k) {
-      all_pts.emplace_back(obj[k].x, obj[k].y, obj[k].z);
-      all_xs.emplace_back(img[k].x, img[k].y);
-    }
-    BaOptions bo;
-    bo.focal_px = focal_;
-    bo.huber_px = o_.pnp_threshold_px;
-    bo.max_iterations = 10;
-    std::vector<double> residual;
-    RefinePose(&guess, all_pts, all_xs, bo, &residual);
-    std::vector<Eigen::Vector3d> cand_pts;
-    std::vector<Eigen::Vector2d> cand_xs;
-    for (size_t k = 0; k < all_pts.size(); ++k) {
-      if ((guess * all_pts[k]).z() <= 0 || residual[k] > o_.pnp_threshold_px) continue;
-      cand_pts.push_back(all_pts[k]);
-      cand_xs.push_back(all_xs[k]);
-    }
-    if (cand_pts.size() > pts.size()) {
-      pts.swap(cand_pts);
-      xs.swap(cand_xs);
-      T = guess;
-    }
-  }
-  if (static_cast<int>(pts.size()) < o_.weak_inliers) {
-    *reason = "PnP: " + std::to_string(pts.size()) + " inliers in front of the camera (RANSAC " +
-              std::to_string(ransac_inliers) + " of " + std::to_string(obj.size()) + ")";
-    *inliers = static_cast<int>(pts.size());
-    return false;
+    if (static_cast<int>(best.size()) >= o_.ok_inliers) break;
   }
   BaOptions bo;
   bo.focal_px = focal_;
   bo.huber_px = o_.pnp_threshold_px;
   bo.max_iterations = 10;
-  RefinePose(&T, pts, xs, bo);
+  if (static_cast<int>(best.size()) < o_.weak_inliers) {
+    // RANSAC found no pose with the points in front (a mirrored pose "explained" them, as seen
+    // on near-planar structure while turning): refine the motion model's prediction instead, as
+    // ORB-SLAM's tracking with the motion model does, and keep it if enough points fit.
+    SE3 guess = have_velocity_ ? velocity_ * T_C_W_last_ : T_C_W_last_;
+    std::vector<double> residual;
+    RefinePose(&guess, points, xs, bo, &residual);
+    std::vector<int> fit;
+    for (size_t k = 0; k < points.size(); ++k) {
+      if ((guess * points[k]).z() > 0 && residual[k] <= o_.pnp_threshold_px) fit.push_back(static_cast<int>(k));
+    }
+    if (fit.size() > best.size()) {
+      best.swap(fit);
+      T = guess;
+    }
+  }
+  if (static_cast<int>(best.size()) < o_.weak_inliers) {
+    *reason = "PnP: " + std::to_string(best.size()) + " inliers in front of the camera (RANSAC " +
+              std::to_string(ransac_inliers) + " of " + std::to_string(points.size()) + ")";
+    *inliers = static_cast<int>(best.size());
+    return false;
+  }
+  std::vector<Eigen::Vector3d> in_points;
+  std::vector<Eigen::Vector2d> in_xs;
+  for (int k : best) {
+    in_points.push_back(points[k]);
+    in_xs.push_back(xs[k]);
+  }
+  RefinePose(&T, in_points, in_xs, bo);
   // Re-classify every tracked point against the refined pose; outliers lose their map link.
   int n = 0;
   std::vector<bool> drop(tracks_.size(), false);
   for (size_t k = 0; k < idx.size(); ++k) {
-    const Eigen::Vector3d c = T * Eigen::Vector3d(obj[k].x, obj[k].y, obj[k].z);
-    const double e = c.z() > 0 ? focal_ * (c.head<2>() / c.z() - Eigen::Vector2d(img[k].x, img[k].y)).norm() : 1e9;
+    const Eigen::Vector3d c = T * points[k];
+    const double e = c.z() > 0 ? focal_ * (c.head<2>() / c.z() - xs[k]).norm() : 1e9;
     if (e <= 2.0 * o_.pnp_threshold_px) {
       ++n;
     } else {
@@ -522,7 +492,6 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
     if (ea > o_.max_reprojection_px || eb > o_.max_reprojection_px) continue;
     MapPoint mp;
     mp.p_W = p;
-    mp.descriptor = origin->features.descriptors.row(tr.origin_feature).clone();
     mp.octave = origin->features.keypoints[tr.origin_feature].octave;
     mp.reference_distance = (p - c_origin).norm();
     mp.ground_votes = IsGround(mask, tr.uv);
@@ -538,13 +507,9 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   AddNewTracks(*k);
   // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and
   // loop constraints to the reference keyframes, with the local bundle adjustment.
-  views_[id] = MakeView(*k);
-  std::vector<std::shared_ptr<const KeyframeView>> refs;
-  if (auto last = view(last_kf)) refs.push_back(last);
-  const bool sequential = !refs.empty();
-  for (auto& v : ReferenceKeyframes(id, bow)) refs.push_back(v);
+  const bool sequential = view(last_kf) != nullptr;
+  std::vector<std::shared_ptr<const KeyframeView>> refs = EnterKeyframe(id, last_kf, std::move(bow));
   r->references = static_cast<int>(refs.size()) - (sequential ? 1 : 0);
-  if (vocabulary_) places_.Add(id, std::move(bow));
   auto job = PrepareMappingJob(id, std::move(refs), sequential);
   r->times.keyframe_ms = Ms(t0, Clock::now());
   job->apply_at_frame = frame_index_ + o_.mapping_delay_frames;
@@ -555,6 +520,15 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   ++stats_.keyframes;
   ++keyframes_since_scale_;
   r->keyframe = true;
+}
+
+std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::EnterKeyframe(int keyframe, int previous, BowVector bow) {
+  views_[keyframe] = MakeView(*map_.keyframe(keyframe));
+  std::vector<std::shared_ptr<const KeyframeView>> refs;
+  if (auto p = view(previous)) refs.push_back(p);
+  for (auto& v : ReferenceKeyframes(keyframe, bow)) refs.push_back(v);
+  if (vocabulary_) places_.Add(keyframe, std::move(bow));
+  return refs;
 }
 
 std::shared_ptr<const KeyframeView> FrontEnd::MakeView(const Keyframe& kf) const {
@@ -584,13 +558,12 @@ std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(in
   // The keyframes of the local window (this segment's latest) are the new keyframe's neighbours,
   // not places to recognise; as in ORB-SLAM, a candidate must score at least as well as the least
   // similar of them (an adaptive threshold, so no absolute score is tuned).
-  std::set<int> recent;
+  const std::vector<int> latest = map_.LatestKeyframes(o_.local_ba_keyframes + 1);
+  const std::set<int> recent(latest.begin(), latest.end());
   double min_score = 1.0;
-  const auto& kfs = map_.keyframes();
-  for (auto it = kfs.rbegin(); it != kfs.rend() && static_cast<int>(recent.size()) <= o_.local_ba_keyframes; ++it) {
-    recent.insert(it->first);
-    if (it->first == keyframe) continue;
-    if (const BowVector* b = places_.bow(it->first)) min_score = std::min(min_score, Vocabulary::Score(bow, *b));
+  for (int k : latest) {
+    if (k == keyframe) continue;
+    if (const BowVector* b = places_.bow(k)) min_score = std::min(min_score, Vocabulary::Score(bow, *b));
   }
   if (recent.size() <= 1) min_score = 0.0;
   // Keyframes that share map points with this one are its neighbours too (the sequential chain
@@ -616,10 +589,7 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
   // The bundle adjustment window: the latest local_ba_keyframes keyframes; keyframes outside it
   // that see the window's points are held fixed, and so is the map's first keyframe (the gauge).
   const auto& kfs = map_.keyframes();
-  std::vector<int> window;
-  for (auto it = kfs.rbegin(); it != kfs.rend() && static_cast<int>(window.size()) < o_.local_ba_keyframes; ++it) {
-    window.push_back(it->first);
-  }
+  const std::vector<int> window = map_.LatestKeyframes(o_.local_ba_keyframes);
   if (window.size() < 2) return job;
   const int first_kf = kfs.begin()->first;
   std::set<int> in_window(window.begin(), window.end());
@@ -786,13 +756,9 @@ bool FrontEnd::UpdateScale() {
   // points about the oldest one's centre, so the trajectory stays continuous there.
   if (metric_ && keyframes_since_scale_ < o_.scale_every) return false;
   keyframes_since_scale_ = 0;
-  const auto& kfs = map_.keyframes();
-  std::vector<int> recent;
-  for (auto it = kfs.rbegin(); it != kfs.rend() && static_cast<int>(recent.size()) < o_.scale_keyframes; ++it) {
-    recent.push_back(it->first);
-  }
+  const std::vector<int> recent = map_.LatestKeyframes(o_.scale_keyframes);
   if (recent.empty()) return false;
-  const int pivot = metric_ ? recent.back() : kfs.begin()->first;
+  const int pivot = metric_ ? recent.back() : map_.keyframes().begin()->first;
   auto first_seen = [](const MapPoint& p) {
     int k = std::numeric_limits<int>::max();
     for (const auto& o : p.observations) k = std::min(k, o.keyframe);

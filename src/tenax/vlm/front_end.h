@@ -191,6 +191,9 @@ class FrontEnd {
   void AttachTracksToFeatures(Keyframe* kf, const cv::Mat& gray);
   void AddNewTracks(const Keyframe& kf);
   std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
+  // A new keyframe's snapshot and place-recognition entry; returns the views its mapping job
+  // builds constraints to: `previous` (if it exists) first, then the place-recognition candidates.
+  std::vector<std::shared_ptr<const KeyframeView>> EnterKeyframe(int keyframe, int previous, BowVector bow);
   std::vector<std::shared_ptr<const KeyframeView>> ReferenceKeyframes(int keyframe, const BowVector& bow) const;
   std::unique_ptr<MappingJob> PrepareMappingJob(int keyframe, std::vector<std::shared_ptr<const KeyframeView>> refs,
                                                 bool first_is_sequential) const;

@@ -87,6 +87,14 @@ std::vector<int> Map::Covisible(int id, int min_shared) const {
   return out;
 }
 
+std::vector<int> Map::LatestKeyframes(int n) const {
+  std::vector<int> ids;
+  for (auto it = keyframes_.rbegin(); it != keyframes_.rend() && static_cast<int>(ids.size()) < n; ++it) {
+    ids.push_back(it->first);
+  }
+  return ids;
+}
+
 void Map::Scale(double s) {
   for (auto& [id, p] : points_) {
     p.p_W *= s;

@@ -1,6 +1,7 @@
 #pragma once
 // The monocular map the front-end builds: keyframes (pose T_C_W, ORB features, the map points
-// they observe) and map points (position in the map frame W, a descriptor, observations).
+// they observe) and map points (position in the map frame W, observations; their descriptors are
+// those of the keyframes' features that see them).
 // Owned by one thread at a time (the front-end; the back-end later takes snapshots).
 
 #include <map>
@@ -23,7 +24,6 @@ struct PointObservation {
 
 struct MapPoint {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-  cv::Mat descriptor;  // 1 x 32, CV_8U
   // The pyramid level of the corner the point was made from, and its distance from that camera:
   // other keyframes describe the point at the level its distance predicts (as ORB-SLAM's
   // PredictScale), so that its descriptors stay comparable.
@@ -59,6 +59,8 @@ class Map {
   const std::map<int, Keyframe>& keyframes() const { return keyframes_; }
   const std::unordered_map<int, MapPoint>& points() const { return points_; }
   int last_keyframe() const { return keyframes_.empty() ? -1 : keyframes_.rbegin()->first; }
+  // The ids of the latest n keyframes (at most), newest first.
+  std::vector<int> LatestKeyframes(int n) const;
   int good_points() const;
 
   // Keyframes sharing at least `min_shared` points with `id`, most shared first.
