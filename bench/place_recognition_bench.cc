@@ -53,11 +53,10 @@ struct Totals {
   std::vector<Query> all;
 };
 
-void Print(const std::string& name, const Totals& t, int k) {
+void Print(const std::string& name, const Totals& t) {
   const double n = std::max(1, t.with_positive);
   std::printf("%-28s %7d %9d %8.3f %8.3f %9.2f %8.2f\n", name.c_str(), t.queries, t.with_positive, t.top1 / n,
               t.topk / n, t.transform_ms / std::max(1, t.queries), t.query_ms / std::max(1, t.queries));
-  (void)k;
 }
 
 }  // namespace
@@ -163,7 +162,7 @@ int main(int argc, char** argv) {
       db.Add(static_cast<int>(entries.size()), std::move(bow));
       entries.push_back(e);
     }
-    Print(spec, t, top_k);
+    Print(spec, t);
     pooled.queries += t.queries;
     pooled.with_positive += t.with_positive;
     pooled.top1 += t.top1;
@@ -172,7 +171,7 @@ int main(int argc, char** argv) {
     pooled.query_ms += t.query_ms;
     pooled.all.insert(pooled.all.end(), t.all.begin(), t.all.end());
   }
-  Print("pooled", pooled, top_k);
+  Print("pooled", pooled);
   // Precision / recall of the top-1 answer, withheld below a score threshold.
   std::printf("\n%-10s %9s %10s %9s\n", "min score", "answered", "precision", "recall");
   for (double tau : {0.0, 0.02, 0.04, 0.06, 0.08, 0.10, 0.15, 0.20}) {
