@@ -12,8 +12,10 @@ namespace tenax::app {
 void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
-    double camera_height = -1.0;
+    std::string submaps = "on", loops = "switchable";
+    double camera_height = -1.0, false_loops = 0.0;
     int max_features = 0, threads = 0;
+    uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("slam", "Monocular visual localization and mapping over a dataset");
@@ -32,6 +34,17 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--threads", a->threads,
                   "pmc: threads for the parallel constraints and BA (default: the machine's cores - 1)");
   cmd->add_option("--max-features", a->max_features, "ORB features per keyframe at 640x480 (default 1000)");
+  cmd->add_option("--submaps", a->submaps,
+                  "on: a new submap at each tracking loss, merged on recognised places; off: one map, relocalisation only")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("--loop-robustness", a->loops, "loop edges in the pose graph: switchable, cauchy or none")
+      ->check(CLI::IsMember({"switchable", "cauchy", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--plant-false-loops", a->false_loops,
+                  "robustness experiment: plant wrong loop constraints as this fraction of all loops (0 to 0.9)")
+      ->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--seed", a->seed, "seed of the planted false loops")->capture_default_str();
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
     *action = [=]() -> int {
@@ -44,6 +57,10 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.vocabulary = a->vocabulary == "none" ? "" : a->vocabulary;
       o.front_end.mapping_threads = a->threads;
       o.dataset_name = a->dataset;
+      o.submaps = a->submaps == "on";
+      o.back_end.graph.loops = *ParseLoopRobustness(a->loops);
+      o.false_loop_fraction = a->false_loops;
+      o.false_loop_seed = a->seed;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
       if (a->camera_height >= 0) {
         o.front_end.camera_height_m = a->camera_height;

@@ -29,7 +29,8 @@ double TickStep(double range) {
 }  // namespace
 
 cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, const std::string& x_label,
-                   const std::string& y_label, double y_min, double y_max, cv::Size size) {
+                   const std::string& y_label, double y_min, double y_max, cv::Size size,
+                   const std::vector<Marker>& markers) {
   cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto& s : series) {
@@ -40,6 +41,7 @@ cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, 
       y1 = std::max(y1, s.y[i]);
     }
   }
+  for (const auto& m : markers) x0 = std::min(x0, m.x), x1 = std::max(x1, m.x);
   if (x0 > x1) x0 = 0, x1 = 1;
   if (y_min < y_max) y0 = y_min, y1 = y_max;
   if (y0 > y1) y0 = 0, y1 = 1;
@@ -62,8 +64,10 @@ cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, 
     cv::putText(img, Format(y), px(x0, y) + cv::Point(-45, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
   }
   cv::rectangle(img, area, ink, 1);
+  for (const auto& m : markers) cv::line(img, px(m.x, y0), px(m.x, y1), m.colour, 1, cv::LINE_AA);
   for (const auto& s : series) {
     for (size_t i = 1; i < s.x.size() && i < s.y.size(); ++i) {
+      if (s.max_gap > 0 && s.x[i] - s.x[i - 1] > s.max_gap) continue;
       cv::line(img, px(s.x[i - 1], s.y[i - 1]), px(s.x[i], s.y[i]), s.colour, 2, cv::LINE_AA);
     }
   }
@@ -76,6 +80,14 @@ cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, 
     if (s.label.empty()) continue;
     cv::line(img, cv::Point(area.x + area.width - 150, ly - 4), cv::Point(area.x + area.width - 125, ly - 4), s.colour, 2);
     cv::putText(img, s.label, cv::Point(area.x + area.width - 118, ly), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+    ly += 18;
+  }
+  std::vector<std::string> shown;
+  for (const auto& m : markers) {
+    if (m.label.empty() || std::find(shown.begin(), shown.end(), m.label) != shown.end()) continue;
+    shown.push_back(m.label);
+    cv::line(img, cv::Point(area.x + area.width - 150, ly - 4), cv::Point(area.x + area.width - 125, ly - 4), m.colour, 1);
+    cv::putText(img, m.label, cv::Point(area.x + area.width - 118, ly), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
     ly += 18;
   }
   return img;

@@ -1,6 +1,7 @@
 #include "tenax/sim/faults.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -15,6 +16,8 @@ std::string Fault::Name() const {
     case Type::kExposure: return "exposure";
     case Type::kDrop: return "drop";
     case Type::kKidnap: return "kidnap";
+    case Type::kSpin: return "spin";
+    case Type::kTextureless: return "textureless";
   }
   return "unknown";
 }
@@ -56,8 +59,16 @@ Result<FaultSchedule> FaultSchedule::Load(const std::filesystem::path& file) {
       f.Get("x", &fault.x);
       f.Get("y", &fault.y);
       f.Get("yaw", &fault.yaw);
+    } else if (type == "spin") {
+      fault.type = Fault::Type::kSpin;
+      f.Get("rate", &fault.rate);
+      if (!(std::abs(fault.rate) > 0 && std::abs(fault.rate) <= 10)) f.Fail("rate", "must be non-zero, at most 10 rad/s");
+    } else if (type == "textureless") {
+      fault.type = Fault::Type::kTextureless;
+      f.Get("residual", &fault.residual);
+      if (!(fault.residual >= 0 && fault.residual < 1)) f.Fail("residual", "must be in [0, 1)");
     } else {
-      f.Fail("type", "unknown fault type '" + type + "' (blackout, blur, exposure, drop, kidnap)");
+      f.Fail("type", "unknown fault type '" + type + "' (blackout, blur, exposure, drop, kidnap, spin, textureless)");
     }
     if (fault.type != Fault::Type::kKidnap) {
       f.Get("duration", &fault.duration);
@@ -94,12 +105,27 @@ int FaultSchedule::ApplyToImage(double t, cv::Mat* bgr) const {
       case Fault::Type::kExposure:
         bgr->convertTo(*bgr, -1, f.gain, 0);
         break;
+      case Fault::Type::kTextureless: {
+        const double progress = std::clamp((t - f.at) / f.duration, 0.0, 1.0);
+        const double contrast = 1.0 - progress * (1.0 - f.residual);
+        const cv::Scalar mean = cv::mean(*bgr);
+        cv::Mat flat(bgr->size(), bgr->type(), mean);
+        cv::addWeighted(*bgr, contrast, flat, 1.0 - contrast, 0.0, *bgr);
+        break;
+      }
       default:
         continue;
     }
     ++applied;
   }
   return applied;
+}
+
+std::optional<double> FaultSchedule::SpinRate(double t) const {
+  for (const auto& f : faults_) {
+    if (f.type == Fault::Type::kSpin && t >= f.at && t < f.at + f.duration) return f.rate;
+  }
+  return std::nullopt;
 }
 
 std::vector<Fault> FaultSchedule::KidnapsBetween(double t0, double t1) const {

@@ -6,9 +6,14 @@
 //     - {type: exposure, at: 40, duration: 2, gain: 0.3}     # brightness times gain
 //     - {type: drop, at: 50, duration: 0.5}                  # frames not delivered
 //     - {type: kidnap, at: 60, x: 1.0, y: -1.0, yaw: 1.57}   # robot carried elsewhere
-// Image faults change only the camera image: ground masks, depth and poses stay the truth.
+//     - {type: spin, at: 70, duration: 1.5, rate: 3.0}       # fast in-place rotation, rad/s
+//     - {type: textureless, at: 80, duration: 2, residual: 0.03}  # view fades to a blank wall
+// Image faults change only the camera image: ground masks, depth and poses stay the truth. A spin
+// overrides the driver's command (the robot really turns); a textureless fault fades the image's
+// contrast linearly to `residual` of itself over its duration, as when driving up to a blank wall.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,12 +24,14 @@
 namespace tenax {
 
 struct Fault {
-  enum class Type { kBlackout, kBlur, kExposure, kDrop, kKidnap } type = Type::kBlackout;
+  enum class Type { kBlackout, kBlur, kExposure, kDrop, kKidnap, kSpin, kTextureless } type = Type::kBlackout;
   double at = 0.0;        // start, simulated seconds
   double duration = 0.0;  // seconds (0 for kidnap)
   double strength = 15;   // blur kernel size in pixels
   double gain = 0.3;      // exposure gain
   double x = 0, y = 0, yaw = 0;  // kidnap destination
+  double rate = 3.0;      // spin: rad/s (sign = direction)
+  double residual = 0.03; // textureless: contrast left at the end
   std::string Name() const;
 };
 
@@ -41,6 +48,8 @@ class FaultSchedule {
   bool Dropped(double t) const;
   // Applies every image fault active at t to `bgr` (in place); returns how many applied.
   int ApplyToImage(double t, cv::Mat* bgr) const;
+  // The turn rate of a spin covering time t, if any.
+  std::optional<double> SpinRate(double t) const;
   // Kidnaps whose time lies in (t0, t1].
   std::vector<Fault> KidnapsBetween(double t0, double t1) const;
   // Faults that start in (t0, t1] and those that end in (t0, t1] (start + duration).

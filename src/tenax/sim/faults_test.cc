@@ -35,6 +35,28 @@ TEST(FaultSchedule, ReadsTheDocumentedExample) {
   EXPECT_EQ(s->ApplyToImage(10.0, &untouched), 0);
 }
 
+TEST(FaultSchedule, SpinTakesTheWheelsAndTexturelessFadesTheContrast) {
+  const auto p = Write("tenax_faults_spin.yaml",
+                       "faults: [{type: spin, at: 5, duration: 1.5, rate: -3}, {type: textureless, at: 10, duration: 2, residual: 0.1}]\n");
+  auto s = FaultSchedule::Load(p);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s->SpinRate(5.5));
+  EXPECT_DOUBLE_EQ(*s->SpinRate(5.5), -3.0);
+  EXPECT_FALSE(s->SpinRate(6.6));
+  cv::Mat img(10, 10, CV_8UC3, cv::Scalar(100, 100, 100));
+  img(cv::Rect(0, 0, 5, 10)).setTo(cv::Scalar(200, 200, 200));  // contrast 100 around the mean 150
+  cv::Mat start = img.clone(), half = img.clone(), end = img.clone();
+  EXPECT_EQ(s->ApplyToImage(10.0, &start), 1);
+  s->ApplyToImage(11.0, &half);
+  s->ApplyToImage(11.999, &end);
+  EXPECT_EQ(start.at<cv::Vec3b>(0, 0)[0], 200);
+  EXPECT_NEAR(half.at<cv::Vec3b>(0, 0)[0] - half.at<cv::Vec3b>(0, 9)[0], 55, 2);  // 1 - 0.5 * 0.9
+  EXPECT_NEAR(end.at<cv::Vec3b>(0, 0)[0] - end.at<cv::Vec3b>(0, 9)[0], 10, 2);
+  auto bad = FaultSchedule::Load(Write("tenax_faults_spin_bad.yaml", "faults:\n  - {type: spin, at: 1, duration: 1, rate: 0}\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("rate"), std::string::npos) << bad.error().message;
+}
+
 TEST(FaultSchedule, UnknownTypeAndMissingFieldsAreErrorsWithLines) {
   auto s = FaultSchedule::Load(Write("tenax_faults_bad.yaml", "faults:\n  - {type: blackout, at: 1, duration: 1}\n  - {type: earthquake, at: 2}\n"));
   ASSERT_FALSE(s);

@@ -67,7 +67,8 @@ Result<std::optional<Frame>> SimulatorFrameSource::Next() {
     }
     // The driver decides from the state at the previous frame; its command drives the robot until
     // this frame is rendered.
-    const Command cmd = driver_->Next(*sim_);
+    Command cmd = driver_->Next(*sim_);
+    if (auto rate = faults_.SpinRate(t_next)) cmd = {0.0, *rate};  // a spin fault takes the wheels
     sim_->SetCommand(cmd.v, cmd.omega);
     last_ = sim_->StepFrame();
     spent_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -79,6 +80,8 @@ Result<std::optional<Frame>> SimulatorFrameSource::Next() {
       nlohmann::json fields = {{"fault", f->Name()}, {"duration", f->duration}};
       if (f->type == Fault::Type::kBlur) fields["strength"] = f->strength;
       if (f->type == Fault::Type::kExposure) fields["gain"] = f->gain;
+      if (f->type == Fault::Type::kSpin) fields["rate"] = f->rate;
+      if (f->type == Fault::Type::kTextureless) fields["residual"] = f->residual;
       log(f->at, "fault_start", fields);
       marks_.push_back({p.x(), p.y(), 1});
     }

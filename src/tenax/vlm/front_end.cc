@@ -111,7 +111,9 @@ std::optional<std::string> FrontEnd::CheckFrame(const cv::Mat& gray, double t) c
 
 void FrontEnd::Reset() {
   CollectMappingJob(/*discard=*/true, nullptr);
+  HandOver(/*all=*/true);
   map_.Clear();
+  init_frames_.clear();
   tracks_.clear();
   initialized_ = false;
   have_velocity_ = false;
@@ -165,6 +167,7 @@ void FrontEnd::StartInitialization(const cv::Mat& gray, double t) {
   ref_frames_ = 0;
   ref_features_ = DetectGridOrb(gray, o_.features);
   tracks_.clear();
+  init_frames_.clear();
   for (size_t i = 0; i < ref_features_.keypoints.size(); ++i) {
     FeatureTrack tr;
     tr.uv = ref_features_.keypoints[i].pt;
@@ -189,6 +192,11 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   std::vector<double> flow;
   for (const auto& tr : tracks_) flow.push_back(cv::norm(tr.uv - tr.uv_last_kf));
   r.flow_px = MedianOf(flow);
+  // The frame's tracks, to localise it in the map once there is one.
+  std::vector<std::pair<int, cv::Point2f>> seen;
+  seen.reserve(tracks_.size());
+  for (const auto& tr : tracks_) seen.push_back({tr.origin_feature, tr.uv});
+  init_frames_.push_back({t, std::move(seen)});
   if (r.flow_px < o_.init_flow * gray.cols) {
     r.reason = "waiting for parallax (median flow " + std::to_string(r.flow_px) + " px)";
     return r;
@@ -259,10 +267,12 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   for (auto& tr : tracks_) tr.uv_last_kf = tr.uv;
   tracked_at_last_kf_ = LinkedTracks();
   r.rescaled = UpdateScale();
+  LocaliseInitialisationFrames(id0);
   r.state = TrackingState::kOk;
   r.initialized_now = true;
   r.keyframe = true;
   r.T_W_C = map_.keyframe(id1)->T_C_W.Inverse();
+  SetReference(&r);
   r.inliers = r.tracked = tracked_at_last_kf_;
   r.reason = std::string(init->used_homography ? "homography" : "essential") + " initialisation, " +
              std::to_string(init->triangulated) + " points, parallax " + std::to_string(init->median_parallax_deg) + " deg";
@@ -565,7 +575,9 @@ std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(in
     if (k == keyframe) continue;
     if (const BowVector* b = places_.bow(k)) min_score = std::min(min_score, Vocabulary::Score(bow, *b));
   }
-  if (recent.size() <= 1) min_score = 0.0;
+  // A segment's first keyframes have no neighbours to compare with (the first is not in the
+  // database yet when the second queries): geometric verification alone decides.
+  if (recent.size() <= 2) min_score = 0.0;
   // Keyframes that share map points with this one are its neighbours too (the sequential chain
   // and the bundle adjustment already tie them): a loop is a place met again, not a neighbour.
   std::set<int> neighbours(recent);
@@ -698,7 +710,12 @@ void FrontEnd::CollectMappingJob(bool discard, StageTimes* times) {
     }
     constraints_.push_back(c);
   }
-  if (discard || job->ba.residual_px.size() != job->ba.observations.size()) return;
+  if (job->current) job_constraints_[job->current->id] = job->constraints;
+  if (discard) return;
+  if (job->ba.residual_px.size() != job->ba.observations.size()) {
+    HandOver(false);
+    return;
+  }
   const BaProblem& pb = job->ba;
   for (const auto& [k, i] : job->free_poses) {
     Keyframe* kf = map_.keyframe(k);
@@ -728,9 +745,189 @@ void FrontEnd::CollectMappingJob(bool discard, StageTimes* times) {
   for (const auto& [k, i] : job->free_poses) {
     if (const Keyframe* kf = map_.keyframe(k)) views_[k] = MakeView(*kf);
   }
+  HandOver(false);
 }
 
-void FrontEnd::Finish() { CollectMappingJob(false, nullptr); }
+void FrontEnd::Finish() {
+  CollectMappingJob(false, nullptr);
+  HandOver(true);
+}
+
+void FrontEnd::HandOver(bool all) {
+  // A metric map whose scale is not known yet may still be rescaled as a whole.
+  if (!all && o_.camera_height_m > 0 && !metric_) return;
+  const std::vector<int> latest = map_.LatestKeyframes(std::max(o_.local_ba_keyframes, o_.scale_keyframes) + 1);
+  const std::set<int> moving(latest.begin(), latest.end());
+  int previous = -1;
+  for (const auto& [id, kf] : map_.keyframes()) {
+    if (id <= handed_over_) {
+      previous = id;
+      continue;
+    }
+    if (!all && moving.count(id)) break;
+    BackEndKeyframe b;
+    b.id = id;
+    const auto v = view(id);
+    b.segment = v ? v->segment : segment_;
+    b.t = kf.t;
+    b.T_C_W = kf.T_C_W;
+    b.metric = metric_;
+    if (const Keyframe* prev = previous >= 0 ? map_.keyframe(previous) : nullptr) {
+      b.previous = previous;
+      b.T_Cprev_W = prev->T_C_W;
+    }
+    std::vector<double> depth;
+    for (int p : kf.points) {
+      const MapPoint* mp = map_.point(p);
+      if (!mp || mp->bad) continue;
+      const double z = (kf.T_C_W * mp->p_W).z();
+      if (z > 0) depth.push_back(z);
+    }
+    b.median_depth = depth.empty() ? 1.0 : MedianOf(depth);
+    if (auto it = job_constraints_.find(id); it != job_constraints_.end()) {
+      b.constraints = std::move(it->second);
+      job_constraints_.erase(it);
+    }
+    completed_.push_back(std::move(b));
+    handed_over_ = id;
+    previous = id;
+  }
+}
+
+std::vector<BackEndKeyframe> FrontEnd::TakeCompletedKeyframes() {
+  std::vector<BackEndKeyframe> out;
+  out.swap(completed_);
+  return out;
+}
+
+std::vector<FrontEnd::LateFrame> FrontEnd::TakeLateFrames() {
+  std::vector<LateFrame> out;
+  out.swap(late_);
+  return out;
+}
+
+void FrontEnd::SetReference(TrackResult* r) const {
+  if (!r->T_W_C) return;
+  const int k = map_.last_keyframe();
+  const Keyframe* kf = map_.keyframe(k);
+  if (!kf) return;
+  r->reference_keyframe = k;
+  r->T_K_C = kf->T_C_W * *r->T_W_C;
+}
+
+void FrontEnd::LocaliseInitialisationFrames(int keyframe0) {
+  // The frames between the initialisation's two views followed the same tracks; the tracks that
+  // became map points locate them in the new map (PnP in front of the camera, then refinement).
+  std::map<int, int> point_of_reference_feature;
+  for (const auto& tr : tracks_) {
+    if (tr.point >= 0 && tr.origin_feature >= 0 && tr.origin_kf < 0) point_of_reference_feature[tr.origin_feature] = tr.point;
+  }
+  const Keyframe* k0 = map_.keyframe(keyframe0);
+  if (!k0) return;
+  PnpOptions po;
+  po.threshold_px = o_.pnp_threshold_px;
+  po.focal_px = focal_;
+  po.min_inliers = o_.weak_inliers;
+  po.recheck_px = o_.pnp_threshold_px;
+  BaOptions bo;
+  bo.focal_px = focal_;
+  bo.huber_px = o_.pnp_threshold_px;
+  bo.max_iterations = 10;
+  // The last stored frame is the one that initialised (its pose is keyframe 1's).
+  for (size_t f = 0; f + 1 < init_frames_.size(); ++f) {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<Eigen::Vector2d> xs;
+    for (const auto& [feature, uv] : init_frames_[f].second) {
+      auto it = point_of_reference_feature.find(feature);
+      if (it == point_of_reference_feature.end()) continue;
+      const MapPoint* mp = map_.point(it->second);
+      if (!mp || mp->bad) continue;
+      points.push_back(mp->p_W);
+      xs.push_back(Normalized(uv));
+    }
+    if (static_cast<int>(points.size()) < o_.weak_inliers) continue;
+    po.method = cv::SOLVEPNP_AP3P;
+    PnpInFront pnp = SolvePnpInFront(points, xs, po);
+    if (!pnp.ok || static_cast<int>(pnp.inliers.size()) < o_.weak_inliers) continue;
+    std::vector<Eigen::Vector3d> in_points;
+    std::vector<Eigen::Vector2d> in_xs;
+    for (int k : pnp.inliers) {
+      in_points.push_back(points[k]);
+      in_xs.push_back(xs[k]);
+    }
+    SE3 T = pnp.T_C_W;
+    RefinePose(&T, in_points, in_xs, bo);
+    LateFrame lf;
+    lf.t = init_frames_[f].first;
+    lf.segment = segment_;
+    lf.reference_keyframe = keyframe0;
+    lf.T_W_C = T.Inverse();
+    lf.T_K_C = k0->T_C_W * lf.T_W_C;
+    late_.push_back(lf);
+    ++stats_.late_frames;
+  }
+  init_frames_.clear();
+}
+
+bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
+  ++stats_.relocalization_attempts;
+  r->state = TrackingState::kLost;
+  if (!vocabulary_) {
+    r->reason = "lost; relocalisation needs a vocabulary";
+    return false;
+  }
+  // The frame as a keyframe view without points, matched by descriptor to the map's keyframes
+  // that place recognition proposes, each verified as a loop constraint is.
+  Features f = DetectGridOrb(gray, o_.features);
+  const BowVector bow = vocabulary_->Transform(f.descriptors);
+  KeyframeView query;
+  query.keypoints = f.keypoints;
+  query.descriptors = f.descriptors;
+  query.point_of_feature.assign(f.keypoints.size(), -1);
+  query.p_C.assign(f.keypoints.size(), Eigen::Vector3d::Zero());
+  const auto hits = places_.Query(bow, o_.relocalization_candidates, [&](int k) { return map_.keyframe(k) != nullptr; });
+  Constraint best;
+  std::shared_ptr<const KeyframeView> best_view;
+  for (const PlaceMatch& h : hits) {
+    auto v = view(h.keyframe);
+    if (!v) continue;
+    Constraint c = BuildConstraint(camera_, query, *v, ConstraintKind::kLoop, o_.constraints);
+    if (c.verified && c.inliers > best.inliers) {
+      best = std::move(c);
+      best_view = v;
+    }
+  }
+  if (!best_view) {
+    r->reason = "lost; relocalisation: none of " + std::to_string(hits.size()) + " candidate keyframes verified";
+    return false;
+  }
+  const Keyframe* ref = map_.keyframe(best_view->id);
+  const SE3 T_C_W = best.T_to_from.Inverse() * ref->T_C_W;
+  tracks_.clear();
+  for (const auto& [from, to] : best.inlier_features) {
+    const int pid = best_view->point_of_feature[to];
+    const MapPoint* mp = pid >= 0 ? map_.point(pid) : nullptr;
+    if (!mp || mp->bad) continue;
+    FeatureTrack tr;
+    tr.uv = tr.uv_last_kf = f.keypoints[from].pt;
+    tr.point = pid;
+    tracks_.push_back(tr);
+  }
+  T_C_W_last_ = T_C_W;
+  have_velocity_ = false;
+  lost_ = false;
+  tracked_at_last_kf_ = static_cast<int>(tracks_.size());
+  ++stats_.relocalizations;
+  r->state = best.inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
+  r->relocalized = true;
+  r->inliers = best.inliers;
+  r->tracked = static_cast<int>(tracks_.size());
+  r->T_W_C = T_C_W.Inverse();
+  r->reason = "relocalised against keyframe " + std::to_string(best_view->id) + " (" + std::to_string(best.inliers) +
+              " inliers)";
+  SetReference(r);
+  return true;
+}
 
 void FrontEnd::DropBadTracks() {
   std::vector<FeatureTrack> kept;
@@ -774,9 +971,11 @@ bool FrontEnd::UpdateScale() {
   for (int k : recent) centres.push_back(map_.keyframe(k)->T_C_W.Inverse().translation());
   auto s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
   if (!s) return false;
+  std::vector<int> renewed;  // keyframes whose snapshots must be seen in the new units
   if (!metric_) {
     map_.Scale(s->scale);
     T_C_W_last_ = SE3(T_C_W_last_.rotation(), T_C_W_last_.translation() * s->scale);
+    for (const auto& [id, kf] : map_.keyframes()) renewed.push_back(id);
   } else {
     // A metric map is corrected only when the latest part drifted by more than 2 %.
     if (std::abs(s->scale - 1.0) < 0.02) return false;
@@ -796,6 +995,10 @@ bool FrontEnd::UpdateScale() {
       p->reference_distance *= s->scale;
     }
     T_C_W_last_ = rescale_pose(T_C_W_last_);
+    renewed = recent;
+  }
+  for (int k : renewed) {
+    if (views_.count(k)) views_[k] = MakeView(*map_.keyframe(k));
   }
   velocity_ = SE3(velocity_.rotation(), velocity_.translation() * s->scale);
   metric_ = true;
@@ -827,6 +1030,11 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
     ++frame_index_;
     return r;
   }
+  if (lost_) {
+    Relocalize(gray, &r);
+    ++frame_index_;
+    return r;
+  }
   // The last keyframe's mapping job is applied at a fixed frame after it (see ExecutionMode).
   if (job_ && frame_index_ >= job_->apply_at_frame) CollectMappingJob(false, &r.times);
   const auto t0 = Clock::now();
@@ -841,8 +1049,16 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
     r.state = TrackingState::kLost;
     r.reason = posed ? std::to_string(inliers) + " inliers" : why;
     ++stats_.losses;
-    ++segment_;
-    Reset();
+    if (o_.relocalize_only) {
+      // One map: keep it and look for this place in it from the next frame on.
+      CollectMappingJob(false, &r.times);
+      tracks_.clear();
+      have_velocity_ = false;
+      lost_ = true;
+    } else {
+      ++segment_;
+      Reset();
+    }
     ++frame_index_;
     return r;
   }
@@ -887,6 +1103,7 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
   }
   r.T_W_C = T_C_W_last_.Inverse();
   r.segment = segment_;
+  SetReference(&r);
   ++frame_index_;
   return r;
 }

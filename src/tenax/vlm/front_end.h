@@ -12,7 +12,11 @@
 //   for (frame : frames) { TrackResult r = fe.Track(gray, t, ground_mask); ... }
 //
 // Each frame's state is ok, weak or lost, with a reason. After a loss the front-end starts a new
-// map (a new segment); the back-end (submaps) builds on that.
+// map (a new segment) at the next usable frame, and the back-end (back_end.h) a new submap; or,
+// with `relocalize_only`, it keeps its one map and relocalises in it (ORB-SLAM2's behaviour).
+// Every keyframe whose mapping job is applied is handed out (TakeCompletedKeyframes) for the
+// back-end. Frames seen while a new map initialises are localised in it afterwards, by PnP on
+// their tracks (TakeLateFrames).
 
 #include <future>
 #include <map>
@@ -26,6 +30,7 @@
 
 #include "tenax/camera/pinhole_camera.h"
 #include "tenax/geometry/se3.h"
+#include "tenax/vlm/back_end.h"
 #include "tenax/vlm/bundle_adjustment.h"
 #include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/features.h"
@@ -94,6 +99,10 @@ struct FrontEndOptions {
   // Frames darker / brighter than these means, or with less texture (grey-level standard
   // deviation), are marked lost at once.
   double min_mean = 8.0, max_mean = 247.0, min_stddev = 4.0;
+  // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
+  // against it (place recognition, descriptor matches, PnP), as a single-map system does.
+  bool relocalize_only = false;
+  int relocalization_candidates = 3;
 };
 
 struct StageTimes {
@@ -108,6 +117,9 @@ struct TrackResult {
   std::string reason;         // why weak / lost / still initialising
   std::optional<SE3> T_W_C;   // in the current segment's map frame, when localised
   int segment = 0;            // increments at each re-initialisation after a loss
+  int reference_keyframe = -1;  // when localised: the segment's latest keyframe ...
+  SE3 T_K_C;                    // ... and the camera's pose relative to it (for the back-end's frame)
+  bool relocalized = false;     // relocalize_only: found again in the map at this frame
   bool keyframe = false;
   bool initialized_now = false;
   bool rescaled = false;      // the map was made metric (or corrected) at this frame
@@ -130,6 +142,8 @@ struct FrontEndStats {
   double ba_ms_total = 0.0, constraints_ms_total = 0.0;
   int sequential = 0, sequential_verified = 0, loop_candidates = 0, loops_verified = 0;
   int points_created = 0, points_culled = 0;
+  int relocalizations = 0, relocalization_attempts = 0;
+  int late_frames = 0;  // frames localised afterwards in a map that was initialising
   int rescales = 0;
   double last_scale_factor = 1.0;
 };
@@ -156,6 +170,16 @@ class FrontEnd {
   const FrontEndStats& stats() const { return stats_; }
   const PinholeCamera& camera() const { return camera_; }
   bool metric() const { return metric_; }
+  // Keyframes whose mapping job has been applied since the last call, in order, for the back-end.
+  std::vector<BackEndKeyframe> TakeCompletedKeyframes();
+  // A frame seen while a new map was initialising, localised in it once it exists.
+  struct LateFrame {
+    double t = 0.0;
+    int segment = 0;
+    int reference_keyframe = -1;
+    SE3 T_K_C, T_W_C;
+  };
+  std::vector<LateFrame> TakeLateFrames();
 
  private:
   struct FeatureTrack {
@@ -163,7 +187,7 @@ class FrontEnd {
     int point = -1;          // map point, or -1 while a candidate
     int origin_kf = -1;      // candidate: the keyframe it was detected in
     int origin_feature = -1; // ... and the keypoint there
-    Eigen::Vector2d x_origin;
+    Eigen::Vector2d x_origin = Eigen::Vector2d::Zero();
     cv::Point2f uv_last_kf;  // where it was at the last keyframe, or where it began (layer 1 flow)
   };
 
@@ -203,6 +227,13 @@ class FrontEnd {
   // Waits for the pending job; applies its BA result to the map unless `discard`; keeps its constraints.
   void CollectMappingJob(bool discard, StageTimes* times);
   bool UpdateScale();
+  // Hands the segment's keyframes the front-end will not move again (older than its bundle
+  // adjustment and scale windows; all of them when `all`) to completed_, in order.
+  void HandOver(bool all);
+  void LocaliseInitialisationFrames(int keyframe0);
+  // relocalize_only: the frame matched to the map's keyframes; on success tracking resumes.
+  bool Relocalize(const cv::Mat& gray, TrackResult* r);
+  void SetReference(TrackResult* r) const;
   void DropBadTracks();
   int LinkedTracks() const;  // tracks that follow a map point
   void Reset();
@@ -239,6 +270,13 @@ class FrontEnd {
   int frame_index_ = 0;
   bool metric_ = false;
   int keyframes_since_scale_ = 0;
+  bool lost_ = false;  // relocalize_only: waiting to be found again
+  std::vector<BackEndKeyframe> completed_;
+  std::map<int, std::vector<Constraint>> job_constraints_;  // per keyframe not handed over yet
+  int handed_over_ = -1;  // the latest keyframe handed over
+  std::vector<LateFrame> late_;
+  // Frames since the initialisation reference: time and each track's (reference feature, pixel).
+  std::vector<std::pair<double, std::vector<std::pair<int, cv::Point2f>>>> init_frames_;
 };
 
 }  // namespace tenax

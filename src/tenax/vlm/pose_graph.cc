@@ -76,6 +76,22 @@ Matrix7d SqrtInformation(const Matrix7d& information) {
 
 }  // namespace
 
+const char* LoopRobustnessName(LoopRobustness r) {
+  switch (r) {
+    case LoopRobustness::kNone: return "none";
+    case LoopRobustness::kSwitchable: return "switchable";
+    case LoopRobustness::kCauchy: return "cauchy";
+  }
+  return "?";
+}
+
+std::optional<LoopRobustness> ParseLoopRobustness(const std::string& name) {
+  for (LoopRobustness r : {LoopRobustness::kNone, LoopRobustness::kSwitchable, LoopRobustness::kCauchy}) {
+    if (name == LoopRobustnessName(r)) return r;
+  }
+  return std::nullopt;
+}
+
 void PoseGraph::AddVertex(int id, const Sim3& S_K_M, bool fixed) {
   Vertex v;
   v.q = S_K_M.rotation().coeffs();

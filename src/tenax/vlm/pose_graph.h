@@ -17,6 +17,8 @@
 // holds, near the sim(3) logarithm for small errors.
 
 #include <map>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +38,8 @@ struct PoseGraphEdge {
 };
 
 enum class LoopRobustness { kNone, kSwitchable, kCauchy };
+const char* LoopRobustnessName(LoopRobustness r);  // "none", "switchable", "cauchy"
+std::optional<LoopRobustness> ParseLoopRobustness(const std::string& name);
 
 struct PoseGraphOptions {
   LoopRobustness loops = LoopRobustness::kSwitchable;

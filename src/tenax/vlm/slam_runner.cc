@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <random>
+#include <set>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgcodecs.hpp>
@@ -16,15 +18,27 @@
 #include "tenax/common/yaml_fields.h"
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
+#include "tenax/report/plot.h"
 
 namespace tenax {
 namespace {
 
 struct Sample {
   double t;
-  int segment;
+  int segment;  // the group aligned on its own: a segment, or a final submap
   bool metric;  // the segment's map was metric at this frame
   SE3 T_est, T_truth;
+};
+
+// A localised frame as the front-end saw it.
+struct FrameRecord {
+  double t = 0.0;
+  int segment = 0;
+  int reference_keyframe = -1;
+  SE3 T_K_C, T_W_C;
+  std::optional<SE3> truth;
+  bool metric = false;
+  bool late = false;  // localised afterwards, in a map that was initialising
 };
 
 struct Evaluation {
@@ -32,6 +46,12 @@ struct Evaluation {
   int evaluated = 0, segments_aligned = 0, metric_evaluated = 0;
   bool have_se3 = false;
   std::vector<Eigen::Vector3d> aligned, truth;  // for the picture
+  std::vector<double> times;
+  struct Group {
+    int id = 0, frames = 0;
+    double ate = 0.0, path = 0.0;
+  };
+  std::vector<Group> groups;
 };
 
 // Aligns each segment on its own (Sim(3), and SE(3) when metric) and pools the squared errors.
@@ -51,13 +71,22 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
     auto S = AlignUmeyama(est, truth, true);
     if (!S) continue;
     ++ev.segments_aligned;
+    Evaluation::Group g;
+    g.id = seg;
+    g.frames = static_cast<int>(est.size());
+    double group_sum = 0.0;
     for (size_t i = 0; i < est.size(); ++i) {
       const Eigen::Vector3d a = *S * est[i];
       sum_sim3 += (a - truth[i]).squaredNorm();
+      group_sum += (a - truth[i]).squaredNorm();
       ev.aligned.push_back(a);
       ev.truth.push_back(truth[i]);
-      if (i > 0) ev.path += (truth[i] - truth[i - 1]).norm();
+      ev.times.push_back(list[i]->t);
+      if (i > 0) g.path += (truth[i] - truth[i - 1]).norm();
     }
+    g.ate = std::sqrt(group_sum / static_cast<double>(est.size()));
+    ev.path += g.path;
+    ev.groups.push_back(g);
     // Metric figures from the frames where this segment's map was metric: their Sim(3) scale (the
     // scale error) and their SE(3) alignment.
     std::vector<Eigen::Vector3d> est_m, truth_m;
@@ -176,9 +205,13 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   EventLog events;
   if (auto s = events.Open(out / "events.jsonl"); !s) return s.error();
   const char* mode = ExecutionModeName(o.front_end.mode);
-  FrontEnd fe(source.camera(), o.front_end, vocabulary);
+  FrontEndOptions fo = o.front_end;
+  fo.relocalize_only = !o.submaps;
+  FrontEnd fe(source.camera(), fo, vocabulary);
+  BackEnd be(o.back_end);
   events.Write(0.0, "run_start", {{"command", "slam"}, {"dataset", o.dataset_name}, {"mode", mode},
-                                  {"vocabulary", vocabulary_path}, {"camera_height_m", o.front_end.camera_height_m}});
+                                  {"vocabulary", vocabulary_path}, {"camera_height_m", o.front_end.camera_height_m},
+                                  {"submaps", o.submaps}, {"loop_robustness", LoopRobustnessName(o.back_end.graph.loops)}});
   size_t constraints_seen = 0;
   // Verified loop constraints become events when the front-end has applied their job.
   auto write_new_loops = [&](double t) {
@@ -191,16 +224,66 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
                                           {"to_segment", to ? to->segment : -1}, {"scale", c.scale}});
     }
   };
+  // Keyframes the front-end will not move again go to the back-end (with planted wrong loops in
+  // the robustness experiment); the back-end's events are logged as they come.
+  std::mt19937_64 plant_rng(o.false_loop_seed);
+  std::vector<int> handed;
+  std::set<std::pair<int, int>> planted;
+  int true_loops = 0;
+  std::vector<double> merge_times, loop_times, lost_times;
+  auto feed_back_end = [&] {
+    for (BackEndKeyframe& k : fe.TakeCompletedKeyframes()) {
+      for (const Constraint& c : k.constraints) true_loops += c.kind == ConstraintKind::kLoop && c.verified;
+      const double f = std::clamp(o.false_loop_fraction, 0.0, 0.9);
+      const int wanted = static_cast<int>(std::floor(f / (1.0 - f) * true_loops + 1e-9));
+      if (static_cast<int>(planted.size()) < wanted && handed.size() > 30) {
+        std::uniform_int_distribution<size_t> pick(0, handed.size() - 31);
+        const int to = handed[pick(plant_rng)];
+        Constraint fake;
+        fake.kind = ConstraintKind::kLoop;
+        fake.from = k.id;
+        fake.to = to;
+        fake.verified = true;
+        fake.inliers = 60;
+        fake.scale_known = true;
+        // What a place-recognition mistake claims: the camera is close to the wrong keyframe.
+        std::uniform_real_distribution<double> small(-0.1, 0.1);
+        const Eigen::Vector3d axis(small(plant_rng), small(plant_rng), small(plant_rng));
+        fake.T_to_from = SE3(Eigen::Quaterniond(Eigen::AngleAxisd(axis.norm(), axis.normalized())),
+                             Eigen::Vector3d(small(plant_rng), small(plant_rng), small(plant_rng)) * k.median_depth);
+        fake.information = Eigen::Matrix<double, 6, 6>::Identity();
+        k.constraints.push_back(fake);
+        planted.insert({fake.from, fake.to});
+      }
+      handed.push_back(k.id);
+      be.AddKeyframe(std::move(k));
+    }
+    for (const BackEndEvent& e : be.TakeEvents()) {
+      if (e.type == "submaps_merged") merge_times.push_back(e.t);
+      if (e.type == "loop_accepted") loop_times.push_back(e.t);
+      events.Write(e.t, e.type, e.fields);
+    }
+  };
   std::map<double, SE3> truth_at;  // ground-truth camera poses by frame time (loop checks)
-  Trajectory trajectory;
-  std::vector<Sample> samples;
+  std::map<double, SE3> truth_any;  // every ground truth by frame time (late frames)
+  std::vector<FrameRecord> records;
   StageTimes sum;
   int n_frames = 0, localized = 0, ok_frames = 0, weak_frames = 0, with_truth = 0;
-  double track_s = 0.0, first_t = 0.0, last_t = 0.0;
+  int frames_after_init = 0, localized_after_init = 0, usable_after_init = 0;
+  double track_s = 0.0, first_t = 0.0, last_t = 0.0, first_init_t = -1.0;
   TrackingState last_state = TrackingState::kInitializing;
   ProgressLine progress("slam", 5.0);
   const int total = source.size();
   cv::Mat gray;
+  auto add_late_frames = [&] {
+    for (const FrontEnd::LateFrame& lf : fe.TakeLateFrames()) {
+      FrameRecord rec{lf.t, lf.segment, lf.reference_keyframe, lf.T_K_C, lf.T_W_C, std::nullopt, fe.metric(), true};
+      if (auto it = truth_any.find(lf.t); it != truth_any.end()) rec.truth = it->second;
+      records.push_back(rec);
+      ++localized;
+      if (first_init_t >= 0 && lf.t > first_init_t) ++localized_after_init;
+    }
+  };
   while (true) {
     auto next = source.Next();
     if (!next) return next.error();
@@ -213,6 +296,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     } else {
       gray = f.image;
     }
+    if (f.T_W_C) truth_any[f.t] = *f.T_W_C;
     const auto t0 = std::chrono::steady_clock::now();
     const TrackResult r = fe.Track(gray, f.t, f.ground_mask);
     track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -228,34 +312,65 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     weak_frames += r.state == TrackingState::kWeak;
     if (r.initialized_now) {
       events.Write(f.t, "initialized", {{"segment", r.segment}, {"reason", r.reason}, {"frame", f.index}});
+      if (first_init_t < 0) first_init_t = f.t;
     }
+    if (r.relocalized) events.Write(f.t, "relocalized", {{"reason", r.reason}, {"frame", f.index}});
     if (r.rescaled) events.Write(f.t, "metric_scale", {{"factor", fe.stats().last_scale_factor}, {"segment", r.segment}});
     if (r.state != last_state && (r.state == TrackingState::kWeak || r.state == TrackingState::kLost)) {
       events.Write(f.t, r.state == TrackingState::kLost ? "tracking_lost" : "tracking_weak",
                    {{"reason", r.reason}, {"frame", f.index}, {"segment", r.segment}, {"inliers", r.inliers}});
+      if (r.state == TrackingState::kLost) lost_times.push_back(f.t);
     }
     last_state = r.state;
     if (f.T_W_C && !f.gt_position_only) truth_at[f.t] = *f.T_W_C;
+    if (first_init_t >= 0) {
+      ++frames_after_init;
+      usable_after_init += r.reason.rfind("bad frame", 0) != 0;
+    }
     if (r.T_W_C) {
       ++localized;
-      trajectory.push_back({f.t, *r.T_W_C});
-      if (f.T_W_C) {
-        ++with_truth;
-        samples.push_back({f.t, r.segment, fe.metric(), *r.T_W_C, *f.T_W_C});
-      }
+      if (first_init_t >= 0) ++localized_after_init;
+      records.push_back({f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, f.T_W_C, fe.metric(), false});
+      with_truth += f.T_W_C.has_value();
     }
+    add_late_frames();
+    feed_back_end();
     if (o.progress) progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
                                fe.stats().keyframes, r.segment));
   }
   fe.Finish();
   write_new_loops(last_t);
+  add_late_frames();
+  feed_back_end();
+  be.Finish();
+  feed_back_end();
   if (o.progress) progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
                              fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
+  std::sort(records.begin(), records.end(), [](const FrameRecord& a, const FrameRecord& b) { return a.t < b.t; });
+  // Each frame placed on its reference keyframe's final pose, in that keyframe's final submap.
+  const std::map<int, BackEndKeyframeState> final_keyframes = be.keyframes();
+  Trajectory trajectory, front_end_trajectory;
+  std::vector<Sample> samples, samples_merged;
+  std::map<int, int> frames_per_submap;
+  for (const FrameRecord& rec : records) {
+    front_end_trajectory.push_back({rec.t, rec.T_W_C});
+    if (rec.truth) samples.push_back({rec.t, rec.segment, rec.metric, rec.T_W_C, *rec.truth});
+    auto it = final_keyframes.find(rec.reference_keyframe);
+    if (it == final_keyframes.end()) continue;
+    const Sim3 S_M_C = it->second.S_M_K * Sim3(rec.T_K_C);
+    const SE3 T_M_C(S_M_C.rotation(), S_M_C.translation());
+    trajectory.push_back({rec.t, T_M_C});
+    ++frames_per_submap[it->second.submap];
+    if (rec.truth) samples_merged.push_back({rec.t, it->second.submap, rec.metric, T_M_C, *rec.truth});
+  }
   if (auto s = WriteTumTrajectory(out / "trajectory.txt", trajectory); !s) return s.error();
+  if (auto s = WriteTumTrajectory(out / "trajectory_front_end.txt", front_end_trajectory); !s) return s.error();
   Trajectory keyframes;
-  for (const auto& [id, kf] : fe.map().keyframes()) keyframes.push_back({kf.t, kf.T_C_W.Inverse()});
+  for (const auto& [id, kf] : final_keyframes) {
+    keyframes.push_back({kf.t, SE3(kf.S_M_K.rotation(), kf.S_M_K.translation())});
+  }
+  std::sort(keyframes.begin(), keyframes.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
   if (auto s = WriteTumTrajectory(out / "keyframes.txt", keyframes); !s) return s.error();
-
   std::string constraint_lines;
   for (const Constraint& c : fe.constraints()) {
     const auto from = fe.view(c.from), to = fe.view(c.to);
@@ -276,7 +391,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   }
   if (auto s = WriteFileAtomically(out / "constraints.jsonl", constraint_lines); !s) return s.error();
 
-  const Evaluation ev = Evaluate(samples, o.front_end.camera_height_m > 0);
+  const bool metric_run = o.front_end.camera_height_m > 0;
+  const Evaluation ev_segments = Evaluate(samples, metric_run);  // before merging: each segment alone
+  const Evaluation ev = Evaluate(samples_merged, metric_run);   // the final submaps
   const FrontEndStats& st = fe.stats();
   nlohmann::json m;
   m["command"] = "slam";
@@ -346,7 +463,58 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["rescales"] = st.rescales;
   m["frames_with_truth"] = with_truth;
   m["frames_evaluated"] = ev.evaluated;
-  m["segments_evaluated"] = ev.segments_aligned;
+  m["segments_evaluated"] = ev_segments.segments_aligned;
+  m["submaps_evaluated"] = ev.segments_aligned;
+  // The back-end (submaps, pose graph).
+  const BackEndStats bs = be.stats();
+  m["submaps"] = o.submaps;
+  m["loop_robustness"] = LoopRobustnessName(o.back_end.graph.loops);
+  m["submaps_created"] = bs.submaps_created;
+  m["submaps_merged"] = bs.submaps_merged;
+  m["submaps_final"] = static_cast<int>(be.submaps().size());
+  m["frames_largest_submap"] = 0;
+  for (const auto& [id, n] : frames_per_submap) m["frames_largest_submap"] = std::max(m["frames_largest_submap"].get<int>(), n);
+  m["akf"] = static_cast<double>(st.keyframes) / (st.losses + 1);  // keyframes per stretch between failures
+  m["frames_after_first_init"] = frames_after_init;
+  m["mapping_availability"] = frames_after_init > 0 ? static_cast<double>(localized_after_init) / frames_after_init : 0.0;
+  m["mapping_availability_usable_frames"] =
+      usable_after_init > 0 ? std::min(1.0, static_cast<double>(localized_after_init) / usable_after_init) : 0.0;
+  m["frames_localized_late"] = st.late_frames;
+  m["relocalizations"] = st.relocalizations;
+  m["relocalization_attempts"] = st.relocalization_attempts;
+  m["loops_received"] = bs.loops_received;
+  m["loops_in_graph"] = bs.loops_in_graph;
+  m["loops_accepted"] = bs.loops_in_graph - bs.loops_switched_off;
+  m["loops_switched_off"] = bs.loops_switched_off;
+  m["merge_candidates"] = bs.merge_candidates;
+  m["merge_disagreements"] = bs.merge_disagreements;
+  m["pose_graph_optimisations"] = bs.optimisations;
+  m["pose_graph_ms_mean"] = bs.optimisations > 0 ? bs.optimise_ms_total / bs.optimisations : 0.0;
+  m["pose_graph_ms_max"] = bs.optimise_ms_max;
+  int planted_in_graph = 0, planted_off = 0, true_in_graph = 0, true_off = 0;
+  for (const BackEnd::LoopEdge& e : be.loop_edges()) {
+    const bool fake = planted.count({e.from, e.to}) > 0;
+    (fake ? planted_in_graph : true_in_graph) += 1;
+    (fake ? planted_off : true_off) += e.switched_off;
+  }
+  m["false_loops_planted"] = static_cast<int>(planted.size());
+  m["false_loops_in_graph"] = planted_in_graph;
+  m["false_loops_switched_off"] = planted_off;
+  m["true_loops_switched_off"] = true_off;
+  if (ev_segments.evaluated > 0) {
+    m["ate_rmse_m_before_merging"] = ev_segments.ate_sim3;
+    m["ate_percent_before_merging"] = ev_segments.path > 0 ? 100.0 * ev_segments.ate_sim3 / ev_segments.path : 0.0;
+  }
+  nlohmann::json per_submap = nlohmann::json::array();
+  for (const auto& g : ev.groups) {
+    per_submap.push_back({{"submap", g.id}, {"frames", g.frames}, {"ate_rmse_m", g.ate}, {"path_length_m", g.path}});
+  }
+  m["ate_per_submap"] = per_submap;
+  nlohmann::json per_segment = nlohmann::json::array();
+  for (const auto& g : ev_segments.groups) {
+    per_segment.push_back({{"segment", g.id}, {"frames", g.frames}, {"ate_rmse_m", g.ate}, {"path_length_m", g.path}});
+  }
+  m["ate_per_segment"] = per_segment;
   if (ev.evaluated > 0) {
     m["path_length_m"] = ev.path;
     m["ate_rmse_m"] = ev.ate_sim3;
@@ -372,6 +540,26 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   cv::imencode(".png", top, png);
   if (auto s = WriteFileAtomically(out / "plots" / "top_view.png", std::string(png.begin(), png.end())); !s) {
     return s.error();
+  }
+  // Fig. 14 of the paper: the localisation error over time (each final submap aligned on its own)
+  // with the tracking failures and loop closures marked.
+  {
+    Series err{"position error (m)", {}, {}, {200, 90, 20}, 1.0};
+    for (size_t i = 0; i < ev.times.size(); ++i) {
+      err.x.push_back(ev.times[i] - first_t);
+      err.y.push_back((ev.aligned[i] - ev.truth[i]).norm());
+    }
+    std::vector<Marker> marks;
+    for (double t : lost_times) marks.push_back({t - first_t, {40, 40, 220}, "tracking lost"});
+    for (double t : loop_times) marks.push_back({t - first_t, {200, 200, 60}, "loop closure"});
+    for (double t : merge_times) marks.push_back({t - first_t, {40, 170, 40}, "submaps merged"});
+    const cv::Mat fig = PlotSeries({err}, o.dataset_name + ": localisation error after merging", "time (s)", "error (m)", 0.0,
+                                   0.0, {900, 360}, marks);
+    std::vector<uchar> buf;
+    cv::imencode(".png", fig, buf);
+    if (auto s = WriteFileAtomically(out / "plots" / "error_over_time.png", std::string(buf.begin(), buf.end())); !s) {
+      return s.error();
+    }
   }
   events.Write(last_t, "run_end", {{"frames", n_frames}, {"losses", st.losses}});
   if (auto s = WriteJsonAtomically(out / "metrics.json", m); !s) return s.error();

@@ -6,9 +6,13 @@
 // (frames, keyframes, fps, per-stage times, losses, keyframe layers, constraints, ATE after Sim(3)
 // alignment, ATE after SE(3) alignment when the map is metric, RPE, scale error).
 //
-// After a loss the front-end starts a new map (a segment, in its own frame): the ATE aligns each
-// segment of at least 10 poses on its own and pools the errors (the back-end's submaps will merge
-// them; see issue 5).
+// The back-end (back_end.h) keeps the keyframes in submaps: after a loss the front-end starts a
+// new map (a segment) and the back-end a new submap; verified loops between submaps merge them.
+// trajectory.txt holds every localised frame in its final submap's frame (its pose relative to
+// its reference keyframe, placed on that keyframe's final pose); trajectory_front_end.txt the
+// front-end's poses in their segments' frames. The ATE aligns each final submap (and, for the
+// "before merging" figures, each segment) of at least 10 poses on its own and pools the errors.
+// With submaps off, the front-end keeps one map and only relocalises in it after a loss.
 
 #include <filesystem>
 #include <memory>
@@ -29,6 +33,12 @@ struct SlamOptions {
   std::string vocabulary = "models/orb_vocabulary.tnxv";
   bool progress = true;
   std::string dataset_name;     // for metrics.json
+  bool submaps = true;          // false: one map, relocalisation only after a loss
+  BackEndOptions back_end;
+  // Robustness experiment: wrong loop constraints planted (between random keyframe pairs at
+  // least 30 keyframes apart) so that they are this fraction of all loop constraints.
+  double false_loop_fraction = 0.0;
+  uint64_t false_loop_seed = 1;
 };
 
 // Runs the front-end over every frame of `source` and writes the outputs into `out`.

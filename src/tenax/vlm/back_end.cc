@@ -1,0 +1,331 @@
+#include "tenax/vlm/back_end.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+namespace tenax {
+namespace {
+
+double RotationAngle(const Eigen::Quaterniond& q) { return Eigen::AngleAxisd(q.normalized()).angle(); }
+
+}  // namespace
+
+Matrix7d CalibratedInformation(const Eigen::Matrix<double, 6, 6>* info, double sigma_t, double sigma_rot,
+                               double sigma_log_s) {
+  Matrix7d out = Matrix7d::Zero();
+  sigma_t = std::max(sigma_t, 1e-9);
+  sigma_rot = std::max(sigma_rot, 1e-9);
+  Eigen::Matrix<double, 6, 6> shaped = Eigen::Matrix<double, 6, 6>::Zero();
+  bool have_shape = false;
+  if (info && info->allFinite() && info->norm() > 0) {
+    const Eigen::Matrix<double, 6, 6> sym = 0.5 * (*info + info->transpose());
+    Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(sym);
+    if (lu.isInvertible()) {
+      const Eigen::Matrix<double, 6, 6> cov = lu.inverse();
+      const double var_r = cov.block<3, 3>(0, 0).trace() / 3.0, var_t = cov.block<3, 3>(3, 3).trace() / 3.0;
+      if (var_r > 0 && var_t > 0) {
+        // D Ω D with D = diag(√var_r / σ_r, √var_t / σ_t): the covariance's blocks get the
+        // wanted mean variances, its correlations stay.
+        Eigen::Matrix<double, 6, 1> d;
+        d << Eigen::Vector3d::Constant(std::sqrt(var_r) / sigma_rot), Eigen::Vector3d::Constant(std::sqrt(var_t) / sigma_t);
+        shaped = d.asDiagonal() * sym * d.asDiagonal();
+        have_shape = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(shaped).info() == Eigen::Success;
+      }
+    }
+  }
+  if (!have_shape) {
+    shaped.setZero();
+    shaped.diagonal() << Eigen::Vector3d::Constant(1.0 / (sigma_rot * sigma_rot)),
+        Eigen::Vector3d::Constant(1.0 / (sigma_t * sigma_t));
+  }
+  // Reorder (rotation, translation) -> (translation, rotation).
+  out.block<3, 3>(0, 0) = shaped.block<3, 3>(3, 3);
+  out.block<3, 3>(3, 3) = shaped.block<3, 3>(0, 0);
+  out.block<3, 3>(0, 3) = shaped.block<3, 3>(3, 0);
+  out.block<3, 3>(3, 0) = shaped.block<3, 3>(0, 3);
+  out(6, 6) = 1.0 / std::max(sigma_log_s * sigma_log_s, 1e-12);
+  return out;
+}
+
+BackEnd::BackEnd(BackEndOptions options) : o_(std::move(options)) {
+  if (o_.asynchronous) worker_ = std::thread([this] { Run(); });
+}
+
+BackEnd::~BackEnd() {
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stop_ = true;
+    }
+    queue_cv_.notify_all();
+    worker_.join();
+  }
+}
+
+void BackEnd::AddKeyframe(BackEndKeyframe keyframe) {
+  if (!o_.asynchronous) {
+    Process(keyframe);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    queue_.push_back(std::move(keyframe));
+  }
+  queue_cv_.notify_one();
+}
+
+void BackEnd::Finish() {
+  if (!o_.asynchronous) return;
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  idle_cv_.wait(lock, [this] { return queue_.empty() && !busy_; });
+}
+
+void BackEnd::Run() {
+  while (true) {
+    BackEndKeyframe k;
+    {
+      std::unique_lock<std::mutex> lock(queue_mutex_);
+      queue_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping
+      k = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+    }
+    Process(k);
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      busy_ = false;
+    }
+    idle_cv_.notify_all();
+  }
+}
+
+int BackEnd::Find(int submap) const {
+  while (parent_[submap] != submap) submap = parent_[submap];
+  return submap;
+}
+
+void BackEnd::Emit(double t, const std::string& type, nlohmann::json fields) {
+  events_.push_back({t, type, std::move(fields)});
+}
+
+double BackEnd::Extent(int submap) const {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& [id, v] : vertices_) {
+    if (Find(v.submap) != submap) continue;
+    const Eigen::Vector3d c = v.S_K_M.Inverse().translation();
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  return hi.x() >= lo.x() ? (hi - lo).norm() : 0.0;
+}
+
+void BackEnd::Process(const BackEndKeyframe& k) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++stats_.keyframes;
+  Vertex v;
+  v.segment = k.segment;
+  v.t = k.t;
+  v.metric = k.metric;
+  auto seg = submap_of_segment_.find(k.segment);
+  const bool chained = seg != submap_of_segment_.end() && k.previous >= 0 && vertices_.count(k.previous);
+  if (seg == submap_of_segment_.end()) {
+    // A new front-end map: a new submap, in the segment's own frame, at once.
+    const int id = static_cast<int>(parent_.size());
+    parent_.push_back(id);
+    submap_of_segment_[k.segment] = id;
+    v.submap = id;
+    v.S_K_M = Sim3(k.T_C_W);
+    ++stats_.submaps_created;
+    Emit(k.t, "submap_created", {{"submap", id}, {"segment", k.segment}, {"keyframe", k.id}});
+  } else {
+    v.submap = Find(seg->second);
+    // The front-end's relative pose from the previous keyframe, chained onto that keyframe's
+    // vertex (which the graph may have moved): the submap's frame need not be the segment's.
+    const Sim3 S_K_prev(k.T_C_W * k.T_Cprev_W.Inverse());
+    v.S_K_M = chained ? S_K_prev * vertices_.at(k.previous).S_K_M : Sim3(k.T_C_W);
+  }
+  vertices_[k.id] = v;
+  if (chained) {
+    // Oriented as the constraints are (i = the older keyframe, measured T_Cprev_Ccur), so that the
+    // sequential constraint's information applies as it is.
+    const SE3 T_prev_K = k.T_Cprev_W * k.T_C_W.Inverse();
+    const Constraint* seq = nullptr;
+    for (const Constraint& c : k.constraints) {
+      if (c.kind == ConstraintKind::kSequential && c.verified && c.to == k.previous) seq = &c;
+    }
+    const double length = T_prev_K.translation().norm(), angle = RotationAngle(T_prev_K.rotation());
+    const double sigma_t = std::max(o_.sequential_translation * length, 1e-4 * k.median_depth);
+    const double sigma_r = o_.sequential_rotation * angle + o_.sequential_rotation_floor_deg * M_PI / 180.0;
+    Edge e;
+    e.edge.i = k.previous;
+    e.edge.j = k.id;
+    e.edge.S_i_j = Sim3(T_prev_K);
+    e.edge.information = CalibratedInformation(seq ? &seq->information : nullptr, sigma_t, sigma_r, o_.sequential_log_scale);
+    e.edge.kind = PoseGraphEdge::kSequential;
+    edges_.push_back(e);
+  }
+  for (const Constraint& c : k.constraints) {
+    if (c.kind == ConstraintKind::kLoop && c.verified) AddLoop(k, c);
+  }
+}
+
+void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
+  ++stats_.loops_received;
+  if (!vertices_.count(c.to) || !vertices_.count(c.from)) return;
+  // The scale ratio: measured, or 1 between two metric maps, or unknown.
+  const bool both_metric = vertices_.at(c.to).metric && vertices_.at(c.from).metric;
+  const bool scale_known = c.scale_known || both_metric;
+  const double log_scale_sigma = c.scale_known ? o_.loop_log_scale : both_metric ? o_.metric_log_scale : 1.0;
+  PoseGraphEdge e;
+  e.i = c.to;
+  e.j = c.from;
+  e.S_i_j = Sim3(c.T_to_from.rotation(), c.T_to_from.translation(), c.scale_known ? c.scale : 1.0);
+  e.information = CalibratedInformation(&c.information, o_.loop_translation * k.median_depth,
+                                        o_.loop_rotation_deg * M_PI / 180.0, log_scale_sigma);
+  e.kind = PoseGraphEdge::kLoop;
+  const int a = Find(vertices_.at(c.to).submap), b = Find(vertices_.at(c.from).submap);
+  if (a == b) {
+    edges_.push_back({e, false});
+    ++stats_.loops_in_graph;
+    Emit(k.t, "loop_accepted", {{"from", c.from}, {"to", c.to}, {"submap", a}, {"inliers", c.inliers}});
+    Optimise(a, k.id, k.t);
+    return;
+  }
+  // Between two submaps: a merge candidate. Its alignment of B (the other submap) into the root
+  // (the older one): S_root_other from the two vertices and the measured S_to_from.
+  if (!scale_known) {
+    Emit(k.t, "merge_rejected", {{"from", c.from}, {"to", c.to}, {"reason", "scale ratio unknown"}});
+    return;
+  }
+  ++stats_.merge_candidates;
+  const Sim3 S_a_b = vertices_.at(c.to).S_K_M.Inverse() * e.S_i_j * vertices_.at(c.from).S_K_M;
+  const int root = std::min(a, b), other = std::max(a, b);
+  const Sim3 S_root_other = root == a ? S_a_b : S_a_b.Inverse();
+  auto& list = pending_[{root, other}];
+  const double tol = std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
+  std::vector<PoseGraphEdge> agreeing{e};
+  for (const PendingMerge& p : list) {
+    const Sim3 d = p.S_A_B.Inverse() * S_root_other;
+    const double dt = (p.S_A_B.translation() - S_root_other.translation()).norm();
+    if (RotationAngle(d.rotation()) < o_.merge_rotation_deg * M_PI / 180.0 && dt < tol &&
+        std::abs(std::log(d.scale())) < 0.1) {
+      agreeing.insert(agreeing.end(), p.loops.begin(), p.loops.end());
+    }
+  }
+  if (static_cast<int>(agreeing.size()) >= o_.merge_confirmations) {
+    Merge(root, other, S_root_other, agreeing, k.id, k.t);
+    return;
+  }
+  if (!list.empty()) ++stats_.merge_disagreements;
+  list.push_back({S_root_other, {e}});
+}
+
+void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::vector<PoseGraphEdge>& loops, int gauge,
+                    double t) {
+  // Re-express the other submap's keyframes in the root's frame: S_K_root = S_K_other · S_other_root.
+  const Sim3 S_other_root = S_root_other.Inverse();
+  int moved = 0;
+  for (auto& [id, v] : vertices_) {
+    if (Find(v.submap) != other) continue;
+    v.S_K_M = v.S_K_M * S_other_root;
+    ++moved;
+  }
+  parent_[other] = root;
+  for (const PoseGraphEdge& e : loops) {
+    edges_.push_back({e, false});
+    ++stats_.loops_in_graph;
+  }
+  // Alignments pending against the absorbed submap are stale (its frame changed).
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->first.first == other || it->first.second == other || it->first == std::make_pair(root, other)) {
+      it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  ++stats_.submaps_merged;
+  Emit(t, "submaps_merged", {{"into", root}, {"from", other}, {"keyframes_moved", moved},
+                             {"loops", static_cast<int>(loops.size())}, {"scale", S_root_other.scale()}});
+  Optimise(root, gauge, t);
+}
+
+void BackEnd::Optimise(int submap, int gauge, double t) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PoseGraph g;
+  for (const auto& [id, v] : vertices_) {
+    if (Find(v.submap) == submap) g.AddVertex(id, v.S_K_M, id == gauge);
+  }
+  std::vector<int> graph_edge(edges_.size(), -1);
+  for (size_t k = 0; k < edges_.size(); ++k) {
+    const PoseGraphEdge& e = edges_[k].edge;
+    if (g.has_vertex(e.i) && g.has_vertex(e.j)) graph_edge[k] = g.AddEdge(e);
+  }
+  const PoseGraphReport report = g.Optimize(o_.graph);
+  for (auto& [id, v] : vertices_) {
+    if (g.has_vertex(id)) v.S_K_M = g.vertex(id);
+  }
+  stats_.loops_switched_off = 0;
+  for (size_t k = 0; k < edges_.size(); ++k) {
+    Edge& e = edges_[k];
+    if (e.edge.kind != PoseGraphEdge::kLoop) continue;
+    if (graph_edge[k] >= 0 && o_.graph.loops == LoopRobustness::kSwitchable) {
+      const bool off = g.switch_value(graph_edge[k]) < 0.5;
+      if (off && !e.switched_off) {
+        Emit(t, "loop_switched_off", {{"from", e.edge.j}, {"to", e.edge.i}, {"switch", g.switch_value(graph_edge[k])}});
+      }
+      e.switched_off = off;
+    }
+    stats_.loops_switched_off += e.switched_off;
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ++stats_.optimisations;
+  stats_.optimise_ms_total += ms;
+  stats_.optimise_ms_max = std::max(stats_.optimise_ms_max, ms);
+  (void)report;
+}
+
+std::map<int, BackEndKeyframeState> BackEnd::keyframes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<int, BackEndKeyframeState> out;
+  for (const auto& [id, v] : vertices_) out[id] = {v.segment, Find(v.submap), v.t, v.S_K_M.Inverse()};
+  return out;
+}
+
+BackEndStats BackEnd::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+std::vector<BackEndEvent> BackEnd::TakeEvents() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<BackEndEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+std::vector<BackEnd::LoopEdge> BackEnd::loop_edges() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<LoopEdge> out;
+  for (const Edge& e : edges_) {
+    if (e.edge.kind == PoseGraphEdge::kLoop) out.push_back({e.edge.j, e.edge.i, e.switched_off});
+  }
+  return out;
+}
+
+std::vector<int> BackEnd::submaps() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<int> out;
+  for (const auto& [id, v] : vertices_) {
+    const int s = Find(v.submap);
+    if (std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace tenax

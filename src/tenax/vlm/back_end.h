@@ -1,0 +1,177 @@
+#pragma once
+// The VLM back-end (paper Sec. 4.2): submaps of Sim(3) pose graphs that keep mapping through
+// tracking failures and merge when a place is recognised.
+//
+//   BackEnd be(BackEndOptions{});
+//   be.AddKeyframe(keyframe_input);   // from the front-end, once the keyframe's job is applied
+//   ...
+//   be.Finish();                      // waits for the queue; the final graph
+//   Sim3 S_M_K = be.keyframes().at(id).S_M_K;   // keyframe in its (merged) submap's frame
+//
+// Each front-end segment (a new map after a tracking loss) starts a new submap at its first
+// keyframe: mapping goes on at once in the new submap's frame M. Vertices are the keyframes'
+// poses S_K_M; sequential edges are the front-end's relative poses between consecutive keyframes
+// (as refined by its local bundle adjustment), weighted by the sequential constraint's
+// information; loop edges are the verified loop constraints, switchable (or Cauchy), with their
+// scale ratio. A loop within a submap re-optimises that submap. Loops between two submaps are
+// merge candidates: each gives an alignment S_A_B (A the older submap); when
+// `merge_confirmations` of them agree, B's keyframes are re-expressed in A's frame, the loops
+// become edges and the merged graph is optimised (scale included: the vertices are Sim(3)).
+// The newest keyframe is the gauge of every optimisation, so the live pose (the front-end's pose
+// relative to it) does not jump when the map behind it is corrected or merged.
+//
+// The work runs on the back-end's own thread (AddKeyframe only queues); the result depends only
+// on the order of the inputs, so a run is deterministic whatever the timing.
+
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tenax/geometry/se3.h"
+#include "tenax/vlm/constraint_builder.h"
+#include "tenax/vlm/pose_graph.h"
+
+namespace tenax {
+
+struct BackEndOptions {
+  PoseGraphOptions graph;          // graph.loops: switchable (default), Cauchy or none
+  int merge_confirmations = 2;     // agreeing inter-submap loops before two submaps merge
+  double merge_rotation_deg = 5.0; // two alignments agree within this rotation ...
+  double merge_translation = 0.1;  // ... and this translation, as a fraction of the submap's extent
+                                   //     (at least its median keyframe spacing)
+  // Edge uncertainties. The front-end's information (JᵀJ of 1-px residuals of independent points)
+  // is the precision of one PnP fit, far tighter than the odometry's real error, which is drift
+  // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its
+  // directions and correlations) and is rescaled block by block so that its mean standard
+  // deviations are these: translation in the map's units, rotation in degrees, log-scale.
+  double sequential_translation = 0.1;   // × the edge's length
+  double sequential_rotation = 0.1;      // × the edge's rotation angle ...
+  double sequential_rotation_floor_deg = 0.2;  // ... plus this
+  double sequential_log_scale = 0.01;
+  double loop_translation = 0.02;        // × the keyframe's median scene depth
+  double loop_rotation_deg = 0.5;
+  double loop_log_scale = 0.02;          // when the constraint measured the scale ratio
+  double metric_log_scale = 0.05;        // no ratio measured, both maps metric: ratio 1 with this
+                                         // (neither: unknown, log-scale sigma 1)
+  bool asynchronous = true;        // false: work inline in AddKeyframe (tests)
+};
+
+// A keyframe handed to the back-end, with the constraints its mapping job built.
+struct BackEndKeyframe {
+  int id = -1;
+  int segment = 0;
+  double t = 0.0;
+  SE3 T_C_W;                 // the front-end's pose, in its segment's frame
+  int previous = -1;         // the previous keyframe of the same segment, or -1
+  SE3 T_Cprev_W;             // its pose now (after the bundle adjustment that moved both)
+  double median_depth = 1.0; // of the keyframe's map points, in the segment's units
+  bool metric = false;       // the segment's map is in metres (known camera height)
+  std::vector<Constraint> constraints;  // sequential (to previous) and loop constraints
+};
+
+// What the back-end did, for events.jsonl: "submap_created", "loop_accepted",
+// "loop_switched_off", "submaps_merged", "merge_rejected".
+struct BackEndEvent {
+  double t = 0.0;
+  std::string type;
+  nlohmann::json fields;
+};
+
+struct BackEndStats {
+  int keyframes = 0;
+  int submaps_created = 0, submaps_merged = 0;
+  int loops_received = 0;       // verified loop constraints handed in
+  int loops_in_graph = 0;       // loop edges in the submaps' graphs
+  int loops_switched_off = 0;   // of those, switched off (switch < 0.5) after the last solve
+  int merge_candidates = 0, merge_disagreements = 0;
+  int optimisations = 0;
+  double optimise_ms_total = 0.0, optimise_ms_max = 0.0;
+};
+
+struct BackEndKeyframeState {
+  int segment = 0;
+  int submap = 0;   // the (merged) submap it belongs to now
+  double t = 0.0;
+  Sim3 S_M_K;       // the keyframe's pose in its submap's frame (camera → submap)
+};
+
+class BackEnd {
+ public:
+  explicit BackEnd(BackEndOptions options);
+  ~BackEnd();
+  BackEnd(const BackEnd&) = delete;
+  BackEnd& operator=(const BackEnd&) = delete;
+
+  // Queues the keyframe (never waits for the back-end's work).
+  void AddKeyframe(BackEndKeyframe keyframe);
+  // Waits until every queued keyframe is processed.
+  void Finish();
+
+  // Snapshots (thread-safe; complete after Finish).
+  std::map<int, BackEndKeyframeState> keyframes() const;
+  BackEndStats stats() const;
+  std::vector<BackEndEvent> TakeEvents();
+  // The submaps that hold keyframes now.
+  std::vector<int> submaps() const;
+  // Every loop edge in a graph: (from, to) keyframes and whether its switch is off.
+  struct LoopEdge {
+    int from = -1, to = -1;
+    bool switched_off = false;
+  };
+  std::vector<LoopEdge> loop_edges() const;
+
+ private:
+  struct Vertex {
+    int segment = 0, submap = 0;
+    bool metric = false;
+    double t = 0.0;
+    Sim3 S_K_M;
+  };
+  struct Edge {
+    PoseGraphEdge edge;
+    bool switched_off = false;
+  };
+  struct PendingMerge {
+    Sim3 S_A_B;
+    std::vector<PoseGraphEdge> loops;
+  };
+
+  void Run();
+  void Process(const BackEndKeyframe& k);
+  void AddLoop(const BackEndKeyframe& k, const Constraint& c);
+  void Merge(int root, int other, const Sim3& S_root_other, const std::vector<PoseGraphEdge>& loops, int gauge, double t);
+  void Optimise(int submap, int gauge, double t);
+  int Find(int submap) const;
+  double Extent(int submap) const;
+  void Emit(double t, const std::string& type, nlohmann::json fields);
+
+  BackEndOptions o_;
+  mutable std::mutex mutex_;  // guards everything below the queue's own lock
+  std::map<int, Vertex> vertices_;
+  std::vector<Edge> edges_;
+  std::vector<int> parent_;   // union-find over submaps
+  std::map<int, int> submap_of_segment_;
+  std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap
+  BackEndStats stats_;
+  std::vector<BackEndEvent> events_;
+
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_, idle_cv_;
+  std::deque<BackEndKeyframe> queue_;
+  bool busy_ = false, stop_ = false;
+  std::thread worker_;
+};
+
+// A pose-graph information matrix (order translation, rotation, log-scale) with the shape of the
+// front-end's 6 × 6 information (order rotation, translation; nullptr or singular: diagonal),
+// rescaled so that the mean standard deviations are sigma_t, sigma_rot (radians), sigma_log_s.
+Matrix7d CalibratedInformation(const Eigen::Matrix<double, 6, 6>* front_end_information, double sigma_t,
+                               double sigma_rot, double sigma_log_s);
+
+}  // namespace tenax

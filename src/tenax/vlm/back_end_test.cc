@@ -1,0 +1,177 @@
+#include "tenax/vlm/back_end.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tenax/geometry/alignment.h"
+
+namespace tenax {
+namespace {
+
+// Keyframes on a circle (radius 3 m) looking along the direction of travel, T_W_K.
+SE3 OnCircle(double a) {
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(a + M_PI / 2, Eigen::Vector3d::UnitZ()));
+  return SE3(q, Eigen::Vector3d(3.0 * std::cos(a), 3.0 * std::sin(a), 0.0));
+}
+
+Constraint TrueLoop(int from, int to, const SE3& T_W_from, const SE3& T_W_to) {
+  Constraint c;
+  c.kind = ConstraintKind::kLoop;
+  c.from = from;
+  c.to = to;
+  c.verified = true;
+  c.inliers = 80;
+  c.T_to_from = T_W_to.Inverse() * T_W_from;
+  c.scale = 1.0;
+  c.scale_known = true;
+  c.information = 1e4 * Eigen::Matrix<double, 6, 6>::Identity();
+  return c;
+}
+
+// Two laps of the circle with a tracking loss after 30 keyframes: segment 1 starts in its own
+// frame (its first keyframe at the origin). Odometry rotations drift by `yaw_drift` per step.
+// Loops: segment 1's keyframes meet segment 0's at the same angle from keyframe 45 on; false
+// loops (wrong pairs) start after the merge. (Two mutually consistent false loops before any true
+// one would merge the submaps wrongly: a limitation of the two-confirmation merge.)
+struct Scenario {
+  std::vector<BackEndKeyframe> inputs;
+  std::vector<SE3> truth;  // T_W_K by keyframe id
+};
+
+Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_t seed) {
+  Scenario s;
+  const int per_lap = 40, n = 80, loss_at = 30;
+  for (int k = 0; k < n; ++k) s.truth.push_back(OnCircle(2.0 * M_PI * k / per_lap));
+  std::mt19937_64 rng(seed);
+  SE3 T_C_W;  // odometry of the current segment
+  for (int k = 0; k < n; ++k) {
+    const int segment = k < loss_at ? 0 : 1;
+    BackEndKeyframe b;
+    b.id = k;
+    b.segment = segment;
+    b.t = k;
+    b.metric = true;
+    b.median_depth = 3.0;
+    if (k == 0 || k == loss_at) {
+      T_C_W = SE3();  // a new segment's frame is its first keyframe
+    } else {
+      const SE3 step = s.truth[k - 1].Inverse() * s.truth[k];  // T_prev_K
+      const SE3 drift(Eigen::Quaterniond(Eigen::AngleAxisd(yaw_drift, Eigen::Vector3d::UnitZ())), Eigen::Vector3d::Zero());
+      const SE3 T_prev_W = T_C_W;
+      T_C_W = (step * drift).Inverse() * T_prev_W;
+      b.previous = k - 1;
+      b.T_Cprev_W = T_prev_W;
+      Constraint seq;
+      seq.kind = ConstraintKind::kSequential;
+      seq.from = k;
+      seq.to = k - 1;
+      seq.verified = true;
+      seq.information = 1e4 * Eigen::Matrix<double, 6, 6>::Identity();
+      b.constraints.push_back(seq);
+    }
+    b.T_C_W = T_C_W;
+    if (k >= loops_from && k - per_lap >= 0) b.constraints.push_back(TrueLoop(k, k - per_lap, s.truth[k], s.truth[k - per_lap]));
+    if (k >= loops_from + 5 && false_loops-- > 0) {
+      // A wrong pair: "this is keyframe j" for a keyframe j far from k.
+      std::uniform_int_distribution<int> pick(0, k - 15);
+      int j = pick(rng);
+      while ((k - j) % per_lap < 8 || (k - j) % per_lap > per_lap - 8) j = pick(rng);  // truly elsewhere
+      // It claims the camera is near keyframe j (a small random offset, as a mistaken match gives).
+      std::uniform_real_distribution<double> small(-0.3, 0.3);
+      const SE3 offset(Eigen::Quaterniond(Eigen::AngleAxisd(small(rng), Eigen::Vector3d::UnitZ())),
+                       Eigen::Vector3d(small(rng), small(rng), 0.0));
+      b.constraints.push_back(TrueLoop(k, j, s.truth[j] * offset, s.truth[j]));
+    }
+    s.inputs.push_back(b);
+  }
+  return s;
+}
+
+// Position RMSE of the final keyframes (one submap) after Sim(3) alignment to the truth.
+double AlignedRmseOf(const std::map<int, BackEndKeyframeState>& kfs, const std::vector<SE3>& truth) {
+  std::vector<Eigen::Vector3d> est, gt;
+  for (const auto& [id, k] : kfs) {
+    est.push_back(k.S_M_K.translation());
+    gt.push_back(truth[id].translation());
+  }
+  auto S = AlignUmeyama(est, gt, true);
+  return S ? AlignedRmse(est, gt, *S) : 1e9;
+}
+
+std::map<int, BackEndKeyframeState> RunAll(const Scenario& s, BackEndOptions o, BackEndStats* stats = nullptr) {
+  BackEnd be(o);
+  for (const auto& k : s.inputs) be.AddKeyframe(k);
+  be.Finish();
+  if (stats) *stats = be.stats();
+  return be.keyframes();
+}
+
+TEST(BackEnd, ANewSubmapAtTheLossMergesAfterTheRevisit) {
+  const Scenario s = MakeScenario(/*loops_from=*/45, /*yaw_drift=*/0.004, 0, 1);
+  BackEndOptions o;
+  o.asynchronous = false;
+  BackEnd be(o);
+  for (int k = 0; k < 45; ++k) be.AddKeyframe(s.inputs[k]);
+  EXPECT_EQ(be.stats().submaps_created, 2);
+  EXPECT_EQ(be.submaps().size(), 2u);  // before the revisit: two submaps
+  for (size_t k = 45; k < s.inputs.size(); ++k) be.AddKeyframe(s.inputs[k]);
+  const BackEndStats st = be.stats();
+  EXPECT_EQ(st.submaps_merged, 1);
+  ASSERT_EQ(be.submaps().size(), 1u);
+  EXPECT_EQ(st.loops_switched_off, 0);
+  const auto kfs = be.keyframes();
+  EXPECT_LT(AlignedRmseOf(kfs, s.truth), 0.1);  // one frame, drift corrected (3 m radius)
+  bool merged_event = false;
+  for (const auto& e : be.TakeEvents()) merged_event |= e.type == "submaps_merged";
+  EXPECT_TRUE(merged_event);
+}
+
+TEST(BackEnd, SwitchesTurnOffPlantedFalseLoopsAndTheMapSurvives) {
+  BackEndOptions o;
+  o.asynchronous = false;
+  BackEndStats clean_stats, with_false;
+  const Scenario clean = MakeScenario(45, 0.004, 0, 3);
+  const double clean_rmse = AlignedRmseOf(RunAll(clean, o, &clean_stats), clean.truth);
+  // 20 % of the loops wrong.
+  const int true_loops = clean_stats.loops_received;
+  const Scenario dirty = MakeScenario(45, 0.004, true_loops / 4, 3);
+  const double dirty_rmse = AlignedRmseOf(RunAll(dirty, o, &with_false), dirty.truth);
+  EXPECT_EQ(with_false.submaps_merged, 1) << with_false.merge_candidates << " candidates, " << with_false.loops_in_graph
+                                          << " loops in graph, " << with_false.loops_switched_off << " off, true " << true_loops;
+  EXPECT_GE(with_false.loops_switched_off, true_loops / 4 - 1) << with_false.loops_in_graph << " in graph, true " << true_loops;
+  EXPECT_LT(dirty_rmse, 1.1 * clean_rmse + 0.01) << clean_rmse;
+  BackEndOptions plain = o;
+  plain.graph.loops = LoopRobustness::kNone;
+  const double unprotected = AlignedRmseOf(RunAll(dirty, plain), dirty.truth);
+  EXPECT_GT(unprotected, 3.0 * dirty_rmse);
+}
+
+TEST(BackEnd, IsDeterministicOnItsOwnThread) {
+  const Scenario s = MakeScenario(45, 0.004, 2, 5);
+  BackEndOptions o;  // asynchronous
+  const auto a = RunAll(s, o), b = RunAll(s, o);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [id, k] : a) {
+    EXPECT_EQ(k.submap, b.at(id).submap);
+    EXPECT_EQ((k.S_M_K.translation() - b.at(id).S_M_K.translation()).norm(), 0.0);
+  }
+}
+
+TEST(BackEnd, CalibratedInformationKeepsTheShapeAndSetsTheSigmas) {
+  Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Identity();
+  info.diagonal() << 4e6, 4e6, 4e6, 1e5, 1e5, 4e5;  // rotation, translation
+  const Matrix7d out = CalibratedInformation(&info, 0.1, 0.01, 0.02);
+  const Matrix7d cov = out.inverse();
+  const double var_t = cov.block<3, 3>(0, 0).trace() / 3.0, var_r = cov.block<3, 3>(3, 3).trace() / 3.0;
+  EXPECT_NEAR(var_t, 0.01, 1e-9);   // translation variance 0.1²
+  EXPECT_NEAR(var_r, 1e-4, 1e-12);  // rotation 0.01²
+  EXPECT_NEAR(cov(6, 6), 4e-4, 1e-12);
+  EXPECT_NEAR(out(0, 0) / out(2, 2), 0.25, 1e-9);  // the z translation stays the better known one
+  const Matrix7d diag = CalibratedInformation(nullptr, 0.1, 0.01, 0.02);
+  EXPECT_NEAR(diag(0, 0), 100.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace tenax
