@@ -1,6 +1,7 @@
 // tenax slam: the VLM front-end over a dataset, with trajectory, events, plots and metrics.
 
 #include <filesystem>
+#include <cstdlib>
 #include <memory>
 
 #include "commands.h"
@@ -59,6 +60,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.dataset_name = a->dataset;
       o.submaps = a->submaps == "on";
       o.back_end.graph.loops = *ParseLoopRobustness(a->loops);
+      if (std::getenv("TENAX_DIAG_INFO")) o.back_end.front_end_shape = false;
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;

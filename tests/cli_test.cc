@@ -121,3 +121,44 @@ TEST(Cli, VocabularyBuildWritesAVocabularyThatSlamLoads) {
 }
 
 }  // namespace
+
+double MetricOf(const std::string& metrics, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(metrics, m, std::regex("\"" + key + "\": ([-0-9.e+]+)"))) return -1e300;
+  return std::stod(m[1]);
+}
+
+// A kidnap back to the start: with submaps a new one starts at the loss and merges with the first
+// when the start is recognised; without, the one map relocalises. Same input, same output.
+TEST(Cli, SlamStartsASubmapAtAKidnapAndMergesItOrRelocalisesWithout) {
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_submaps";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "kidnap.yaml") << "faults:\n  - {type: kidnap, at: 8.0, to: spawn}\n";
+  ASSERT_EQ(RunTenax("simulate --seconds 16 --width 320 --height 240 --no-depth --seed 3 --faults " +
+                     (dir / "kidnap.yaml").string() + " --out " + (dir / "rec").string()),
+            0);
+  const std::string dataset = " --dataset tum:" + (dir / "rec").string();
+  ASSERT_EQ(RunTenax("slam" + dataset + " --submaps on --out " + (dir / "on").string()), 0);
+  const std::string on = ReadText(dir / "on" / "metrics.json");
+  EXPECT_GE(MetricOf(on, "tracking_lost_count"), 1) << on;
+  EXPECT_GE(MetricOf(on, "submaps_created"), 2) << on;
+  EXPECT_GE(MetricOf(on, "submaps_merged"), 1) << on;
+  EXPECT_EQ(MetricOf(on, "submaps_final"), 1) << on;
+  EXPECT_GE(MetricOf(on, "mapping_availability"), 0.95) << on;
+  EXPECT_LT(MetricOf(on, "ate_percent_of_path"), 2.0) << on;
+  const std::string events = ReadText(dir / "on" / "events.jsonl");
+  for (const char* type : {"\"tracking_lost\"", "\"submap_created\"", "\"submaps_merged\""}) {
+    EXPECT_NE(events.find(type), std::string::npos) << type;
+  }
+  for (const char* f : {"trajectory_front_end.txt", "plots/error_over_time.png"}) EXPECT_TRUE(fs::exists(dir / "on" / f)) << f;
+  ASSERT_EQ(RunTenax("slam" + dataset + " --submaps on --out " + (dir / "again").string()), 0);
+  EXPECT_EQ(ReadText(dir / "again" / "trajectory.txt"), ReadText(dir / "on" / "trajectory.txt"));
+
+  ASSERT_EQ(RunTenax("slam" + dataset + " --submaps off --out " + (dir / "off").string()), 0);
+  const std::string off = ReadText(dir / "off" / "metrics.json");
+  EXPECT_EQ(MetricOf(off, "submaps_created"), 1) << off;
+  EXPECT_GE(MetricOf(off, "relocalizations"), 1) << off;
+  EXPECT_NE(ReadText(dir / "off" / "events.jsonl").find("\"relocalized\""), std::string::npos);
+  EXPECT_EQ(RunTenax("slam" + dataset + " --loop-robustness magic --out " + (dir / "x").string()), 2);
+}

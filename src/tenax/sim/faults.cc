@@ -56,6 +56,10 @@ Result<FaultSchedule> FaultSchedule::Load(const std::filesystem::path& file) {
       fault.type = Fault::Type::kDrop;
     } else if (type == "kidnap") {
       fault.type = Fault::Type::kKidnap;
+      std::string to;
+      f.Get("to", &to);
+      if (!to.empty() && to != "spawn") f.Fail("to", "the only named destination is 'spawn'");
+      fault.to_spawn = to == "spawn";
       f.Get("x", &fault.x);
       f.Get("y", &fault.y);
       f.Get("yaw", &fault.yaw);

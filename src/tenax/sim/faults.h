@@ -6,6 +6,7 @@
 //     - {type: exposure, at: 40, duration: 2, gain: 0.3}     # brightness times gain
 //     - {type: drop, at: 50, duration: 0.5}                  # frames not delivered
 //     - {type: kidnap, at: 60, x: 1.0, y: -1.0, yaw: 1.57}   # robot carried elsewhere
+//     - {type: kidnap, at: 90, to: spawn}                    # ... back to the world's spawn pose
 //     - {type: spin, at: 70, duration: 1.5, rate: 3.0}       # fast in-place rotation, rad/s
 //     - {type: textureless, at: 80, duration: 2, residual: 0.03}  # view fades to a blank wall
 // Image faults change only the camera image: ground masks, depth and poses stay the truth. A spin
@@ -30,6 +31,7 @@ struct Fault {
   double strength = 15;   // blur kernel size in pixels
   double gain = 0.3;      // exposure gain
   double x = 0, y = 0, yaw = 0;  // kidnap destination
+  bool to_spawn = false;         // kidnap to the world's spawn pose instead (any world)
   double rate = 3.0;      // spin: rad/s (sign = direction)
   double residual = 0.03; // textureless: contrast left at the end
   std::string Name() const;

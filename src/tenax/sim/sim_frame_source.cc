@@ -59,7 +59,12 @@ Result<std::optional<Frame>> SimulatorFrameSource::Next() {
     const double t_next = rendered_ / fps;
     const auto t0 = std::chrono::steady_clock::now();
     // Kidnaps happen between frames: the robot is carried, not driven.
-    for (const Fault& k : faults_.KidnapsBetween(prev_t_, t_next)) {
+    for (Fault k : faults_.KidnapsBetween(prev_t_, t_next)) {
+      if (k.to_spawn) {
+        k.x = sim_->world().spawn_x;
+        k.y = sim_->world().spawn_y;
+        k.yaw = sim_->world().spawn_yaw;
+      }
       sim_->StepTo(k.at);
       sim_->Teleport(k.x, k.y, k.yaw);
       log(k.at, "fault_start", {{"fault", "kidnap"}, {"x", k.x}, {"y", k.y}, {"yaw", k.yaw}});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -165,7 +166,7 @@ void BackEnd::Process(const BackEndKeyframe& k) {
     e.edge.i = k.previous;
     e.edge.j = k.id;
     e.edge.S_i_j = Sim3(T_prev_K);
-    e.edge.information = CalibratedInformation(seq ? &seq->information : nullptr, sigma_t, sigma_r, o_.sequential_log_scale);
+    e.edge.information = CalibratedInformation(seq && o_.front_end_shape ? &seq->information : nullptr, sigma_t, sigma_r, o_.sequential_log_scale);
     e.edge.kind = PoseGraphEdge::kSequential;
     edges_.push_back(e);
   }
@@ -185,7 +186,7 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   e.i = c.to;
   e.j = c.from;
   e.S_i_j = Sim3(c.T_to_from.rotation(), c.T_to_from.translation(), c.scale_known ? c.scale : 1.0);
-  e.information = CalibratedInformation(&c.information, o_.loop_translation * k.median_depth,
+  e.information = CalibratedInformation(o_.front_end_shape ? &c.information : nullptr, o_.loop_translation * k.median_depth,
                                         o_.loop_rotation_deg * M_PI / 180.0, log_scale_sigma);
   e.kind = PoseGraphEdge::kLoop;
   const int a = Find(vertices_.at(c.to).submap), b = Find(vertices_.at(c.from).submap);
@@ -217,7 +218,11 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
       agreeing.insert(agreeing.end(), p.loops.begin(), p.loops.end());
     }
   }
-  if (static_cast<int>(agreeing.size()) >= o_.merge_confirmations) {
+  // Confirmations come from different keyframes of the current submap (one keyframe's loops to
+  // neighbouring places share its errors).
+  std::set<int> sources;
+  for (const PoseGraphEdge& x : agreeing) sources.insert(x.j);
+  if (static_cast<int>(sources.size()) >= o_.merge_confirmations) {
     Merge(root, other, S_root_other, agreeing, k.id, k.t);
     return;
   }

@@ -50,15 +50,23 @@ struct BackEndOptions {
   // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its
   // directions and correlations) and is rescaled block by block so that its mean standard
   // deviations are these: translation in the map's units, rotation in degrees, log-scale.
-  double sequential_translation = 0.1;   // × the edge's length
-  double sequential_rotation = 0.1;      // × the edge's rotation angle ...
-  double sequential_rotation_floor_deg = 0.2;  // ... plus this
+  // Drift is systematic: over n edges it grows like n, a per-edge sigma like √n; the sigmas are
+  // set so that a chain of a few hundred keyframes covers a few per cent of drift at one sigma.
+  double sequential_translation = 0.3;   // × the edge's length
+  double sequential_rotation = 0.3;      // × the edge's rotation angle ...
+  double sequential_rotation_floor_deg = 0.5;  // ... plus this
   double sequential_log_scale = 0.01;
-  double loop_translation = 0.02;        // × the keyframe's median scene depth
-  double loop_rotation_deg = 0.5;
-  double loop_log_scale = 0.02;          // when the constraint measured the scale ratio
-  double metric_log_scale = 0.05;        // no ratio measured, both maps metric: ratio 1 with this
+  // A loop's switch stays on when its whitened squared error (7 terms) is below about 1 (the
+  // switch prior's weight), so a correct loop's sigmas are wide: a PnP pose from 30+ matches at
+  // depth d is good to a few per cent of d and about a degree; a wrong loop is off by metres or
+  // tens of degrees.
+  double loop_translation = 0.15;        // × the keyframe's median scene depth
+  double loop_rotation_deg = 3.0;
+  double loop_log_scale = 0.1;           // when the constraint measured the scale ratio (from the
+                                         // depths of triangulated points: good to ~10 %)
+  double metric_log_scale = 0.1;         // no ratio measured, both maps metric: ratio 1 with this
                                          // (neither: unknown, log-scale sigma 1)
+  bool front_end_shape = true;     // false: diagonal information with the sigmas below
   bool asynchronous = true;        // false: work inline in AddKeyframe (tests)
 };
 

@@ -997,8 +997,19 @@ bool FrontEnd::UpdateScale() {
     T_C_W_last_ = rescale_pose(T_C_W_last_);
     renewed = recent;
   }
+  // The moved keyframes' units changed: the scale ratio their constraints measured (their units
+  // -> the reference map's) changes with them; later constraints see the renewed snapshots.
+  std::set<int> rescaled;
   for (int k : renewed) {
     if (views_.count(k)) views_[k] = MakeView(*map_.keyframe(k));
+    if (!(metric_ && k == pivot)) rescaled.insert(k);
+  }
+  for (Constraint& c : constraints_) {
+    if (rescaled.count(c.from)) c.scale /= s->scale;
+  }
+  for (auto& [k, list] : job_constraints_) {
+    if (!rescaled.count(k)) continue;
+    for (Constraint& c : list) c.scale /= s->scale;
   }
   velocity_ = SE3(velocity_.rotation(), velocity_.translation() * s->scale);
   metric_ = true;
