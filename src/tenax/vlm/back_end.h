@@ -41,7 +41,9 @@ namespace tenax {
 
 struct BackEndOptions {
   PoseGraphOptions graph;          // graph.loops: switchable (default), Cauchy or none
-  int merge_confirmations = 2;     // agreeing inter-submap loops before two submaps merge
+  // Agreeing inter-submap loops, from different keyframes, before two submaps merge (repeated
+  // structure gives runs of wrong loops that agree with each other: two are not enough).
+  int merge_confirmations = 3;
   double merge_rotation_deg = 5.0; // two alignments agree within this rotation ...
   double merge_translation = 0.1;  // ... and this translation, as a fraction of the submap's extent
                                    //     (at least its median keyframe spacing)

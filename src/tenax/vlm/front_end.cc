@@ -813,6 +813,12 @@ void FrontEnd::SetReference(TrackResult* r) const {
   if (!kf) return;
   r->reference_keyframe = k;
   r->T_K_C = kf->T_C_W * *r->T_W_C;
+  r->unit_factor = unit_factor(k);
+}
+
+double FrontEnd::unit_factor(int keyframe) const {
+  auto it = unit_factor_.find(keyframe);
+  return it == unit_factor_.end() ? 1.0 : it->second;
 }
 
 void FrontEnd::LocaliseInitialisationFrames(int keyframe0) {
@@ -863,6 +869,7 @@ void FrontEnd::LocaliseInitialisationFrames(int keyframe0) {
     lf.reference_keyframe = keyframe0;
     lf.T_W_C = T.Inverse();
     lf.T_K_C = k0->T_C_W * lf.T_W_C;
+    lf.unit_factor = unit_factor(keyframe0);
     late_.push_back(lf);
     ++stats_.late_frames;
   }
@@ -1003,6 +1010,10 @@ bool FrontEnd::UpdateScale() {
   for (int k : renewed) {
     if (views_.count(k)) views_[k] = MakeView(*map_.keyframe(k));
     if (!(metric_ && k == pivot)) rescaled.insert(k);
+  }
+  for (int k : rescaled) {
+    auto [it, fresh] = unit_factor_.emplace(k, 1.0);
+    it->second *= s->scale;
   }
   for (Constraint& c : constraints_) {
     if (rescaled.count(c.from)) c.scale /= s->scale;

@@ -119,6 +119,7 @@ struct TrackResult {
   int segment = 0;            // increments at each re-initialisation after a loss
   int reference_keyframe = -1;  // when localised: the segment's latest keyframe ...
   SE3 T_K_C;                    // ... and the camera's pose relative to it (for the back-end's frame)
+  double unit_factor = 1.0;     // the keyframe's unit factor then (see FrontEnd::unit_factor)
   bool relocalized = false;     // relocalize_only: found again in the map at this frame
   bool keyframe = false;
   bool initialized_now = false;
@@ -178,8 +179,13 @@ class FrontEnd {
     int segment = 0;
     int reference_keyframe = -1;
     SE3 T_K_C, T_W_C;
+    double unit_factor = 1.0;
   };
   std::vector<LateFrame> TakeLateFrames();
+  // The product of the scale corrections applied to a keyframe's units since it was made (1 if
+  // none): a pose measured relative to it at an earlier factor f0 is in today's units once its
+  // translation is multiplied by unit_factor / f0.
+  double unit_factor(int keyframe) const;
 
  private:
   struct FeatureTrack {
@@ -272,6 +278,7 @@ class FrontEnd {
   int keyframes_since_scale_ = 0;
   bool lost_ = false;  // relocalize_only: waiting to be found again
   std::vector<BackEndKeyframe> completed_;
+  std::map<int, double> unit_factor_;  // keyframes whose units a scale correction changed
   std::map<int, std::vector<Constraint>> job_constraints_;  // per keyframe not handed over yet
   int handed_over_ = -1;  // the latest keyframe handed over
   std::vector<LateFrame> late_;

@@ -36,6 +36,7 @@ struct FrameRecord {
   int segment = 0;
   int reference_keyframe = -1;
   SE3 T_K_C, T_W_C;
+  double unit_factor = 1.0;  // the reference keyframe's unit factor when the frame was tracked
   std::optional<SE3> truth;
   bool metric = false;
   bool late = false;  // localised afterwards, in a map that was initialising
@@ -277,7 +278,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   cv::Mat gray;
   auto add_late_frames = [&] {
     for (const FrontEnd::LateFrame& lf : fe.TakeLateFrames()) {
-      FrameRecord rec{lf.t, lf.segment, lf.reference_keyframe, lf.T_K_C, lf.T_W_C, std::nullopt, fe.metric(), true};
+      FrameRecord rec{lf.t, lf.segment, lf.reference_keyframe, lf.T_K_C, lf.T_W_C, lf.unit_factor, std::nullopt, fe.metric(), true};
       if (auto it = truth_any.find(lf.t); it != truth_any.end()) rec.truth = it->second;
       records.push_back(rec);
       ++localized;
@@ -330,7 +331,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (r.T_W_C) {
       ++localized;
       if (first_init_t >= 0) ++localized_after_init;
-      records.push_back({f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, f.T_W_C, fe.metric(), false});
+      records.push_back({f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, r.unit_factor, f.T_W_C, fe.metric(), false});
       with_truth += f.T_W_C.has_value();
     }
     add_late_frames();
@@ -357,7 +358,10 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (rec.truth) samples.push_back({rec.t, rec.segment, rec.metric, rec.T_W_C, *rec.truth});
     auto it = final_keyframes.find(rec.reference_keyframe);
     if (it == final_keyframes.end()) continue;
-    const Sim3 S_M_C = it->second.S_M_K * Sim3(rec.T_K_C);
+    // The relative pose in the keyframe's units of today (a scale correction since may have
+    // changed them: the first metric scaling of a young map, or a local correction).
+    const SE3 T_K_C(rec.T_K_C.rotation(), rec.T_K_C.translation() * (fe.unit_factor(rec.reference_keyframe) / rec.unit_factor));
+    const Sim3 S_M_C = it->second.S_M_K * Sim3(T_K_C);
     const SE3 T_M_C(S_M_C.rotation(), S_M_C.translation());
     trajectory.push_back({rec.t, T_M_C});
     ++frames_per_submap[it->second.submap];
@@ -445,18 +449,36 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["loop_candidates"] = st.loop_candidates;
   m["loop_constraints_verified"] = st.loops_verified;
   // Verified loops checked against the ground truth: the relative rotation (scale-free) within
-  // 5 degrees of the true one.
+  // 5 degrees of the true one and, in a metric run, the relative translation within
+  // max(0.3 m, 20 % of its length) (a place seen again from a pose 2 m away is a wrong loop even
+  // when the rotation fits, as repeated structure gives).
   int loops_checked = 0, loops_correct = 0;
+  std::set<std::pair<int, int>> correct_loops, checked_loops;
   for (const Constraint& c : fe.constraints()) {
     if (c.kind != ConstraintKind::kLoop || !c.verified) continue;
     const auto from = fe.view(c.from), to = fe.view(c.to);
     if (!from || !to || !truth_at.count(from->t) || !truth_at.count(to->t)) continue;
     const SE3 truth = truth_at.at(to->t).Inverse() * truth_at.at(from->t);
     const double err = Eigen::AngleAxisd(truth.rotation().inverse() * c.T_to_from.rotation()).angle();
+    const double err_t = (truth.translation() - c.T_to_from.translation()).norm();
+    const bool ok = err < 5.0 * M_PI / 180.0 &&
+                    (!metric_run || err_t < std::max(0.3, 0.2 * truth.translation().norm()));
     ++loops_checked;
-    loops_correct += err < 5.0 * M_PI / 180.0;
+    checked_loops.insert({c.from, c.to});
+    loops_correct += ok;
+    if (ok) correct_loops.insert({c.from, c.to});
   }
   m["loop_constraints_checked"] = loops_checked;
+  // How well the switches judged the loops the ground truth could check.
+  int correct_off = 0, wrong_on = 0;
+  for (const BackEnd::LoopEdge& e : be.loop_edges()) {
+    if (planted.count({e.from, e.to}) || !checked_loops.count({e.from, e.to})) continue;
+    const bool correct = correct_loops.count({e.from, e.to}) > 0;
+    correct_off += correct && e.switched_off;
+    wrong_on += !correct && !e.switched_off;
+  }
+  m["correct_loops_switched_off"] = correct_off;
+  m["wrong_loops_kept"] = wrong_on;
   m["loop_constraints_correct"] = loops_correct;
   m["metric"] = fe.metric();
   m["camera_height_m"] = o.front_end.camera_height_m;
@@ -544,17 +566,28 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   // Fig. 14 of the paper: the localisation error over time (each final submap aligned on its own)
   // with the tracking failures and loop closures marked.
   {
-    Series err{"position error (m)", {}, {}, {200, 90, 20}, 1.0};
-    for (size_t i = 0; i < ev.times.size(); ++i) {
-      err.x.push_back(ev.times[i] - first_t);
-      err.y.push_back((ev.aligned[i] - ev.truth[i]).norm());
+    // One curve per final submap (each aligned on its own), the largest ones labelled.
+    const cv::Scalar colours[] = {{200, 90, 20}, {30, 140, 230}, {150, 60, 170}, {40, 160, 110}, {90, 90, 90}};
+    std::vector<Series> curves;
+    size_t at = 0;
+    for (size_t g = 0; g < ev.groups.size(); ++g) {
+      Series c{g < 4 ? cv::format("submap %d", ev.groups[g].id) : "", {}, {}, colours[std::min<size_t>(g, 4)], 1.0};
+      for (int i = 0; i < ev.groups[g].frames && at < ev.times.size(); ++i, ++at) {
+        c.x.push_back(ev.times[at] - first_t);
+        c.y.push_back((ev.aligned[at] - ev.truth[at]).norm());
+      }
+      curves.push_back(std::move(c));
     }
     std::vector<Marker> marks;
     for (double t : lost_times) marks.push_back({t - first_t, {40, 40, 220}, "tracking lost"});
     for (double t : loop_times) marks.push_back({t - first_t, {200, 200, 60}, "loop closure"});
     for (double t : merge_times) marks.push_back({t - first_t, {40, 170, 40}, "submaps merged"});
-    const cv::Mat fig = PlotSeries({err}, o.dataset_name + ": localisation error after merging", "time (s)", "error (m)", 0.0,
-                                   0.0, {900, 360}, marks);
+    double worst = 0.0;
+    for (const Series& c : curves) {
+      for (double y : c.y) worst = std::max(worst, y);
+    }
+    const cv::Mat fig = PlotSeries(curves, o.dataset_name + ": localisation error after merging", "time (s)", "error (m)", 0.0,
+                                   std::max(1e-3, 1.1 * worst), {900, 360}, marks);
     std::vector<uchar> buf;
     cv::imencode(".png", fig, buf);
     if (auto s = WriteFileAtomically(out / "plots" / "error_over_time.png", std::string(buf.begin(), buf.end())); !s) {
