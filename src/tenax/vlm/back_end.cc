@@ -210,14 +210,20 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   auto& list = pending_[{root, other}];
   const double tol = std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
   std::vector<PoseGraphEdge> agreeing{e};
+  double closest_deg = 1e9, closest_t = 1e9, closest_log_s = 1e9;
   for (const PendingMerge& p : list) {
     const Sim3 d = p.S_A_B.Inverse() * S_root_other;
     const double dt = (p.S_A_B.translation() - S_root_other.translation()).norm();
-    if (RotationAngle(d.rotation()) < o_.merge_rotation_deg * M_PI / 180.0 && dt < tol &&
-        std::abs(std::log(d.scale())) < 0.1) {
+    const double deg = RotationAngle(d.rotation()) * 180.0 / M_PI, log_s = std::abs(std::log(d.scale()));
+    if (deg < closest_deg) closest_deg = deg, closest_t = dt, closest_log_s = log_s;
+    if (deg < o_.merge_rotation_deg && dt < tol && log_s < o_.merge_log_scale) {
       agreeing.insert(agreeing.end(), p.loops.begin(), p.loops.end());
     }
   }
+  Emit(k.t, "merge_candidate", {{"from", c.from}, {"to", c.to}, {"submaps", {root, other}}, {"agreeing", agreeing.size()},
+                                {"pending", list.size()}, {"closest_rotation_deg", list.empty() ? 0.0 : closest_deg},
+                                {"closest_translation", list.empty() ? 0.0 : closest_t},
+                                {"closest_log_scale", list.empty() ? 0.0 : closest_log_s}, {"tolerance", tol}});
   // Confirmations come from different keyframes of the current submap (one keyframe's loops to
   // neighbouring places share its errors).
   std::set<int> sources;

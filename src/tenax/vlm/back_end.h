@@ -45,8 +45,10 @@ struct BackEndOptions {
   // structure gives runs of wrong loops that agree with each other: two are not enough).
   int merge_confirmations = 3;
   double merge_rotation_deg = 5.0; // two alignments agree within this rotation ...
-  double merge_translation = 0.1;  // ... and this translation, as a fraction of the submap's extent
-                                   //     (at least its median keyframe spacing)
+  double merge_translation = 0.1;  // ... and this translation, as a fraction of the older submap's
+                                   //     extent ...
+  double merge_log_scale = 0.4;    // ... and this log-scale: a young submap's scale is uncertain,
+                                   //     the merged Sim(3) graph settles it
   // Edge uncertainties. The front-end's information (JᵀJ of 1-px residuals of independent points)
   // is the precision of one PnP fit, far tighter than the odometry's real error, which is drift
   // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
@@ -70,6 +71,66 @@ Correspondences ByDescriptor(const KeyframeView& cur, const KeyframeView& ref, c
   return c;
 }
 
+// Loop, second stage: every reference point projected with the seed pose T_cur_ref and matched to
+// the current keypoint within `radius` pixels whose descriptor is closest (at most
+// max_descriptor_distance), one reference point per keypoint (the closest).
+Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
+                             const SE3& T_cur_ref, double radius, const ConstraintOptions& o) {
+  // Keypoints bucketed on a grid of radius-sized cells.
+  const double cell = std::max(1.0, radius);
+  const int gw = static_cast<int>(std::ceil(std::max(1, camera.width) / cell)) + 1;
+  const int gh = static_cast<int>(std::ceil(std::max(1, camera.height) / cell)) + 1;
+  std::vector<std::vector<int>> grid(static_cast<size_t>(gw) * gh);
+  auto cell_of = [&](double u, double v, int* cx, int* cy) {
+    *cx = static_cast<int>(std::floor(u / cell));
+    *cy = static_cast<int>(std::floor(v / cell));
+  };
+  for (size_t i = 0; i < cur.keypoints.size(); ++i) {
+    int cx, cy;
+    cell_of(cur.keypoints[i].pt.x, cur.keypoints[i].pt.y, &cx, &cy);
+    if (cx >= 0 && cy >= 0 && cx < gw && cy < gh) grid[static_cast<size_t>(cy) * gw + cx].push_back(static_cast<int>(i));
+  }
+  struct Best {
+    int ref_feature = -1;
+    int distance = 1 << 30;
+  };
+  std::unordered_map<int, Best> best_for_cur;
+  for (size_t r = 0; r < ref.point_of_feature.size(); ++r) {
+    if (ref.point_of_feature[r] < 0) continue;
+    const Eigen::Vector3d p = T_cur_ref * ref.p_C[r];
+    if (p.z() <= 0) continue;
+    const auto uv = camera.Project(p);
+    if (!uv || !camera.InImage(*uv)) continue;
+    int cx, cy;
+    cell_of(uv->x(), uv->y(), &cx, &cy);
+    int best = -1, best_d = o.max_descriptor_distance + 1;
+    for (int y = cy - 1; y <= cy + 1; ++y) {
+      for (int x = cx - 1; x <= cx + 1; ++x) {
+        if (x < 0 || y < 0 || x >= gw || y >= gh) continue;
+        for (int i : grid[static_cast<size_t>(y) * gw + x]) {
+          const cv::Point2f& k = cur.keypoints[i].pt;
+          if (std::hypot(k.x - uv->x(), k.y - uv->y()) > radius) continue;
+          const int d = static_cast<int>(cv::norm(cur.descriptors.row(i), ref.descriptors.row(static_cast<int>(r)), cv::NORM_HAMMING));
+          if (d < best_d) best_d = d, best = i;
+        }
+      }
+    }
+    if (best < 0) continue;
+    Best& b = best_for_cur[best];
+    if (best_d < b.distance) b = {static_cast<int>(r), best_d};
+  }
+  std::vector<std::pair<int, int>> pairs;  // (cur feature, ref feature), in cur order
+  for (const auto& [ci, b] : best_for_cur) pairs.emplace_back(ci, b.ref_feature);
+  std::sort(pairs.begin(), pairs.end());
+  Correspondences c;
+  for (const auto& [ci, ri] : pairs) {
+    c.p_ref.push_back(ref.p_C[ri]);
+    c.cur_feature.push_back(ci);
+    c.ref_feature.push_back(ri);
+  }
+  return c;
+}
+
 }  // namespace
 
 const char* ConstraintKindName(ConstraintKind k) { return k == ConstraintKind::kSequential ? "sequential" : "loop"; }
@@ -87,26 +148,48 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };
+  const bool guided = kind == ConstraintKind::kLoop && o.guided_radius_px > 0;
+  const int first_matches = guided ? o.seed_min_matches : o.min_matches;
+  const int first_inliers = guided ? o.seed_min_inliers : o.min_inliers;
   Correspondences c = kind == ConstraintKind::kSequential ? ByMapPoint(cur, ref) : ByDescriptor(cur, ref, o);
   out.matches = static_cast<int>(c.p_ref.size());
-  if (out.matches < o.min_matches) return done(std::to_string(out.matches) + " matches (< " + std::to_string(o.min_matches) + ")");
-  for (size_t i = 0; i < c.p_ref.size(); ++i) {
-    const cv::Point2f uv = cur.keypoints[c.cur_feature[i]].pt;
-    c.x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
-  }
+  if (out.matches < first_matches) return done(std::to_string(out.matches) + " matches (< " + std::to_string(first_matches) + ")");
+  auto normalise = [&](Correspondences* k) {
+    k->x_cur.clear();
+    for (int fi : k->cur_feature) {
+      const cv::Point2f uv = cur.keypoints[fi].pt;
+      k->x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
+    }
+  };
+  normalise(&c);
   const double f = std::max(camera.fx, camera.fy);
   PnpOptions po;
   po.threshold_px = o.threshold_px;
   po.focal_px = f;
   po.iterations = o.ransac_iterations;
   po.method = cv::SOLVEPNP_AP3P;
-  po.min_inliers = o.min_inliers;
-  const PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
-  if (!pnp.ok) return done(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(o.min_inliers) + ")");
+  po.min_inliers = first_inliers;
+  PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
+  if (!pnp.ok) return done(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(first_inliers) + ")");
+  if (guided) {
+    // The seed pose finds the rest of the shared points by projection; the loop must hold on them.
+    const double radius = o.guided_radius_px * std::max(0.5, camera.width / 640.0);
+    c = ByProjection(camera, cur, ref, pnp.T_C_W, radius, o);
+    out.matches = static_cast<int>(c.p_ref.size());
+    if (out.matches < o.min_matches) {
+      return done(std::to_string(out.matches) + " matches by projection (< " + std::to_string(o.min_matches) + ")");
+    }
+    normalise(&c);
+    po.min_inliers = o.min_inliers;
+    pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
+    if (!pnp.ok) {
+      return done(std::to_string(pnp.ransac_inliers) + " PnP inliers after projection (< " + std::to_string(o.min_inliers) + ")");
+    }
+  }
   SE3 T_cur_ref = pnp.T_C_W;
   std::vector<Eigen::Vector3d> pts;
   std::vector<Eigen::Vector2d> xs;
-  const std::vector<int>& which = pnp.inliers;  // index into c
+  const std::vector<int> which = pnp.inliers;  // index into c
   for (int i : which) {
     pts.push_back(c.p_ref[i]);
     xs.push_back(c.x_cur[i]);

@@ -8,9 +8,9 @@
 //   std::vector<Constraint> c = BuildConstraints(camera, current, {&last, &ref1, &ref2}, opts, parallel);
 //
 // Verification: 2-D features of the new keyframe matched to 3-D map points of the reference (by
-// shared map point for the sequential constraint, by ORB descriptor — nearest neighbour, ratio
-// test — for a loop), PnP RANSAC, Ceres motion-only refinement of the relative pose; verified
-// when enough inliers remain. The information matrix is JᵀJ of the refinement's pixel residuals
+// shared map point for the sequential constraint; for a loop by ORB descriptor — nearest
+// neighbour, ratio test — for a seed pose, then by projection with it), PnP RANSAC, Ceres
+// motion-only refinement of the relative pose; verified when enough inliers remain. The information matrix is JᵀJ of the refinement's pixel residuals
 // (σ = 1 px) in the tangent space of T_Ccur_Cref (rotation as a left perturbation, then
 // translation). The scale ratio between the two maps comes from the depths of matches that are
 // 3-D in both (needed when the two keyframes are in different submaps).
@@ -67,6 +67,13 @@ struct ConstraintOptions {
   int max_descriptor_distance = 64;
   int min_matches = 20;
   int min_inliers = 30;
+  // Loops, in two stages (as ORB-SLAM's loop closing does): a seed pose from the ratio-test
+  // matches (at least seed_min_inliers PnP inliers), then every reference point projected with it
+  // and matched to the closest-described keypoint within guided_radius_px (at 640 px width);
+  // PnP on those must reach min_inliers. 0: one stage only.
+  int seed_min_matches = 12;
+  int seed_min_inliers = 12;
+  double guided_radius_px = 10.0;
   double threshold_px = 3.0;
   int ransac_iterations = 200;
   int min_scale_pairs = 10;

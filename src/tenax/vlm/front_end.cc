@@ -165,7 +165,7 @@ void FrontEnd::StartInitialization(const cv::Mat& gray, double t) {
   have_reference_ = true;
   ref_t_ = t;
   ref_frames_ = 0;
-  ref_features_ = DetectGridOrb(gray, o_.features);
+  ref_features_ = DetectGridOrb(feature_image_, o_.features);
   tracks_.clear();
   init_frames_.clear();
   for (size_t i = 0; i < ref_features_.keypoints.size(); ++i) {
@@ -245,11 +245,11 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   stats_.points_created += map_.good_points();
   // Features of keyframe 1 (for place recognition and new tracks).
   Keyframe* kf1 = map_.keyframe(id1);
-  kf1->features = DetectGridOrb(gray, o_.features);
+  kf1->features = DetectGridOrb(feature_image_, o_.features);
   kf1->point_of_feature.assign(kf1->features.keypoints.size(), -1);
   // Bags of words from the detected corners only, as for every frame layer 2 looks at.
   BowVector bow1 = vocabulary_ ? vocabulary_->Transform(kf1->features.descriptors) : BowVector{};
-  AttachTracksToFeatures(kf1, gray);
+  AttachTracksToFeatures(kf1, feature_image_);
   // Both keyframes go to place recognition; keyframe 1's job (structure-only BA, the constraint
   // to keyframe 0, loops to older segments) is applied at once: tracking starts on its result.
   views_[id0] = MakeView(*map_.keyframe(id0));
@@ -512,7 +512,7 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
     tr.point = pid;
     ++created;
   }
-  AttachTracksToFeatures(k, gray);
+  AttachTracksToFeatures(k, feature_image_);
   stats_.points_created += created;
   AddNewTracks(*k);
   // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and
@@ -885,7 +885,7 @@ bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
   }
   // The frame as a keyframe view without points, matched by descriptor to the map's keyframes
   // that place recognition proposes, each verified as a loop constraint is.
-  Features f = DetectGridOrb(gray, o_.features);
+  Features f = DetectGridOrb(feature_image_, o_.features);
   const BowVector bow = vocabulary_->Transform(f.descriptors);
   KeyframeView query;
   query.keypoints = f.keypoints;
@@ -1029,10 +1029,25 @@ bool FrontEnd::UpdateScale() {
   return true;
 }
 
-TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground_mask) {
+cv::Mat FrontEnd::Stretched(const cv::Mat& gray) const {
+  // Dim frames (night, under-exposure, a wall coming close) keep their structure at a low
+  // contrast that FAST's fixed threshold misses: for the ORB features their grey levels are
+  // stretched linearly to a usable spread, about mid-grey. KLT keeps the frame as it came (a
+  // gain that changes from frame to frame would break its brightness constancy).
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(gray, mean, stddev);
+  if (!(stddev[0] < o_.stretch_below_stddev) || !(stddev[0] > 0)) return gray;
+  const double gain = o_.stretch_target_stddev / stddev[0];
+  cv::Mat out;
+  gray.convertTo(out, CV_8U, gain, 128.0 - gain * mean[0]);
+  return out;
+}
+
+TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& ground_mask) {
   TrackResult r;
   r.segment = segment_;
   ++stats_.frames;
+  const cv::Mat& gray = input;
   if (auto bad = CheckFrame(gray, t)) {
     // A bad frame is skipped: the tracks wait for the next good one.
     ++stats_.bad_frames;
@@ -1043,6 +1058,11 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
     return r;
   }
   last_t_ = t;
+  feature_image_ = Stretched(input);
+  return TrackUsable(input, t, ground_mask, r);
+}
+
+TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r) {
   std::vector<cv::Mat> pyramid;
   cv::buildOpticalFlowPyramid(gray, pyramid, cv::Size(o_.klt_window, o_.klt_window), o_.klt_levels);
   TrackKlt(pyramid, gray, &r.times);
@@ -1104,7 +1124,7 @@ TrackResult FrontEnd::Track(const cv::Mat& gray, double t, const cv::Mat& ground
     ++stats_.layer1_passed;
     // Layer 2: the frame's global descriptor (bag of words) against every keyframe.
     const auto t1 = Clock::now();
-    Features features = DetectGridOrb(gray, o_.features);
+    Features features = DetectGridOrb(feature_image_, o_.features);
     BowVector bow = vocabulary_ ? vocabulary_->Transform(features.descriptors) : BowVector{};
     bool novel = true;
     if (vocabulary_ && !needed) {

@@ -97,8 +97,10 @@ struct FrontEndOptions {
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
   // Frames darker / brighter than these means, or with less texture (grey-level standard
-  // deviation), are marked lost at once.
-  double min_mean = 8.0, max_mean = 247.0, min_stddev = 4.0;
+  // deviation), are marked lost at once; the others whose grey-level spread is below stretch_below_stddev are stretched linearly to
+  // stretch_target_stddev first (dim light keeps its structure at low contrast).
+  double min_mean = 3.0, max_mean = 252.0, min_stddev = 2.0;
+  double stretch_below_stddev = 24.0, stretch_target_stddev = 40.0;
   // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.
   bool relocalize_only = false;
@@ -212,6 +214,9 @@ class FrontEnd {
   };
 
   std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
+  cv::Mat Stretched(const cv::Mat& gray) const;
+  // Track after the frame check (KLT on `gray`, features on feature_image_).
+  TrackResult TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r);
   void TrackKlt(const std::vector<cv::Mat>& pyramid, const cv::Mat& gray, StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
   void StartInitialization(const cv::Mat& gray, double t);
@@ -260,6 +265,7 @@ class FrontEnd {
   FrontEndStats stats_;
   std::vector<FeatureTrack> tracks_;
   std::vector<cv::Mat> prev_pyramid_;
+  cv::Mat feature_image_;  // this frame for ORB (contrast-stretched when dim)
   double last_t_ = -1e300;
   bool initialized_ = false;
   int segment_ = 0;

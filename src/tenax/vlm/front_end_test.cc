@@ -104,7 +104,7 @@ TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
   const PinholeCamera cam = PinholeCamera::FromFovY(160, 120, M_PI / 3);
   FrontEnd fe(cam, FrontEndOptions{});
   cv::Mat noise(120, 160, CV_8UC1);
-  cv::randu(noise, 0, 255);
+  cv::RNG(3).fill(noise, cv::RNG::UNIFORM, 0, 255);
   EXPECT_EQ(fe.Track(noise, 0.0).state, TrackingState::kInitializing);
   auto reason = [&](const cv::Mat& m, double t) {
     const TrackResult r = fe.Track(m, t);

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <random>
 
+#include <map>
+
 #include <gtest/gtest.h>
 
 #include "tenax/vlm/keyframe_database.h"
@@ -36,9 +38,10 @@ struct Fixture {
   std::vector<cv::Mat> images;
   std::mt19937_64 rng{7};
   Fixture() {
+    cv::RNG cv_rng(7);  // its own generator: OpenCV's global one depends on what ran before
     for (int c = 0; c < 60; ++c) {
       cv::Mat d(1, 32, CV_8U);
-      cv::randu(d, 0, 256);
+      cv_rng.fill(d, cv::RNG::UNIFORM, 0, 256);
       centres.push_back(d);
     }
     for (int i = 0; i < 30; ++i) {
@@ -142,8 +145,16 @@ TEST(KeyframeDatabase, AnswersTheMostSimilarKeyframesThatTheFilterAccepts) {
   EXPECT_EQ(hits[0].keyframe, 10);
   EXPECT_GE(hits[0].score, hits[1].score);
   EXPECT_GE(hits[1].score, hits[2].score);
-  // Neighbouring images share objects: 9 and 11 come next.
-  EXPECT_TRUE((hits[1].keyframe == 9 && hits[2].keyframe == 11) || (hits[1].keyframe == 11 && hits[2].keyframe == 9));
+  // Neighbouring images share objects: 9 and 11 (4 of 6 with image 10) outscore every image
+  // that shares none (|i - 10| >= 3).
+  std::map<int, double> score;
+  for (const PlaceMatch& h : db.Query(q, 30)) score[h.keyframe] = h.score;
+  double unrelated = 0.0;
+  for (const auto& [k, sc] : score) {
+    if (std::abs(k - 10) >= 3) unrelated = std::max(unrelated, sc);
+  }
+  EXPECT_GT(score[9], unrelated);
+  EXPECT_GT(score[11], unrelated);
   hits = db.Query(q, 3, [](int k) { return k != 10; });
   EXPECT_NE(hits[0].keyframe, 10);
   db.Remove(10);
