@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   if (false_loops && !recordings.empty()) {
     // Robustness: the first recording with 20 % of its loops planted wrong.
     const std::filesystem::path rec = recordings.front();
-    std::printf("\nfalse loops (%s): robustness, planted, ate_%%, false loops switched off, true loops switched off\n",
+    std::printf("\nfalse loops (%s): robustness, planted, ate_%%, planted loops switched off, other loops switched off\n",
                 rec.filename().c_str());
     double clean_ate = -1;
     for (const auto& [robust, fraction, tag] :
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
       if (fraction == 0.0) clean_ate = a;
       std::printf("%-11s %4.0f %% %7.2f %4d/%-4d %4d   %s\n", tenax::LoopRobustnessName(robust), 100 * fraction, a,
                   (*m)["false_loops_switched_off"].get<int>(), (*m)["false_loops_in_graph"].get<int>(),
-                  (*m)["true_loops_switched_off"].get<int>(),
+                  (*m)["unplanted_loops_switched_off"].get<int>(),
                   clean_ate > 0 && fraction > 0 ? (a <= 1.1 * clean_ate ? "(within 10 % of clean)" : "(grows > 10 %)") : "");
       std::fflush(stdout);
     }

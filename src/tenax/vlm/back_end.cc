@@ -111,6 +111,7 @@ int BackEnd::Find(int submap) const {
 }
 
 void BackEnd::Emit(double t, const std::string& type, nlohmann::json fields) {
+  std::lock_guard<std::mutex> lock(events_mutex_);
   events_.push_back({t, type, std::move(fields)});
 }
 
@@ -313,7 +314,7 @@ BackEndStats BackEnd::stats() const {
 }
 
 std::vector<BackEndEvent> BackEnd::TakeEvents() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(events_mutex_);
   std::vector<BackEndEvent> out;
   out.swap(events_);
   return out;

@@ -125,7 +125,8 @@ class BackEnd {
   // Waits until every queued keyframe is processed.
   void Finish();
 
-  // Snapshots (thread-safe; complete after Finish).
+  // Snapshots (thread-safe; complete after Finish). keyframes() and stats() wait for a running
+  // optimisation; TakeEvents() does not.
   std::map<int, BackEndKeyframeState> keyframes() const;
   BackEndStats stats() const;
   std::vector<BackEndEvent> TakeEvents();
@@ -171,6 +172,9 @@ class BackEnd {
   std::map<int, int> submap_of_segment_;
   std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap
   BackEndStats stats_;
+  // Events have their own lock: the tracking thread takes them every frame and must not wait for
+  // an optimisation (which holds mutex_).
+  mutable std::mutex events_mutex_;
   std::vector<BackEndEvent> events_;
 
   std::mutex queue_mutex_;

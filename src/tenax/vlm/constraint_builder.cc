@@ -75,7 +75,8 @@ Correspondences ByDescriptor(const KeyframeView& cur, const KeyframeView& ref, c
 // the current keypoint within `radius` pixels whose descriptor is closest (at most
 // max_descriptor_distance), one reference point per keypoint (the closest).
 Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
-                             const SE3& T_cur_ref, double radius, const ConstraintOptions& o) {
+                             const SE3& T_cur_ref, double radius, const ConstraintOptions& o, int* projected) {
+  *projected = 0;
   // Keypoints bucketed on a grid of radius-sized cells.
   const double cell = std::max(1.0, radius);
   const int gw = static_cast<int>(std::ceil(std::max(1, camera.width) / cell)) + 1;
@@ -101,6 +102,7 @@ Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cu
     if (p.z() <= 0) continue;
     const auto uv = camera.Project(p);
     if (!uv || !camera.InImage(*uv)) continue;
+    ++*projected;
     int cx, cy;
     cell_of(uv->x(), uv->y(), &cx, &cy);
     int best = -1, best_d = o.max_descriptor_distance + 1;
@@ -174,7 +176,7 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   if (guided) {
     // The seed pose finds the rest of the shared points by projection; the loop must hold on them.
     const double radius = o.guided_radius_px * std::max(0.5, camera.width / 640.0);
-    c = ByProjection(camera, cur, ref, pnp.T_C_W, radius, o);
+    c = ByProjection(camera, cur, ref, pnp.T_C_W, radius, o, &out.projected);
     out.matches = static_cast<int>(c.p_ref.size());
     if (out.matches < o.min_matches) {
       return done(std::to_string(out.matches) + " matches by projection (< " + std::to_string(o.min_matches) + ")");

@@ -51,6 +51,7 @@ struct Constraint {
   std::string reason;  // why not verified
   int matches = 0;     // 2-D–3-D correspondences tried
   int inliers = 0;
+  int projected = 0;   // loops: reference points the seed pose puts in the image (by projection)
   SE3 T_to_from;       // T_Cref_Ccur, in the reference map's units
   double scale = 1.0;  // cur-map units -> ref-map units (S_Cref_Ccur = T_to_from with this scale)
   bool scale_known = false;
@@ -71,8 +72,8 @@ struct ConstraintOptions {
   // matches (at least seed_min_inliers PnP inliers), then every reference point projected with it
   // and matched to the closest-described keypoint within guided_radius_px (at 640 px width);
   // PnP on those must reach min_inliers. 0: one stage only.
-  int seed_min_matches = 12;
-  int seed_min_inliers = 12;
+  int seed_min_matches = 20;
+  int seed_min_inliers = 20;
   double guided_radius_px = 10.0;
   double threshold_px = 3.0;
   int ransac_iterations = 200;

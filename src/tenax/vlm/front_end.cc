@@ -1052,6 +1052,7 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
     // A bad frame is skipped: the tracks wait for the next good one.
     ++stats_.bad_frames;
     r.state = TrackingState::kLost;
+    r.unusable = true;
     r.reason = "bad frame: " + *bad;
     if (gray.empty() || gray.type() != CV_8UC1 || (camera_.width > 0 && gray.cols != camera_.width)) return r;
     if (t > last_t_) last_t_ = t;

@@ -97,10 +97,11 @@ struct FrontEndOptions {
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
   // Frames darker / brighter than these means, or with less texture (grey-level standard
-  // deviation), are marked lost at once; the others whose grey-level spread is below stretch_below_stddev are stretched linearly to
-  // stretch_target_stddev first (dim light keeps its structure at low contrast).
+  // deviation), are marked lost at once. Of the others, those whose spread is below
+  // stretch_below_stddev (night, under-exposure) are stretched linearly to stretch_target_stddev
+  // for the ORB features: dim light keeps its structure at a low contrast.
   double min_mean = 3.0, max_mean = 252.0, min_stddev = 2.0;
-  double stretch_below_stddev = 24.0, stretch_target_stddev = 40.0;
+  double stretch_below_stddev = 10.0, stretch_target_stddev = 40.0;
   // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.
   bool relocalize_only = false;
@@ -123,6 +124,7 @@ struct TrackResult {
   SE3 T_K_C;                    // ... and the camera's pose relative to it (for the back-end's frame)
   double unit_factor = 1.0;     // the keyframe's unit factor then (see FrontEnd::unit_factor)
   bool relocalized = false;     // relocalize_only: found again in the map at this frame
+  bool unusable = false;        // the frame check refused the image (black, saturated, flat, size)
   bool keyframe = false;
   bool initialized_now = false;
   bool rescaled = false;      // the map was made metric (or corrected) at this frame

@@ -326,7 +326,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (f.T_W_C && !f.gt_position_only) truth_at[f.t] = *f.T_W_C;
     if (first_init_t >= 0) {
       ++frames_after_init;
-      usable_after_init += r.reason.rfind("bad frame", 0) != 0;
+      usable_after_init += !r.unusable;
     }
     if (r.T_W_C) {
       ++localized;
@@ -380,7 +380,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     const auto from = fe.view(c.from), to = fe.view(c.to);
     nlohmann::json j = {{"kind", ConstraintKindName(c.kind)}, {"from", c.from}, {"to", c.to},
                         {"t_from", from ? from->t : 0.0}, {"t_to", to ? to->t : 0.0}, {"verified", c.verified},
-                        {"matches", c.matches}, {"inliers", c.inliers}, {"rmse_px", c.rmse_px}, {"build_ms", c.build_ms}};
+                        {"matches", c.matches}, {"inliers", c.inliers}, {"projected", c.projected}, {"rmse_px", c.rmse_px}, {"build_ms", c.build_ms}};
     if (c.verified) {
       const Eigen::Vector3d t = c.T_to_from.translation();
       const Eigen::Quaterniond q = c.T_to_from.rotation();
@@ -522,7 +522,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["false_loops_planted"] = static_cast<int>(planted.size());
   m["false_loops_in_graph"] = planted_in_graph;
   m["false_loops_switched_off"] = planted_off;
-  m["true_loops_switched_off"] = true_off;
+  m["unplanted_loops_switched_off"] = true_off;
   if (ev_segments.evaluated > 0) {
     m["ate_rmse_m_before_merging"] = ev_segments.ate_sim3;
     m["ate_percent_before_merging"] = ev_segments.path > 0 ? 100.0 * ev_segments.ate_sim3 / ev_segments.path : 0.0;
