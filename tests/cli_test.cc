@@ -147,11 +147,14 @@ TEST(Cli, SlamStartsASubmapAtAKidnapAndMergesItOrRelocalisesWithout) {
   EXPECT_EQ(MetricOf(on, "submaps_final"), 1) << on;
   EXPECT_GE(MetricOf(on, "mapping_availability"), 0.95) << on;
   EXPECT_LT(MetricOf(on, "ate_percent_of_path"), 2.0) << on;
+  EXPECT_GE(MetricOf(on, "points_fused"), 10) << on;  // the start's points, seen again from the new submap
   const std::string events = ReadText(dir / "on" / "events.jsonl");
   for (const char* type : {"\"tracking_lost\"", "\"submap_created\"", "\"submaps_merged\""}) {
     EXPECT_NE(events.find(type), std::string::npos) << type;
   }
-  for (const char* f : {"trajectory_front_end.txt", "plots/error_over_time.png"}) EXPECT_TRUE(fs::exists(dir / "on" / f)) << f;
+  for (const char* f : {"trajectory_front_end.txt", "map_points.ply", "plots/error_over_time.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "on" / f)) << f;
+  }
   ASSERT_EQ(RunTenax("slam" + dataset + " --submaps on --out " + (dir / "again").string()), 0);
   EXPECT_EQ(ReadText(dir / "again" / "trajectory.txt"), ReadText(dir / "on" / "trajectory.txt"));
 

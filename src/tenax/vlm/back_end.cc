@@ -152,6 +152,10 @@ void BackEnd::Process(const BackEndKeyframe& k) {
     v.S_K_M = chained ? S_K_prev * vertices_.at(k.previous).S_K_M : Sim3(k.T_C_W);
   }
   vertices_[k.id] = v;
+  for (const auto& [id, p_C] : k.points) {
+    if (!points_.count(id)) points_[id] = {k.id, p_C, -1};
+  }
+  stats_.points = static_cast<int>(points_.size());
   if (chained) {
     // Oriented as the constraints are (i = the older keyframe, measured T_Cprev_Ccur), so that the
     // sequential constraint's information applies as it is.
@@ -191,8 +195,10 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
                                         o_.loop_rotation_deg * M_PI / 180.0, log_scale_sigma);
   e.kind = PoseGraphEdge::kLoop;
   const int a = Find(vertices_.at(c.to).submap), b = Find(vertices_.at(c.from).submap);
+  Edge loop{e, false, c.inlier_points};
   if (a == b) {
-    edges_.push_back({e, false});
+    edges_.push_back(loop);
+    FusePoints(loop);
     ++stats_.loops_in_graph;
     Emit(k.t, "loop_accepted", {{"from", c.from}, {"to", c.to}, {"submap", a}, {"inliers", c.inliers}});
     Optimise(a, k.id, k.t);
@@ -210,7 +216,7 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   const Sim3 S_root_other = root == a ? S_a_b : S_a_b.Inverse();
   auto& list = pending_[{root, other}];
   const double tol = std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
-  std::vector<PoseGraphEdge> agreeing{e};
+  std::vector<Edge> agreeing{loop};
   double closest_deg = 1e9, closest_t = 1e9, closest_log_s = 1e9;
   for (const PendingMerge& p : list) {
     const Sim3 d = p.S_A_B.Inverse() * S_root_other;
@@ -228,16 +234,16 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   // Confirmations come from different keyframes of the current submap (one keyframe's loops to
   // neighbouring places share its errors).
   std::set<int> sources;
-  for (const PoseGraphEdge& x : agreeing) sources.insert(x.j);
+  for (const Edge& x : agreeing) sources.insert(x.edge.j);
   if (static_cast<int>(sources.size()) >= o_.merge_confirmations) {
     Merge(root, other, S_root_other, agreeing, k.id, k.t);
     return;
   }
   if (!list.empty()) ++stats_.merge_disagreements;
-  list.push_back({S_root_other, {e}});
+  list.push_back({S_root_other, {loop}});
 }
 
-void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::vector<PoseGraphEdge>& loops, int gauge,
+void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::vector<Edge>& loops, int gauge,
                     double t) {
   // Re-express the other submap's keyframes in the root's frame: S_K_root = S_K_other · S_other_root.
   const Sim3 S_other_root = S_root_other.Inverse();
@@ -248,8 +254,10 @@ void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::ve
     ++moved;
   }
   parent_[other] = root;
-  for (const PoseGraphEdge& e : loops) {
-    edges_.push_back({e, false});
+  const int fused_before = stats_.points_fused;
+  for (const Edge& e : loops) {
+    edges_.push_back(e);
+    FusePoints(e);
     ++stats_.loops_in_graph;
   }
   // Alignments pending against the absorbed submap are stale (its frame changed).
@@ -262,8 +270,31 @@ void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::ve
   }
   ++stats_.submaps_merged;
   Emit(t, "submaps_merged", {{"into", root}, {"from", other}, {"keyframes_moved", moved},
-                             {"loops", static_cast<int>(loops.size())}, {"scale", S_root_other.scale()}});
+                             {"loops", static_cast<int>(loops.size())}, {"scale", S_root_other.scale()},
+                             {"points_fused", stats_.points_fused - fused_before}});
   Optimise(root, gauge, t);
+}
+
+int BackEnd::Resolve(int point) const {
+  auto it = points_.find(point);
+  while (it != points_.end() && it->second.fused_into >= 0) {
+    point = it->second.fused_into;
+    it = points_.find(point);
+  }
+  return point;
+}
+
+void BackEnd::FusePoints(const Edge& loop) {
+  const Vertex& from = vertices_.at(loop.edge.j);
+  const Vertex& to = vertices_.at(loop.edge.i);
+  if (from.segment == to.segment) return;  // one map: its points are already one
+  for (const auto& [p_from, p_to] : loop.point_pairs) {
+    const int a = Resolve(p_from), b = Resolve(p_to);
+    if (a == b || !points_.count(a) || !points_.count(b)) continue;
+    // The newer point (made later, larger id) becomes an alias of the older.
+    points_.at(std::max(a, b)).fused_into = std::min(a, b);
+    ++stats_.points_fused;
+  }
 }
 
 void BackEnd::Optimise(int submap, int gauge, double t) {
@@ -317,6 +348,17 @@ std::vector<BackEndEvent> BackEnd::TakeEvents() {
   std::lock_guard<std::mutex> lock(events_mutex_);
   std::vector<BackEndEvent> out;
   out.swap(events_);
+  return out;
+}
+
+std::vector<BackEnd::MapPointState> BackEnd::points() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<MapPointState> out;
+  for (const auto& [id, p] : points_) {
+    if (p.fused_into >= 0) continue;
+    const Vertex& v = vertices_.at(p.anchor);
+    out.push_back({Find(v.submap), v.S_K_M.Inverse() * p.p_K});
+  }
   return out;
 }
 

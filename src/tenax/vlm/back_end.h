@@ -84,6 +84,8 @@ struct BackEndKeyframe {
   SE3 T_Cprev_W;             // its pose now (after the bundle adjustment that moved both)
   double median_depth = 1.0; // of the keyframe's map points, in the segment's units
   bool metric = false;       // the segment's map is in metres (known camera height)
+  // The map points the keyframe observes: id and position in this camera's frame.
+  std::vector<std::pair<int, Eigen::Vector3d>> points;
   std::vector<Constraint> constraints;  // sequential (to previous) and loop constraints
 };
 
@@ -97,6 +99,8 @@ struct BackEndEvent {
 
 struct BackEndStats {
   int keyframes = 0;
+  int points = 0;               // map points held (each anchored at the first keyframe seeing it)
+  int points_fused = 0;         // points of a newer submap found to be an older submap's points
   int submaps_created = 0, submaps_merged = 0;
   int loops_received = 0;       // verified loop constraints handed in
   int loops_in_graph = 0;       // loop edges in the submaps' graphs
@@ -132,6 +136,12 @@ class BackEnd {
   std::vector<BackEndEvent> TakeEvents();
   // The submaps that hold keyframes now.
   std::vector<int> submaps() const;
+  // The map points of every submap in its frame (fused points once), with their submap.
+  struct MapPointState {
+    int submap = 0;
+    Eigen::Vector3d p_M;
+  };
+  std::vector<MapPointState> points() const;
   // Every loop edge in a graph: (from, to) keyframes and whether its switch is off.
   struct LoopEdge {
     int from = -1, to = -1;
@@ -149,16 +159,26 @@ class BackEnd {
   struct Edge {
     PoseGraphEdge edge;
     bool switched_off = false;
+    std::vector<std::pair<int, int>> point_pairs;  // loops: (from's, to's) map point ids
+  };
+  struct Point {
+    int anchor = -1;         // the first keyframe handed over that sees it
+    Eigen::Vector3d p_K;     // in that keyframe's camera frame (and units)
+    int fused_into = -1;     // an older submap's point that is the same physical point
   };
   struct PendingMerge {
     Sim3 S_A_B;
-    std::vector<PoseGraphEdge> loops;
+    std::vector<Edge> loops;
   };
 
   void Run();
   void Process(const BackEndKeyframe& k);
   void AddLoop(const BackEndKeyframe& k, const Constraint& c);
-  void Merge(int root, int other, const Sim3& S_root_other, const std::vector<PoseGraphEdge>& loops, int gauge, double t);
+  void Merge(int root, int other, const Sim3& S_root_other, const std::vector<Edge>& loops, int gauge, double t);
+  // Loop edges whose keyframes came from different segments tie two maps' points: each pair
+  // becomes one point (the newer id points at the older one).
+  void FusePoints(const Edge& loop);
+  int Resolve(int point) const;
   void Optimise(int submap, int gauge, double t);
   int Find(int submap) const;
   double Extent(int submap) const;
@@ -168,6 +188,7 @@ class BackEnd {
   mutable std::mutex mutex_;  // guards everything below the queue's own lock
   std::map<int, Vertex> vertices_;
   std::vector<Edge> edges_;
+  std::map<int, Point> points_;
   std::vector<int> parent_;   // union-find over submaps
   std::map<int, int> submap_of_segment_;
   std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap

@@ -72,7 +72,12 @@ Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_
       b.constraints.push_back(seq);
     }
     b.T_C_W = T_C_W;
-    if (k >= loops_from && k - per_lap >= 0) b.constraints.push_back(TrueLoop(k, k - per_lap, s.truth[k], s.truth[k - per_lap]));
+    b.points.emplace_back(1000 + k, Eigen::Vector3d(0.0, 0.0, 3.0));  // one point 3 m ahead
+    if (k >= loops_from && k - per_lap >= 0) {
+      Constraint loop = TrueLoop(k, k - per_lap, s.truth[k], s.truth[k - per_lap]);
+      loop.inlier_points = {{1000 + k, 1000 + k - per_lap}};  // the same place's point, seen again
+      b.constraints.push_back(loop);
+    }
     if (k >= loops_from + 5 && false_loops-- > 0) {
       // A wrong pair: "this is keyframe j" for a keyframe j far from k.
       std::uniform_int_distribution<int> pick(0, k - 15);
@@ -123,6 +128,11 @@ TEST(BackEnd, ANewSubmapAtTheLossMergesAfterTheRevisit) {
   EXPECT_EQ(st.loops_switched_off, 0);
   const auto kfs = be.keyframes();
   EXPECT_LT(AlignedRmseOf(kfs, s.truth), 0.1);  // one frame, drift corrected (3 m radius)
+  // Keyframes 45..79 of the second submap saw the first submap's points again: fused (the loop
+  // 70 -> 30 ties two points of the same second segment and fuses nothing).
+  EXPECT_EQ(st.points, 80);
+  EXPECT_EQ(st.points_fused, 35 - 10);
+  EXPECT_EQ(be.points().size(), 80u - (35 - 10));
   bool merged_event = false;
   for (const auto& e : be.TakeEvents()) merged_event |= e.type == "submaps_merged";
   EXPECT_TRUE(merged_event);

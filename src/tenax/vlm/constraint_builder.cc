@@ -146,7 +146,7 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   out.to = ref.id;
   auto done = [&](std::string reason) {
     out.reason = std::move(reason);
-    if (!out.verified) out.inlier_features.clear();
+    if (!out.verified) out.inlier_features.clear(), out.inlier_points.clear();
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };
@@ -210,6 +210,8 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
     in_pts.push_back(pts[i]);
     in_xs.push_back(xs[i]);
     out.inlier_features.emplace_back(c.cur_feature[which[i]], c.ref_feature[which[i]]);
+    const int p_cur = cur.point_of_feature[c.cur_feature[which[i]]], p_ref = ref.point_of_feature[c.ref_feature[which[i]]];
+    if (p_cur >= 0 && p_ref >= 0) out.inlier_points.emplace_back(p_cur, p_ref);
     sum2 += residual[i] * residual[i];
   }
   out.inliers = static_cast<int>(in_pts.size());

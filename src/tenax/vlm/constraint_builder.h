@@ -61,6 +61,9 @@ struct Constraint {
   // The inlier correspondences as (feature of `from`, feature of `to`) — the same map point seen
   // by both keyframes (for re-seeding tracks, and for fusing points when maps merge).
   std::vector<std::pair<int, int>> inlier_features;
+  // The same pairs as map point ids (from's, to's), where both features carry a point: two ids for
+  // one physical point when the keyframes are in different maps (the back-end fuses them).
+  std::vector<std::pair<int, int>> inlier_points;
 };
 
 struct ConstraintOptions {

@@ -780,8 +780,9 @@ void FrontEnd::HandOver(bool all) {
     for (int p : kf.points) {
       const MapPoint* mp = map_.point(p);
       if (!mp || mp->bad) continue;
-      const double z = (kf.T_C_W * mp->p_W).z();
-      if (z > 0) depth.push_back(z);
+      const Eigen::Vector3d p_C = kf.T_C_W * mp->p_W;
+      if (p_C.z() > 0) depth.push_back(p_C.z());
+      b.points.emplace_back(p, p_C);
     }
     b.median_depth = depth.empty() ? 1.0 : MedianOf(depth);
     if (auto it = job_constraints_.find(id); it != job_constraints_.end()) {

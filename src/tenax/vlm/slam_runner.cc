@@ -375,6 +375,15 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   }
   std::sort(keyframes.begin(), keyframes.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
   if (auto s = WriteTumTrajectory(out / "keyframes.txt", keyframes); !s) return s.error();
+  // The map's points in their final submaps' frames (fused points once), as an ASCII PLY.
+  {
+    const std::vector<BackEnd::MapPointState> points = be.points();
+    std::string ply = "ply\nformat ascii 1.0\ncomment tenax map points, each in its submap's frame\nelement vertex " +
+                      std::to_string(points.size()) +
+                      "\nproperty float x\nproperty float y\nproperty float z\nproperty int submap\nend_header\n";
+    for (const auto& p : points) ply += cv::format("%.4f %.4f %.4f %d\n", p.p_M.x(), p.p_M.y(), p.p_M.z(), p.submap);
+    if (auto s = WriteFileAtomically(out / "map_points.ply", ply); !s) return s.error();
+  }
   std::string constraint_lines;
   for (const Constraint& c : fe.constraints()) {
     const auto from = fe.view(c.from), to = fe.view(c.to);
@@ -504,6 +513,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["frames_localized_late"] = st.late_frames;
   m["relocalizations"] = st.relocalizations;
   m["relocalization_attempts"] = st.relocalization_attempts;
+  m["map_points"] = bs.points - bs.points_fused;
+  m["points_fused"] = bs.points_fused;
   m["loops_received"] = bs.loops_received;
   m["loops_in_graph"] = bs.loops_in_graph;
   m["loops_accepted"] = bs.loops_in_graph - bs.loops_switched_off;
