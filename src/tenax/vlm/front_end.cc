@@ -924,6 +924,7 @@ bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
   T_C_W_last_ = T_C_W;
   have_velocity_ = false;
   lost_ = false;
+  relocalized_from_keyframe_ = map_.last_keyframe() + 1;
   tracked_at_last_kf_ = static_cast<int>(tracks_.size());
   ++stats_.relocalizations;
   r->state = best.inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
@@ -961,8 +962,12 @@ bool FrontEnd::UpdateScale() {
   // points about the oldest one's centre, so the trajectory stays continuous there.
   if (metric_ && keyframes_since_scale_ < o_.scale_every) return false;
   keyframes_since_scale_ = 0;
-  const std::vector<int> recent = map_.LatestKeyframes(o_.scale_keyframes);
-  if (recent.empty()) return false;
+  // Only keyframes since the last relocalisation: the correction scales about the oldest of them,
+  // and one from before the gap (anywhere in the map) would carry the new ones far away.
+  std::vector<int> recent = map_.LatestKeyframes(o_.scale_keyframes);
+  recent.erase(std::remove_if(recent.begin(), recent.end(), [&](int k) { return k < relocalized_from_keyframe_; }),
+               recent.end());
+  if (recent.empty() || (metric_ && recent.size() < 2)) return false;
   const int pivot = metric_ ? recent.back() : map_.keyframes().begin()->first;
   auto first_seen = [](const MapPoint& p) {
     int k = std::numeric_limits<int>::max();

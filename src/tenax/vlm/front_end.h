@@ -285,6 +285,7 @@ class FrontEnd {
   bool metric_ = false;
   int keyframes_since_scale_ = 0;
   bool lost_ = false;  // relocalize_only: waiting to be found again
+  int relocalized_from_keyframe_ = 0;  // the first keyframe made after the last relocalisation
   std::vector<BackEndKeyframe> completed_;
   std::map<int, double> unit_factor_;  // keyframes whose units a scale correction changed
   std::map<int, std::vector<Constraint>> job_constraints_;  // per keyframe not handed over yet
