@@ -164,12 +164,20 @@ cv::Mat DrawTopView(const Evaluation& ev, const std::string& title) {
     const Eigen::Vector2d q = uv(p);
     return cv::Point(static_cast<int>(off_x + (q.x() - lo_x) * scale), static_cast<int>(570 - off_y + 70 - (q.y() - lo_y) * scale));
   };
+  // Lines within each aligned group only (consecutive groups are different submaps).
+  std::vector<bool> starts_group(ev.truth.size(), false);
+  size_t at = 0;
+  for (const auto& g : ev.groups) {
+    if (at < starts_group.size()) starts_group[at] = true;
+    at += static_cast<size_t>(g.frames);
+  }
   for (size_t i = 1; i < ev.truth.size(); ++i) {
+    if (starts_group[i]) continue;
     cv::line(img, px(ev.truth[i - 1]), px(ev.truth[i]), {60, 160, 60}, 2, cv::LINE_AA);
     cv::line(img, px(ev.aligned[i - 1]), px(ev.aligned[i]), {200, 80, 20}, 1, cv::LINE_AA);
   }
   cv::putText(img, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(img, "green: ground truth  blue: estimate (Sim(3)-aligned per segment)", {10, 590},
+  cv::putText(img, "green: ground truth  blue: estimate (Sim(3)-aligned per final submap)", {10, 590},
               cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   const double bar = std::pow(10.0, std::floor(std::log10(span / 3)));
   cv::line(img, {450, 55}, {450 + static_cast<int>(bar * scale), 55}, {0, 0, 0}, 2);
