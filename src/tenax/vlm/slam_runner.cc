@@ -39,7 +39,6 @@ struct FrameRecord {
   double unit_factor = 1.0;  // the reference keyframe's unit factor when the frame was tracked
   std::optional<SE3> truth;
   bool metric = false;
-  bool late = false;  // localised afterwards, in a map that was initialising
 };
 
 struct Evaluation {
@@ -238,13 +237,13 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   std::mt19937_64 plant_rng(o.false_loop_seed);
   std::vector<int> handed;
   std::set<std::pair<int, int>> planted;
-  int true_loops = 0;
+  int verified_loops = 0;  // real ones, handed to the back-end so far
   std::vector<double> merge_times, loop_times, lost_times;
   auto feed_back_end = [&] {
     for (BackEndKeyframe& k : fe.TakeCompletedKeyframes()) {
-      for (const Constraint& c : k.constraints) true_loops += c.kind == ConstraintKind::kLoop && c.verified;
+      for (const Constraint& c : k.constraints) verified_loops += c.kind == ConstraintKind::kLoop && c.verified;
       const double f = std::clamp(o.false_loop_fraction, 0.0, 0.9);
-      const int wanted = static_cast<int>(std::floor(f / (1.0 - f) * true_loops + 1e-9));
+      const int wanted = static_cast<int>(std::floor(f / (1.0 - f) * verified_loops + 1e-9));
       if (static_cast<int>(planted.size()) < wanted && handed.size() > 30) {
         std::uniform_int_distribution<size_t> pick(0, handed.size() - 31);
         const int to = handed[pick(plant_rng)];
@@ -286,7 +285,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   cv::Mat gray;
   auto add_late_frames = [&] {
     for (const FrontEnd::LateFrame& lf : fe.TakeLateFrames()) {
-      FrameRecord rec{lf.t, lf.segment, lf.reference_keyframe, lf.T_K_C, lf.T_W_C, lf.unit_factor, std::nullopt, fe.metric(), true};
+      FrameRecord rec{lf.t, lf.segment, lf.reference_keyframe, lf.T_K_C, lf.T_W_C, lf.unit_factor, std::nullopt, fe.metric()};
       if (auto it = truth_any.find(lf.t); it != truth_any.end()) rec.truth = it->second;
       records.push_back(rec);
       ++localized;
@@ -339,7 +338,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (r.T_W_C) {
       ++localized;
       if (first_init_t >= 0) ++localized_after_init;
-      records.push_back({f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, r.unit_factor, f.T_W_C, fe.metric(), false});
+      records.push_back({f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, r.unit_factor, f.T_W_C, fe.metric()});
       with_truth += f.T_W_C.has_value();
     }
     add_late_frames();
@@ -532,16 +531,16 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["pose_graph_optimisations"] = bs.optimisations;
   m["pose_graph_ms_mean"] = bs.optimisations > 0 ? bs.optimise_ms_total / bs.optimisations : 0.0;
   m["pose_graph_ms_max"] = bs.optimise_ms_max;
-  int planted_in_graph = 0, planted_off = 0, true_in_graph = 0, true_off = 0;
+  int planted_in_graph = 0, planted_off = 0, unplanted_off = 0;
   for (const BackEnd::LoopEdge& e : be.loop_edges()) {
     const bool fake = planted.count({e.from, e.to}) > 0;
-    (fake ? planted_in_graph : true_in_graph) += 1;
-    (fake ? planted_off : true_off) += e.switched_off;
+    planted_in_graph += fake;
+    (fake ? planted_off : unplanted_off) += e.switched_off;
   }
   m["false_loops_planted"] = static_cast<int>(planted.size());
   m["false_loops_in_graph"] = planted_in_graph;
   m["false_loops_switched_off"] = planted_off;
-  m["unplanted_loops_switched_off"] = true_off;
+  m["unplanted_loops_switched_off"] = unplanted_off;
   if (ev_segments.evaluated > 0) {
     m["ate_rmse_m_before_merging"] = ev_segments.ate_sim3;
     m["ate_percent_before_merging"] = ev_segments.path > 0 ? 100.0 * ev_segments.ate_sim3 / ev_segments.path : 0.0;
