@@ -269,8 +269,13 @@ void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::ve
     }
   }
   ++stats_.submaps_merged;
+  // The frame change (points of the absorbed submap's frame into the root's): whoever holds a
+  // pose in the absorbed frame (the live pose) re-expresses it with this, and it does not jump.
+  const Eigen::Vector3d t_ro = S_root_other.translation();
+  const Eigen::Quaterniond q_ro = S_root_other.rotation();
   Emit(t, "submaps_merged", {{"into", root}, {"from", other}, {"keyframes_moved", moved},
                              {"loops", static_cast<int>(loops.size())}, {"scale", S_root_other.scale()},
+                             {"S_into_from", {t_ro.x(), t_ro.y(), t_ro.z(), q_ro.x(), q_ro.y(), q_ro.z(), q_ro.w()}},
                              {"points_fused", stats_.points_fused - fused_before}});
   Optimise(root, gauge, t);
 }

@@ -138,6 +138,42 @@ TEST(BackEnd, ANewSubmapAtTheLossMergesAfterTheRevisit) {
   EXPECT_TRUE(merged_event);
 }
 
+// The live pose is the newest keyframe's pose (the front-end's relative pose placed on it): it must
+// follow the odometry through every optimisation, and through a merge up to the announced frame
+// change S_into_from.
+TEST(BackEnd, TheNewestKeyframeNeverJumps) {
+  const Scenario s = MakeScenario(45, 0.004, 0, 1);
+  BackEndOptions o;
+  o.asynchronous = false;
+  BackEnd be(o);
+  Sim3 S_M_prev;
+  int merges = 0;
+  for (size_t k = 0; k < s.inputs.size(); ++k) {
+    const BackEndKeyframe& in = s.inputs[k];
+    be.AddKeyframe(in);
+    const Sim3 S_M_K = be.keyframes().at(in.id).S_M_K;
+    if (in.previous >= 0) {
+      // Predicted from the previous newest keyframe as it was, and the odometry.
+      Sim3 predicted = S_M_prev * Sim3(in.T_Cprev_W * in.T_C_W.Inverse());
+      for (const auto& e : be.TakeEvents()) {
+        if (e.type != "submaps_merged") continue;
+        const auto& v = e.fields["S_into_from"];
+        const Sim3 S_into_from(Eigen::Quaterniond(v[6].get<double>(), v[3].get<double>(), v[4].get<double>(), v[5].get<double>()),
+                               Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()),
+                               e.fields["scale"].get<double>());
+        predicted = S_into_from * predicted;
+        ++merges;
+      }
+      EXPECT_LT((S_M_K.translation() - predicted.translation()).norm(), 1e-6) << "keyframe " << in.id;
+      EXPECT_LT(Eigen::AngleAxisd(S_M_K.rotation().inverse() * predicted.rotation()).angle(), 1e-6) << "keyframe " << in.id;
+    } else {
+      be.TakeEvents();
+    }
+    S_M_prev = S_M_K;
+  }
+  EXPECT_EQ(merges, 1);
+}
+
 TEST(BackEnd, SwitchesTurnOffPlantedFalseLoopsAndTheMapSurvives) {
   BackEndOptions o;
   o.asynchronous = false;
