@@ -34,7 +34,8 @@ void AddSimulateCommand(CLI::App& app, Action* action) {
   auto* seconds = cmd->add_option("--seconds", args->seconds, "simulated seconds")->capture_default_str();
   auto* drive = cmd->add_option("--drive", args->drive, "random-walk, or a YAML file of {v, w, seconds} segments")
                     ->capture_default_str();
-  cmd->add_option("--faults", args->faults, "a YAML fault schedule (blackout, blur, exposure, drop, kidnap, spin, textureless)");
+  cmd->add_option("--faults", args->faults,
+                  "a YAML fault schedule (blackout, blur, exposure, drop, kidnap, spin, textureless)");
   auto* lighting = cmd->add_option("--lighting", args->lighting, "day or night")
                        ->check(CLI::IsMember({"day", "night"}))
                        ->capture_default_str();

@@ -1,7 +1,6 @@
 // tenax slam: the VLM front-end over a dataset, with trajectory, events, plots and metrics.
 
 #include <filesystem>
-#include <cstdlib>
 #include <memory>
 
 #include "commands.h"
@@ -35,8 +34,9 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--threads", a->threads,
                   "pmc: threads for the parallel constraints and BA (default: the machine's cores - 1)");
   cmd->add_option("--max-features", a->max_features, "ORB features per keyframe at 640x480 (default 1000)");
-  cmd->add_option("--submaps", a->submaps,
-                  "on: a new submap at each tracking loss, merged on recognised places; off: one map, relocalisation only")
+  cmd->add_option(
+         "--submaps", a->submaps,
+         "on: a new submap at each tracking loss, merged on recognised places; off: one map, relocalisation only")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--loop-robustness", a->loops, "loop edges in the pose graph: switchable, cauchy or none")
@@ -60,7 +60,6 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.dataset_name = a->dataset;
       o.submaps = a->submaps == "on";
       o.back_end.graph.loops = *ParseLoopRobustness(a->loops);
-      if (std::getenv("TENAX_DIAG_INFO")) o.back_end.front_end_shape = false;
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;

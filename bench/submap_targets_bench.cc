@@ -33,7 +33,9 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-double Num(const nlohmann::json& m, const char* k) { return m.contains(k) && m[k].is_number() ? m[k].get<double>() : -1.0; }
+double Num(const nlohmann::json& m, const char* k) {
+  return m.contains(k) && m[k].is_number() ? m[k].get<double>() : -1.0;
+}
 
 }  // namespace
 
@@ -92,7 +94,8 @@ int main(int argc, char** argv) {
       for (int r = 0; r < runs; ++r) {
         const uint64_t seed = 11 + r;
         const std::string name = world + "/" + light + "/s" + std::to_string(seed);
-        const std::filesystem::path rec = std::filesystem::path(out) / ("rec_" + world + "_" + light + "_" + std::to_string(seed));
+        const std::filesystem::path rec =
+            std::filesystem::path(out) / ("rec_" + world + "_" + light + "_" + std::to_string(seed));
         if (!std::filesystem::exists(rec / "metrics.json")) {
           tenax::RecordOptions ro;
           auto w = tenax::ResolveWorld(world);
@@ -121,14 +124,15 @@ int main(int argc, char** argv) {
           const nlohmann::json& x = *m;
           char loops[32], created[32];
           std::snprintf(loops, sizeof(loops), "%d/%d", x["loops_in_graph"].get<int>(), x["loops_received"].get<int>());
-          std::snprintf(created, sizeof(created), "%d/%d/%d", x["submaps_created"].get<int>(), x["submaps_merged"].get<int>(),
-                        x["submaps_final"].get<int>());
+          std::snprintf(created, sizeof(created), "%d/%d/%d", x["submaps_created"].get<int>(),
+                        x["submaps_merged"].get<int>(), x["submaps_final"].get<int>());
           char off[32];
-          std::snprintf(off, sizeof(off), "%d(%d)", x["loops_switched_off"].get<int>(), x["correct_loops_switched_off"].get<int>());
-          std::printf("%-26s %4s %5d %4d %9s %6.0f %6.3f %7.3f %7s %9s %7.2f %7.2f %6.1f\n", name.c_str(), on ? "on" : "off",
-                      x["tracking_lost_count"].get<int>(), x["keyframes"].get<int>(), created, Num(x, "akf"),
-                      Num(x, "mapping_availability"), Num(x, "mapping_availability_usable_frames"), loops, off,
-                      Num(x, "ate_percent_of_path"), Num(x, "ate_percent_before_merging"), Num(x, "fps"));
+          std::snprintf(off, sizeof(off), "%d(%d)", x["loops_switched_off"].get<int>(),
+                        x["correct_loops_switched_off"].get<int>());
+          std::printf("%-26s %4s %5d %4d %9s %6.0f %6.3f %7.3f %7s %9s %7.2f %7.2f %6.1f\n", name.c_str(),
+                      on ? "on" : "off", x["tracking_lost_count"].get<int>(), x["keyframes"].get<int>(), created,
+                      Num(x, "akf"), Num(x, "mapping_availability"), Num(x, "mapping_availability_usable_frames"),
+                      loops, off, Num(x, "ate_percent_of_path"), Num(x, "ate_percent_before_merging"), Num(x, "fps"));
           std::fflush(stdout);
           rows.push_back({on, x});
         }
@@ -148,20 +152,23 @@ int main(int argc, char** argv) {
     ate += Num(r.m, "ate_percent_of_path");
   }
   if (on_runs > 0) {
-    std::printf("\nsubmaps on: %d runs, one merged submap at the end in %d (%.0f %%; target >= 90 %%), mean availability "
-                "%.4f (target >= 0.99; off: %.4f), mean ATE after merging %.2f %% (target <= 2 %%)\n",
-                on_runs, one_submap, 100.0 * one_submap / on_runs, avail / on_runs,
-                avail_off / std::max<size_t>(1, rows.size() - on_runs), ate / on_runs);
+    std::printf(
+        "\nsubmaps on: %d runs, one merged submap at the end in %d (%.0f %%; target >= 90 %%), mean availability "
+        "%.4f (target >= 0.99; off: %.4f), mean ATE after merging %.2f %% (target <= 2 %%)\n",
+        on_runs, one_submap, 100.0 * one_submap / on_runs, avail / on_runs,
+        avail_off / std::max<size_t>(1, rows.size() - on_runs), ate / on_runs);
   }
   if (false_loops && !recordings.empty()) {
     // Robustness: the first recording with 20 % of its loops planted wrong.
     const std::filesystem::path rec = recordings.front();
-    std::printf("\nfalse loops (%s): robustness, planted, ate_%%, planted loops switched off, other loops switched off\n",
-                rec.filename().c_str());
+    std::printf(
+        "\nfalse loops (%s): robustness, planted, ate_%%, planted loops switched off, other loops switched off\n",
+        rec.filename().c_str());
     double clean_ate = -1;
-    for (const auto& [robust, fraction, tag] :
-         {std::tuple{tenax::LoopRobustness::kSwitchable, 0.0, "_clean"}, std::tuple{tenax::LoopRobustness::kSwitchable, 0.2, "_sw20"},
-          std::tuple{tenax::LoopRobustness::kCauchy, 0.2, "_cauchy20"}, std::tuple{tenax::LoopRobustness::kNone, 0.2, "_none20"}}) {
+    for (const auto& [robust, fraction, tag] : {std::tuple{tenax::LoopRobustness::kSwitchable, 0.0, "_clean"},
+                                                std::tuple{tenax::LoopRobustness::kSwitchable, 0.2, "_sw20"},
+                                                std::tuple{tenax::LoopRobustness::kCauchy, 0.2, "_cauchy20"},
+                                                std::tuple{tenax::LoopRobustness::kNone, 0.2, "_none20"}}) {
       tenax::SlamOptions o;
       o.back_end.graph.loops = robust;
       o.false_loop_fraction = fraction;
@@ -169,10 +176,11 @@ int main(int argc, char** argv) {
       if (!m) continue;
       const double a = Num(*m, "ate_percent_of_path");
       if (fraction == 0.0) clean_ate = a;
-      std::printf("%-11s %4.0f %% %7.2f %4d/%-4d %4d   %s\n", tenax::LoopRobustnessName(robust), 100 * fraction, a,
-                  (*m)["false_loops_switched_off"].get<int>(), (*m)["false_loops_in_graph"].get<int>(),
-                  (*m)["unplanted_loops_switched_off"].get<int>(),
-                  clean_ate > 0 && fraction > 0 ? (a <= 1.1 * clean_ate ? "(within 10 % of clean)" : "(grows > 10 %)") : "");
+      std::printf(
+          "%-11s %4.0f %% %7.2f %4d/%-4d %4d   %s\n", tenax::LoopRobustnessName(robust), 100 * fraction, a,
+          (*m)["false_loops_switched_off"].get<int>(), (*m)["false_loops_in_graph"].get<int>(),
+          (*m)["unplanted_loops_switched_off"].get<int>(),
+          clean_ate > 0 && fraction > 0 ? (a <= 1.1 * clean_ate ? "(within 10 % of clean)" : "(grows > 10 %)") : "");
       std::fflush(stdout);
     }
   }

@@ -86,8 +86,10 @@ cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, 
   for (const auto& m : markers) {
     if (m.label.empty() || std::find(shown.begin(), shown.end(), m.label) != shown.end()) continue;
     shown.push_back(m.label);
-    cv::line(img, cv::Point(area.x + area.width - 150, ly - 4), cv::Point(area.x + area.width - 125, ly - 4), m.colour, 1);
-    cv::putText(img, m.label, cv::Point(area.x + area.width - 118, ly), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+    cv::line(img, cv::Point(area.x + area.width - 150, ly - 4), cv::Point(area.x + area.width - 125, ly - 4), m.colour,
+             1);
+    cv::putText(img, m.label, cv::Point(area.x + area.width - 118, ly), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1,
+                cv::LINE_AA);
     ly += 18;
   }
   return img;

@@ -16,8 +16,10 @@ std::string Fault::Name() const {
     case Type::kExposure: return "exposure";
     case Type::kDrop: return "drop";
     case Type::kKidnap: return "kidnap";
-    case Type::kSpin: return "spin";
-    case Type::kTextureless: return "textureless";
+    case Type::kSpin:
+      return "spin";
+    case Type::kTextureless:
+      return "textureless";
   }
   return "unknown";
 }
@@ -66,7 +68,8 @@ Result<FaultSchedule> FaultSchedule::Load(const std::filesystem::path& file) {
     } else if (type == "spin") {
       fault.type = Fault::Type::kSpin;
       f.Get("rate", &fault.rate);
-      if (!(std::abs(fault.rate) > 0 && std::abs(fault.rate) <= 10)) f.Fail("rate", "must be non-zero, at most 10 rad/s");
+      if (!(std::abs(fault.rate) > 0 && std::abs(fault.rate) <= 10))
+        f.Fail("rate", "must be non-zero, at most 10 rad/s");
     } else if (type == "textureless") {
       fault.type = Fault::Type::kTextureless;
       f.Get("residual", &fault.residual);

@@ -32,8 +32,8 @@ struct Fault {
   double gain = 0.3;      // exposure gain
   double x = 0, y = 0, yaw = 0;  // kidnap destination
   bool to_spawn = false;         // kidnap to the world's spawn pose instead (any world)
-  double rate = 3.0;      // spin: rad/s (sign = direction)
-  double residual = 0.03; // textureless: contrast left at the end
+  double rate = 3.0;             // spin: rad/s (sign = direction)
+  double residual = 0.03;        // textureless: contrast left at the end
   std::string Name() const;
 };
 

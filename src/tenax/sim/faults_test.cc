@@ -37,7 +37,8 @@ TEST(FaultSchedule, ReadsTheDocumentedExample) {
 
 TEST(FaultSchedule, SpinTakesTheWheelsAndTexturelessFadesTheContrast) {
   const auto p = Write("tenax_faults_spin.yaml",
-                       "faults: [{type: spin, at: 5, duration: 1.5, rate: -3}, {type: textureless, at: 10, duration: 2, residual: 0.1}]\n");
+                       "faults: [{type: spin, at: 5, duration: 1.5, rate: -3}, {type: textureless, at: 10, duration: "
+                       "2, residual: 0.1}]\n");
   auto s = FaultSchedule::Load(p);
   ASSERT_TRUE(s) << s.error().message;
   ASSERT_TRUE(s->SpinRate(5.5));
@@ -52,7 +53,8 @@ TEST(FaultSchedule, SpinTakesTheWheelsAndTexturelessFadesTheContrast) {
   EXPECT_EQ(start.at<cv::Vec3b>(0, 0)[0], 200);
   EXPECT_NEAR(half.at<cv::Vec3b>(0, 0)[0] - half.at<cv::Vec3b>(0, 9)[0], 55, 2);  // 1 - 0.5 * 0.9
   EXPECT_NEAR(end.at<cv::Vec3b>(0, 0)[0] - end.at<cv::Vec3b>(0, 9)[0], 10, 2);
-  auto bad = FaultSchedule::Load(Write("tenax_faults_spin_bad.yaml", "faults:\n  - {type: spin, at: 1, duration: 1, rate: 0}\n"));
+  auto bad = FaultSchedule::Load(
+      Write("tenax_faults_spin_bad.yaml", "faults:\n  - {type: spin, at: 1, duration: 1, rate: 0}\n"));
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("rate"), std::string::npos) << bad.error().message;
 }

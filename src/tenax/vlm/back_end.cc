@@ -32,7 +32,8 @@ Matrix7d CalibratedInformation(const Eigen::Matrix<double, 6, 6>* info, double s
         // D Ω D with D = diag(√var_r / σ_r, √var_t / σ_t): the covariance's blocks get the
         // wanted mean variances, its correlations stay.
         Eigen::Matrix<double, 6, 1> d;
-        d << Eigen::Vector3d::Constant(std::sqrt(var_r) / sigma_rot), Eigen::Vector3d::Constant(std::sqrt(var_t) / sigma_t);
+        d << Eigen::Vector3d::Constant(std::sqrt(var_r) / sigma_rot),
+            Eigen::Vector3d::Constant(std::sqrt(var_t) / sigma_t);
         shaped = d.asDiagonal() * sym * d.asDiagonal();
         have_shape = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(shaped).info() == Eigen::Success;
       }
@@ -73,8 +74,11 @@ void BackEnd::AddKeyframe(BackEndKeyframe keyframe) {
     return;
   }
   {
+    // Not bounded: a keyframe cannot be dropped and a full queue must not stall tracking; keyframes
+    // come a few per second and take milliseconds, and the deepest the queue got is reported.
     std::lock_guard<std::mutex> lock(queue_mutex_);
     queue_.push_back(std::move(keyframe));
+    max_queue_ = std::max(max_queue_, static_cast<int>(queue_.size()));
   }
   queue_cv_.notify_one();
 }
@@ -171,7 +175,8 @@ void BackEnd::Process(const BackEndKeyframe& k) {
     e.edge.i = k.previous;
     e.edge.j = k.id;
     e.edge.S_i_j = Sim3(T_prev_K);
-    e.edge.information = CalibratedInformation(seq && o_.front_end_shape ? &seq->information : nullptr, sigma_t, sigma_r, o_.sequential_log_scale);
+    e.edge.information = CalibratedInformation(seq && o_.front_end_shape ? &seq->information : nullptr, sigma_t,
+                                               sigma_r, o_.sequential_log_scale);
     e.edge.kind = PoseGraphEdge::kSequential;
     edges_.push_back(e);
   }
@@ -191,8 +196,9 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   e.i = c.to;
   e.j = c.from;
   e.S_i_j = Sim3(c.T_to_from.rotation(), c.T_to_from.translation(), c.scale_known ? c.scale : 1.0);
-  e.information = CalibratedInformation(o_.front_end_shape ? &c.information : nullptr, o_.loop_translation * k.median_depth,
-                                        o_.loop_rotation_deg * M_PI / 180.0, log_scale_sigma);
+  e.information =
+      CalibratedInformation(o_.front_end_shape ? &c.information : nullptr, o_.loop_translation * k.median_depth,
+                            o_.loop_rotation_deg * M_PI / 180.0, log_scale_sigma);
   e.kind = PoseGraphEdge::kLoop;
   const int a = Find(vertices_.at(c.to).submap), b = Find(vertices_.at(c.from).submap);
   Edge loop{e, false, c.inlier_points};
@@ -227,10 +233,16 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
       agreeing.insert(agreeing.end(), p.loops.begin(), p.loops.end());
     }
   }
-  Emit(k.t, "merge_candidate", {{"from", c.from}, {"to", c.to}, {"submaps", {root, other}}, {"agreeing", agreeing.size()},
-                                {"pending", list.size()}, {"closest_rotation_deg", list.empty() ? 0.0 : closest_deg},
-                                {"closest_translation", list.empty() ? 0.0 : closest_t},
-                                {"closest_log_scale", list.empty() ? 0.0 : closest_log_s}, {"tolerance", tol}});
+  Emit(k.t, "merge_candidate",
+       {{"from", c.from},
+        {"to", c.to},
+        {"submaps", {root, other}},
+        {"agreeing", agreeing.size()},
+        {"pending", list.size()},
+        {"closest_rotation_deg", list.empty() ? 0.0 : closest_deg},
+        {"closest_translation", list.empty() ? 0.0 : closest_t},
+        {"closest_log_scale", list.empty() ? 0.0 : closest_log_s},
+        {"tolerance", tol}});
   // Confirmations come from different keyframes of the current submap (one keyframe's loops to
   // neighbouring places share its errors).
   std::set<int> sources;
@@ -273,10 +285,14 @@ void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::ve
   // pose in the absorbed frame (the live pose) re-expresses it with this, and it does not jump.
   const Eigen::Vector3d t_ro = S_root_other.translation();
   const Eigen::Quaterniond q_ro = S_root_other.rotation();
-  Emit(t, "submaps_merged", {{"into", root}, {"from", other}, {"keyframes_moved", moved},
-                             {"loops", static_cast<int>(loops.size())}, {"scale", S_root_other.scale()},
-                             {"S_into_from", {t_ro.x(), t_ro.y(), t_ro.z(), q_ro.x(), q_ro.y(), q_ro.z(), q_ro.w()}},
-                             {"points_fused", stats_.points_fused - fused_before}});
+  Emit(t, "submaps_merged",
+       {{"into", root},
+        {"from", other},
+        {"keyframes_moved", moved},
+        {"loops", static_cast<int>(loops.size())},
+        {"scale", S_root_other.scale()},
+        {"S_into_from", {t_ro.x(), t_ro.y(), t_ro.z(), q_ro.x(), q_ro.y(), q_ro.z(), q_ro.w()}},
+        {"points_fused", stats_.points_fused - fused_before}});
   Optimise(root, gauge, t);
 }
 
@@ -345,8 +361,14 @@ std::map<int, BackEndKeyframeState> BackEnd::keyframes() const {
 }
 
 BackEndStats BackEnd::stats() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return stats_;
+  BackEndStats out;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    out = stats_;
+  }
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  out.max_queue = max_queue_;
+  return out;
 }
 
 std::vector<BackEndEvent> BackEnd::TakeEvents() {

@@ -40,15 +40,15 @@
 namespace tenax {
 
 struct BackEndOptions {
-  PoseGraphOptions graph;          // graph.loops: switchable (default), Cauchy or none
+  PoseGraphOptions graph;  // graph.loops: switchable (default), Cauchy or none
   // Agreeing inter-submap loops, from different keyframes, before two submaps merge (repeated
   // structure gives runs of wrong loops that agree with each other: two are not enough).
   int merge_confirmations = 3;
-  double merge_rotation_deg = 5.0; // two alignments agree within this rotation ...
-  double merge_translation = 0.1;  // ... and this translation, as a fraction of the older submap's
-                                   //     extent ...
-  double merge_log_scale = 0.4;    // ... and this log-scale: a young submap's scale is uncertain,
-                                   //     the merged Sim(3) graph settles it
+  double merge_rotation_deg = 5.0;  // two alignments agree within this rotation ...
+  double merge_translation = 0.1;   // ... and this translation, as a fraction of the older submap's
+                                    //     extent ...
+  double merge_log_scale = 0.4;     // ... and this log-scale: a young submap's scale is uncertain,
+                                    //     the merged Sim(3) graph settles it
   // Edge uncertainties. The front-end's information (JᵀJ of 1-px residuals of independent points)
   // is the precision of one PnP fit, far tighter than the odometry's real error, which is drift
   // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its
@@ -56,22 +56,22 @@ struct BackEndOptions {
   // deviations are these: translation in the map's units, rotation in degrees, log-scale.
   // Drift is systematic: over n edges it grows like n, a per-edge sigma like √n; the sigmas are
   // set so that a chain of a few hundred keyframes covers a few per cent of drift at one sigma.
-  double sequential_translation = 0.3;   // × the edge's length
-  double sequential_rotation = 0.3;      // × the edge's rotation angle ...
+  double sequential_translation = 0.3;         // × the edge's length
+  double sequential_rotation = 0.3;            // × the edge's rotation angle ...
   double sequential_rotation_floor_deg = 0.5;  // ... plus this
   double sequential_log_scale = 0.01;
   // A loop's switch stays on when its whitened squared error (7 terms) is below about 1 (the
   // switch prior's weight), so a correct loop's sigmas are wide: a PnP pose from 30+ matches at
   // depth d is good to a few per cent of d and about a degree; a wrong loop is off by metres or
   // tens of degrees.
-  double loop_translation = 0.15;        // × the keyframe's median scene depth
+  double loop_translation = 0.15;  // × the keyframe's median scene depth
   double loop_rotation_deg = 3.0;
-  double loop_log_scale = 0.1;           // when the constraint measured the scale ratio (from the
-                                         // depths of triangulated points: good to ~10 %)
-  double metric_log_scale = 0.1;         // no ratio measured, both maps metric: ratio 1 with this
-                                         // (neither: unknown, log-scale sigma 1)
-  bool front_end_shape = true;     // false: diagonal information with the sigmas below
-  bool asynchronous = true;        // false: work inline in AddKeyframe (tests)
+  double loop_log_scale = 0.1;    // when the constraint measured the scale ratio (from the
+                                  // depths of triangulated points: good to ~10 %)
+  double metric_log_scale = 0.1;  // no ratio measured, both maps metric: ratio 1 with this
+                                  // (neither: unknown, log-scale sigma 1)
+  bool front_end_shape = true;    // false: diagonal information with the sigmas above
+  bool asynchronous = true;       // false: work inline in AddKeyframe (tests)
 };
 
 // A keyframe handed to the back-end, with the constraints its mapping job built.
@@ -79,11 +79,11 @@ struct BackEndKeyframe {
   int id = -1;
   int segment = 0;
   double t = 0.0;
-  SE3 T_C_W;                 // the front-end's pose, in its segment's frame
-  int previous = -1;         // the previous keyframe of the same segment, or -1
-  SE3 T_Cprev_W;             // its pose now (after the bundle adjustment that moved both)
-  double median_depth = 1.0; // of the keyframe's map points, in the segment's units
-  bool metric = false;       // the segment's map is in metres (known camera height)
+  SE3 T_C_W;                  // the front-end's pose, in its segment's frame
+  int previous = -1;          // the previous keyframe of the same segment, or -1
+  SE3 T_Cprev_W;              // its pose now (after the bundle adjustment that moved both)
+  double median_depth = 1.0;  // of the keyframe's map points, in the segment's units
+  bool metric = false;        // the segment's map is in metres (known camera height)
   // The map points the keyframe observes: id and position in this camera's frame.
   std::vector<std::pair<int, Eigen::Vector3d>> points;
   std::vector<Constraint> constraints;  // sequential (to previous) and loop constraints
@@ -99,22 +99,23 @@ struct BackEndEvent {
 
 struct BackEndStats {
   int keyframes = 0;
-  int points = 0;               // map points held (each anchored at the first keyframe seeing it)
-  int points_fused = 0;         // points of a newer submap found to be an older submap's points
+  int points = 0;        // map points held (each anchored at the first keyframe seeing it)
+  int points_fused = 0;  // points of a newer submap found to be an older submap's points
   int submaps_created = 0, submaps_merged = 0;
-  int loops_received = 0;       // verified loop constraints handed in
-  int loops_in_graph = 0;       // loop edges in the submaps' graphs
-  int loops_switched_off = 0;   // of those, switched off (switch < 0.5) after the last solve
+  int loops_received = 0;      // verified loop constraints handed in
+  int loops_in_graph = 0;      // loop edges in the submaps' graphs
+  int loops_switched_off = 0;  // of those, switched off (switch < 0.5) after the last solve
   int merge_candidates = 0, merge_disagreements = 0;
   int optimisations = 0;
   double optimise_ms_total = 0.0, optimise_ms_max = 0.0;
+  int max_queue = 0;  // the most keyframes ever waiting for the back-end's thread
 };
 
 struct BackEndKeyframeState {
   int segment = 0;
-  int submap = 0;   // the (merged) submap it belongs to now
+  int submap = 0;  // the (merged) submap it belongs to now
   double t = 0.0;
-  Sim3 S_M_K;       // the keyframe's pose in its submap's frame (camera → submap)
+  Sim3 S_M_K;  // the keyframe's pose in its submap's frame (camera → submap)
 };
 
 class BackEnd {
@@ -162,9 +163,9 @@ class BackEnd {
     std::vector<std::pair<int, int>> point_pairs;  // loops: (from's, to's) map point ids
   };
   struct Point {
-    int anchor = -1;         // the first keyframe handed over that sees it
-    Eigen::Vector3d p_K;     // in that keyframe's camera frame (and units)
-    int fused_into = -1;     // an older submap's point that is the same physical point
+    int anchor = -1;      // the first keyframe handed over that sees it
+    Eigen::Vector3d p_K;  // in that keyframe's camera frame (and units)
+    int fused_into = -1;  // an older submap's point that is the same physical point
   };
   struct PendingMerge {
     Sim3 S_A_B;
@@ -189,7 +190,7 @@ class BackEnd {
   std::map<int, Vertex> vertices_;
   std::vector<Edge> edges_;
   std::map<int, Point> points_;
-  std::vector<int> parent_;   // union-find over submaps
+  std::vector<int> parent_;  // union-find over submaps
   std::map<int, int> submap_of_segment_;
   std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap
   BackEndStats stats_;
@@ -198,10 +199,11 @@ class BackEnd {
   mutable std::mutex events_mutex_;
   std::vector<BackEndEvent> events_;
 
-  std::mutex queue_mutex_;
+  mutable std::mutex queue_mutex_;
   std::condition_variable queue_cv_, idle_cv_;
   std::deque<BackEndKeyframe> queue_;
   bool busy_ = false, stop_ = false;
+  int max_queue_ = 0;
   std::thread worker_;
 };
 

@@ -58,7 +58,8 @@ Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_
       T_C_W = SE3();  // a new segment's frame is its first keyframe
     } else {
       const SE3 step = s.truth[k - 1].Inverse() * s.truth[k];  // T_prev_K
-      const SE3 drift(Eigen::Quaterniond(Eigen::AngleAxisd(yaw_drift, Eigen::Vector3d::UnitZ())), Eigen::Vector3d::Zero());
+      const SE3 drift(Eigen::Quaterniond(Eigen::AngleAxisd(yaw_drift, Eigen::Vector3d::UnitZ())),
+                      Eigen::Vector3d::Zero());
       const SE3 T_prev_W = T_C_W;
       T_C_W = (step * drift).Inverse() * T_prev_W;
       b.previous = k - 1;
@@ -158,14 +159,16 @@ TEST(BackEnd, TheNewestKeyframeNeverJumps) {
       for (const auto& e : be.TakeEvents()) {
         if (e.type != "submaps_merged") continue;
         const auto& v = e.fields["S_into_from"];
-        const Sim3 S_into_from(Eigen::Quaterniond(v[6].get<double>(), v[3].get<double>(), v[4].get<double>(), v[5].get<double>()),
-                               Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()),
-                               e.fields["scale"].get<double>());
+        const Sim3 S_into_from(
+            Eigen::Quaterniond(v[6].get<double>(), v[3].get<double>(), v[4].get<double>(), v[5].get<double>()),
+            Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()),
+            e.fields["scale"].get<double>());
         predicted = S_into_from * predicted;
         ++merges;
       }
       EXPECT_LT((S_M_K.translation() - predicted.translation()).norm(), 1e-6) << "keyframe " << in.id;
-      EXPECT_LT(Eigen::AngleAxisd(S_M_K.rotation().inverse() * predicted.rotation()).angle(), 1e-6) << "keyframe " << in.id;
+      EXPECT_LT(Eigen::AngleAxisd(S_M_K.rotation().inverse() * predicted.rotation()).angle(), 1e-6)
+          << "keyframe " << in.id;
     } else {
       be.TakeEvents();
     }
@@ -184,9 +187,11 @@ TEST(BackEnd, SwitchesTurnOffPlantedFalseLoopsAndTheMapSurvives) {
   const int true_loops = clean_stats.loops_received;
   const Scenario dirty = MakeScenario(45, 0.004, true_loops / 4, 3);
   const double dirty_rmse = AlignedRmseOf(RunAll(dirty, o, &with_false), dirty.truth);
-  EXPECT_EQ(with_false.submaps_merged, 1) << with_false.merge_candidates << " candidates, " << with_false.loops_in_graph
-                                          << " loops in graph, " << with_false.loops_switched_off << " off, true " << true_loops;
-  EXPECT_GE(with_false.loops_switched_off, true_loops / 4 - 1) << with_false.loops_in_graph << " in graph, true " << true_loops;
+  EXPECT_EQ(with_false.submaps_merged, 1)
+      << with_false.merge_candidates << " candidates, " << with_false.loops_in_graph << " loops in graph, "
+      << with_false.loops_switched_off << " off, true " << true_loops;
+  EXPECT_GE(with_false.loops_switched_off, true_loops / 4 - 1)
+      << with_false.loops_in_graph << " in graph, true " << true_loops;
   EXPECT_LT(dirty_rmse, 1.1 * clean_rmse + 0.01) << clean_rmse;
   BackEndOptions plain = o;
   plain.graph.loops = LoopRobustness::kNone;

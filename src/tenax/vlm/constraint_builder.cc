@@ -89,7 +89,8 @@ Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cu
   for (size_t i = 0; i < cur.keypoints.size(); ++i) {
     int cx, cy;
     cell_of(cur.keypoints[i].pt.x, cur.keypoints[i].pt.y, &cx, &cy);
-    if (cx >= 0 && cy >= 0 && cx < gw && cy < gh) grid[static_cast<size_t>(cy) * gw + cx].push_back(static_cast<int>(i));
+    if (cx >= 0 && cy >= 0 && cx < gw && cy < gh)
+      grid[static_cast<size_t>(cy) * gw + cx].push_back(static_cast<int>(i));
   }
   struct Best {
     int ref_feature = -1;
@@ -112,7 +113,8 @@ Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cu
         for (int i : grid[static_cast<size_t>(y) * gw + x]) {
           const cv::Point2f& k = cur.keypoints[i].pt;
           if (std::hypot(k.x - uv->x(), k.y - uv->y()) > radius) continue;
-          const int d = static_cast<int>(cv::norm(cur.descriptors.row(i), ref.descriptors.row(static_cast<int>(r)), cv::NORM_HAMMING));
+          const int d = static_cast<int>(
+              cv::norm(cur.descriptors.row(i), ref.descriptors.row(static_cast<int>(r)), cv::NORM_HAMMING));
           if (d < best_d) best_d = d, best = i;
         }
       }
@@ -155,7 +157,8 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   const int first_inliers = guided ? o.seed_min_inliers : o.min_inliers;
   Correspondences c = kind == ConstraintKind::kSequential ? ByMapPoint(cur, ref) : ByDescriptor(cur, ref, o);
   out.matches = static_cast<int>(c.p_ref.size());
-  if (out.matches < first_matches) return done(std::to_string(out.matches) + " matches (< " + std::to_string(first_matches) + ")");
+  if (out.matches < first_matches)
+    return done(std::to_string(out.matches) + " matches (< " + std::to_string(first_matches) + ")");
   auto normalise = [&](Correspondences* k) {
     k->x_cur.clear();
     for (int fi : k->cur_feature) {
@@ -172,7 +175,8 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   po.method = cv::SOLVEPNP_AP3P;
   po.min_inliers = first_inliers;
   PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
-  if (!pnp.ok) return done(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(first_inliers) + ")");
+  if (!pnp.ok)
+    return done(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(first_inliers) + ")");
   if (guided) {
     // The seed pose finds the rest of the shared points by projection; the loop must hold on them.
     const double radius = o.guided_radius_px * std::max(0.5, camera.width / 640.0);
@@ -185,7 +189,8 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
     po.min_inliers = o.min_inliers;
     pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
     if (!pnp.ok) {
-      return done(std::to_string(pnp.ransac_inliers) + " PnP inliers after projection (< " + std::to_string(o.min_inliers) + ")");
+      return done(std::to_string(pnp.ransac_inliers) + " PnP inliers after projection (< " +
+                  std::to_string(o.min_inliers) + ")");
     }
   }
   SE3 T_cur_ref = pnp.T_C_W;
@@ -210,7 +215,8 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
     in_pts.push_back(pts[i]);
     in_xs.push_back(xs[i]);
     out.inlier_features.emplace_back(c.cur_feature[which[i]], c.ref_feature[which[i]]);
-    const int p_cur = cur.point_of_feature[c.cur_feature[which[i]]], p_ref = ref.point_of_feature[c.ref_feature[which[i]]];
+    const int p_cur = cur.point_of_feature[c.cur_feature[which[i]]],
+              p_ref = ref.point_of_feature[c.ref_feature[which[i]]];
     if (p_cur >= 0 && p_ref >= 0) out.inlier_points.emplace_back(p_cur, p_ref);
     sum2 += residual[i] * residual[i];
   }

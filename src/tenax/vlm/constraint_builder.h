@@ -10,10 +10,10 @@
 // Verification: 2-D features of the new keyframe matched to 3-D map points of the reference (by
 // shared map point for the sequential constraint; for a loop by ORB descriptor — nearest
 // neighbour, ratio test — for a seed pose, then by projection with it), PnP RANSAC, Ceres
-// motion-only refinement of the relative pose; verified when enough inliers remain. The information matrix is JᵀJ of the refinement's pixel residuals
-// (σ = 1 px) in the tangent space of T_Ccur_Cref (rotation as a left perturbation, then
-// translation). The scale ratio between the two maps comes from the depths of matches that are
-// 3-D in both (needed when the two keyframes are in different submaps).
+// motion-only refinement of the relative pose; verified when enough inliers remain. The information matrix is JᵀJ of
+// the refinement's pixel residuals (σ = 1 px) in the tangent space of T_Ccur_Cref (rotation as a left perturbation,
+// then translation). The scale ratio between the two maps comes from the depths of matches that are 3-D in both (needed
+// when the two keyframes are in different submaps).
 
 #include <memory>
 #include <string>

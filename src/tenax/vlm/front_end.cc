@@ -827,7 +827,8 @@ void FrontEnd::LocaliseInitialisationFrames(int keyframe0) {
   // became map points locate them in the new map (PnP in front of the camera, then refinement).
   std::map<int, int> point_of_reference_feature;
   for (const auto& tr : tracks_) {
-    if (tr.point >= 0 && tr.origin_feature >= 0 && tr.origin_kf < 0) point_of_reference_feature[tr.origin_feature] = tr.point;
+    if (tr.point >= 0 && tr.origin_feature >= 0 && tr.origin_kf < 0)
+      point_of_reference_feature[tr.origin_feature] = tr.point;
   }
   const Keyframe* k0 = map_.keyframe(keyframe0);
   if (!k0) return;
@@ -893,7 +894,8 @@ bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
   query.descriptors = f.descriptors;
   query.point_of_feature.assign(f.keypoints.size(), -1);
   query.p_C.assign(f.keypoints.size(), Eigen::Vector3d::Zero());
-  const auto hits = places_.Query(bow, o_.relocalization_candidates, [&](int k) { return map_.keyframe(k) != nullptr; });
+  const auto hits =
+      places_.Query(bow, o_.relocalization_candidates, [&](int k) { return map_.keyframe(k) != nullptr; });
   Constraint best;
   std::shared_ptr<const KeyframeView> best_view;
   for (const PlaceMatch& h : hits) {

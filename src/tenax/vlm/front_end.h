@@ -284,12 +284,12 @@ class FrontEnd {
   int frame_index_ = 0;
   bool metric_ = false;
   int keyframes_since_scale_ = 0;
-  bool lost_ = false;  // relocalize_only: waiting to be found again
+  bool lost_ = false;                  // relocalize_only: waiting to be found again
   int relocalized_from_keyframe_ = 0;  // the first keyframe made after the last relocalisation
   std::vector<BackEndKeyframe> completed_;
-  std::map<int, double> unit_factor_;  // keyframes whose units a scale correction changed
+  std::map<int, double> unit_factor_;                       // keyframes whose units a scale correction changed
   std::map<int, std::vector<Constraint>> job_constraints_;  // per keyframe not handed over yet
-  int handed_over_ = -1;  // the latest keyframe handed over
+  int handed_over_ = -1;                                    // the latest keyframe handed over
   std::vector<LateFrame> late_;
   // Frames since the initialisation reference: time and each track's (reference feature, pixel).
   std::vector<std::pair<double, std::vector<std::pair<int, cv::Point2f>>>> init_frames_;

@@ -78,9 +78,12 @@ Matrix7d SqrtInformation(const Matrix7d& information) {
 
 const char* LoopRobustnessName(LoopRobustness r) {
   switch (r) {
-    case LoopRobustness::kNone: return "none";
-    case LoopRobustness::kSwitchable: return "switchable";
-    case LoopRobustness::kCauchy: return "cauchy";
+    case LoopRobustness::kNone:
+      return "none";
+    case LoopRobustness::kSwitchable:
+      return "switchable";
+    case LoopRobustness::kCauchy:
+      return "cauchy";
   }
   return "?";
 }

@@ -11,8 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tenax/common/event_log.h"
 #include "tenax/common/atomic_file.h"
+#include "tenax/common/event_log.h"
 #include "tenax/common/progress.h"
 #include "tenax/common/shipped_file.h"
 #include "tenax/common/yaml_fields.h"
@@ -217,9 +217,14 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   fo.relocalize_only = !o.submaps;
   FrontEnd fe(source.camera(), fo, vocabulary);
   BackEnd be(o.back_end);
-  events.Write(0.0, "run_start", {{"command", "slam"}, {"dataset", o.dataset_name}, {"mode", mode},
-                                  {"vocabulary", vocabulary_path}, {"camera_height_m", o.front_end.camera_height_m},
-                                  {"submaps", o.submaps}, {"loop_robustness", LoopRobustnessName(o.back_end.graph.loops)}});
+  events.Write(0.0, "run_start",
+               {{"command", "slam"},
+                {"dataset", o.dataset_name},
+                {"mode", mode},
+                {"vocabulary", vocabulary_path},
+                {"camera_height_m", o.front_end.camera_height_m},
+                {"submaps", o.submaps},
+                {"loop_robustness", LoopRobustnessName(o.back_end.graph.loops)}});
   size_t constraints_seen = 0;
   // Verified loop constraints become events when the front-end has applied their job.
   auto write_new_loops = [&](double t) {
@@ -285,7 +290,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   cv::Mat gray;
   auto add_late_frames = [&] {
     for (const FrontEnd::LateFrame& lf : fe.TakeLateFrames()) {
-      FrameRecord rec{lf.t, lf.segment, lf.reference_keyframe, lf.T_K_C, lf.T_W_C, lf.unit_factor, std::nullopt, fe.metric()};
+      FrameRecord rec{lf.t,     lf.segment,     lf.reference_keyframe, lf.T_K_C,
+                      lf.T_W_C, lf.unit_factor, std::nullopt,          fe.metric()};
       if (auto it = truth_any.find(lf.t); it != truth_any.end()) rec.truth = it->second;
       records.push_back(rec);
       ++localized;
@@ -367,7 +373,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (it == final_keyframes.end()) continue;
     // The relative pose in the keyframe's units of today (a scale correction since may have
     // changed them: the first metric scaling of a young map, or a local correction).
-    const SE3 T_K_C(rec.T_K_C.rotation(), rec.T_K_C.translation() * (fe.unit_factor(rec.reference_keyframe) / rec.unit_factor));
+    const SE3 T_K_C(rec.T_K_C.rotation(),
+                    rec.T_K_C.translation() * (fe.unit_factor(rec.reference_keyframe) / rec.unit_factor));
     const Sim3 S_M_C = it->second.S_M_K * Sim3(T_K_C);
     const SE3 T_M_C(S_M_C.rotation(), S_M_C.translation());
     trajectory.push_back({rec.t, T_M_C});
@@ -394,9 +401,17 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   std::string constraint_lines;
   for (const Constraint& c : fe.constraints()) {
     const auto from = fe.view(c.from), to = fe.view(c.to);
-    nlohmann::json j = {{"kind", ConstraintKindName(c.kind)}, {"from", c.from}, {"to", c.to},
-                        {"t_from", from ? from->t : 0.0}, {"t_to", to ? to->t : 0.0}, {"verified", c.verified},
-                        {"matches", c.matches}, {"inliers", c.inliers}, {"projected", c.projected}, {"rmse_px", c.rmse_px}, {"build_ms", c.build_ms}};
+    nlohmann::json j = {{"kind", ConstraintKindName(c.kind)},
+                        {"from", c.from},
+                        {"to", c.to},
+                        {"t_from", from ? from->t : 0.0},
+                        {"t_to", to ? to->t : 0.0},
+                        {"verified", c.verified},
+                        {"matches", c.matches},
+                        {"inliers", c.inliers},
+                        {"projected", c.projected},
+                        {"rmse_px", c.rmse_px},
+                        {"build_ms", c.build_ms}};
     if (c.verified) {
       const Eigen::Vector3d t = c.T_to_from.translation();
       const Eigen::Quaterniond q = c.T_to_from.rotation();
@@ -413,7 +428,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
 
   const bool metric_run = o.front_end.camera_height_m > 0;
   const Evaluation ev_segments = Evaluate(samples, metric_run);  // before merging: each segment alone
-  const Evaluation ev = Evaluate(samples_merged, metric_run);   // the final submaps
+  const Evaluation ev = Evaluate(samples_merged, metric_run);    // the final submaps
   const FrontEndStats& st = fe.stats();
   nlohmann::json m;
   m["command"] = "slam";
@@ -477,8 +492,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     const SE3 truth = truth_at.at(to->t).Inverse() * truth_at.at(from->t);
     const double err = Eigen::AngleAxisd(truth.rotation().inverse() * c.T_to_from.rotation()).angle();
     const double err_t = (truth.translation() - c.T_to_from.translation()).norm();
-    const bool ok = err < 5.0 * M_PI / 180.0 &&
-                    (!metric_run || err_t < std::max(0.3, 0.2 * truth.translation().norm()));
+    const bool ok =
+        err < 5.0 * M_PI / 180.0 && (!metric_run || err_t < std::max(0.3, 0.2 * truth.translation().norm()));
     ++loops_checked;
     checked_loops.insert({c.from, c.to});
     loops_correct += ok;
@@ -511,10 +526,12 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["submaps_merged"] = bs.submaps_merged;
   m["submaps_final"] = static_cast<int>(be.submaps().size());
   m["frames_largest_submap"] = 0;
-  for (const auto& [id, n] : frames_per_submap) m["frames_largest_submap"] = std::max(m["frames_largest_submap"].get<int>(), n);
+  for (const auto& [id, n] : frames_per_submap)
+    m["frames_largest_submap"] = std::max(m["frames_largest_submap"].get<int>(), n);
   m["akf"] = static_cast<double>(st.keyframes) / (st.losses + 1);  // keyframes per stretch between failures
   m["frames_after_first_init"] = frames_after_init;
-  m["mapping_availability"] = frames_after_init > 0 ? static_cast<double>(localized_after_init) / frames_after_init : 0.0;
+  m["mapping_availability"] =
+      frames_after_init > 0 ? static_cast<double>(localized_after_init) / frames_after_init : 0.0;
   m["mapping_availability_usable_frames"] =
       usable_after_init > 0 ? std::min(1.0, static_cast<double>(localized_after_init) / usable_after_init) : 0.0;
   m["frames_localized_late"] = st.late_frames;
@@ -531,6 +548,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["pose_graph_optimisations"] = bs.optimisations;
   m["pose_graph_ms_mean"] = bs.optimisations > 0 ? bs.optimise_ms_total / bs.optimisations : 0.0;
   m["pose_graph_ms_max"] = bs.optimise_ms_max;
+  m["back_end_queue_max"] = bs.max_queue;
   int planted_in_graph = 0, planted_off = 0, unplanted_off = 0;
   for (const BackEnd::LoopEdge& e : be.loop_edges()) {
     const bool fake = planted.count({e.from, e.to}) > 0;
@@ -604,8 +622,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     for (const Series& c : curves) {
       for (double y : c.y) worst = std::max(worst, y);
     }
-    const cv::Mat fig = PlotSeries(curves, o.dataset_name + ": localisation error after merging", "time (s)", "error (m)", 0.0,
-                                   std::max(1e-3, 1.1 * worst), {900, 360}, marks);
+    const cv::Mat fig = PlotSeries(curves, o.dataset_name + ": localisation error after merging", "time (s)",
+                                   "error (m)", 0.0, std::max(1e-3, 1.1 * worst), {900, 360}, marks);
     std::vector<uchar> buf;
     cv::imencode(".png", fig, buf);
     if (auto s = WriteFileAtomically(out / "plots" / "error_over_time.png", std::string(buf.begin(), buf.end())); !s) {
