@@ -329,7 +329,7 @@ void BackEnd::Optimise(int submap, int gauge, double t) {
     const PoseGraphEdge& e = edges_[k].edge;
     if (g.has_vertex(e.i) && g.has_vertex(e.j)) graph_edge[k] = g.AddEdge(e);
   }
-  const PoseGraphReport report = g.Optimize(o_.graph);
+  g.Optimize(o_.graph);
   for (auto& [id, v] : vertices_) {
     if (g.has_vertex(id)) v.S_K_M = g.vertex(id);
   }
@@ -350,7 +350,6 @@ void BackEnd::Optimise(int submap, int gauge, double t) {
   ++stats_.optimisations;
   stats_.optimise_ms_total += ms;
   stats_.optimise_ms_max = std::max(stats_.optimise_ms_max, ms);
-  (void)report;
 }
 
 std::map<int, BackEndKeyframeState> BackEnd::keyframes() const {

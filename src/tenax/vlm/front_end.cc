@@ -79,6 +79,23 @@ FrontEnd::FrontEnd(const PinholeCamera& camera, FrontEndOptions options, std::sh
   o_.min_track_spacing_px *= std::max(0.5, w / 640.0);
 }
 
+PnpOptions FrontEnd::FramePnpOptions() const {
+  PnpOptions po;
+  po.threshold_px = o_.pnp_threshold_px;
+  po.focal_px = focal_;
+  po.min_inliers = o_.weak_inliers;
+  po.recheck_px = o_.pnp_threshold_px;
+  return po;
+}
+
+BaOptions FrontEnd::PoseRefineOptions() const {
+  BaOptions bo;
+  bo.focal_px = focal_;
+  bo.huber_px = o_.pnp_threshold_px;
+  bo.max_iterations = 10;
+  return bo;
+}
+
 Eigen::Vector2d FrontEnd::Normalized(const cv::Point2f& uv) const {
   return camera_.Unproject({uv.x, uv.y}).head<2>();
 }
@@ -301,11 +318,7 @@ bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
   // RANSAC from minimal samples, without the motion prior (a prior seeding OpenCV's iterative
   // refinement was seen to converge to poses that put the inliers behind the camera), keeping
   // only inliers in front of the camera (pnp.h). AP3P first; EPnP when AP3P's pose fails that test.
-  PnpOptions po;
-  po.threshold_px = o_.pnp_threshold_px;
-  po.focal_px = focal_;
-  po.min_inliers = o_.weak_inliers;
-  po.recheck_px = o_.pnp_threshold_px;
+  PnpOptions po = FramePnpOptions();
   SE3 T;
   std::vector<int> best;
   int ransac_inliers = 0;
@@ -320,10 +333,7 @@ bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
     }
     if (static_cast<int>(best.size()) >= o_.ok_inliers) break;
   }
-  BaOptions bo;
-  bo.focal_px = focal_;
-  bo.huber_px = o_.pnp_threshold_px;
-  bo.max_iterations = 10;
+  const BaOptions bo = PoseRefineOptions();
   if (static_cast<int>(best.size()) < o_.weak_inliers) {
     // RANSAC found no pose with the points in front (a mirrored pose "explained" them, as seen
     // on near-planar structure while turning): refine the motion model's prediction instead, as
@@ -832,15 +842,8 @@ void FrontEnd::LocaliseInitialisationFrames(int keyframe0) {
   }
   const Keyframe* k0 = map_.keyframe(keyframe0);
   if (!k0) return;
-  PnpOptions po;
-  po.threshold_px = o_.pnp_threshold_px;
-  po.focal_px = focal_;
-  po.min_inliers = o_.weak_inliers;
-  po.recheck_px = o_.pnp_threshold_px;
-  BaOptions bo;
-  bo.focal_px = focal_;
-  bo.huber_px = o_.pnp_threshold_px;
-  bo.max_iterations = 10;
+  PnpOptions po = FramePnpOptions();
+  const BaOptions bo = PoseRefineOptions();
   // The last stored frame is the one that initialised (its pose is keyframe 1's).
   for (size_t f = 0; f + 1 < init_frames_.size(); ++f) {
     std::vector<Eigen::Vector3d> points;

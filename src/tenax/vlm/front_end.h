@@ -36,6 +36,7 @@
 #include "tenax/vlm/features.h"
 #include "tenax/vlm/keyframe_database.h"
 #include "tenax/vlm/map.h"
+#include "tenax/vlm/pnp.h"
 #include "tenax/vlm/two_view.h"
 #include "tenax/vlm/vocabulary.h"
 
@@ -251,6 +252,10 @@ class FrontEnd {
   int LinkedTracks() const;  // tracks that follow a map point
   void Reset();
   Eigen::Vector2d Normalized(const cv::Point2f& uv) const;
+  // A frame's pose against the map: PnP in front of the camera, then its motion-only refinement
+  // (tracking, and the frames of an initialisation localised afterwards).
+  PnpOptions FramePnpOptions() const;
+  BaOptions PoseRefineOptions() const;
   bool IsGround(const cv::Mat& mask, const cv::Point2f& uv) const;
 
   PinholeCamera camera_;

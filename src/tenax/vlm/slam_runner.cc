@@ -277,8 +277,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       events.Write(e.t, e.type, e.fields);
     }
   };
-  std::map<double, SE3> truth_at;  // ground-truth camera poses by frame time (loop checks)
-  std::map<double, SE3> truth_any;  // every ground truth by frame time (late frames)
+  std::map<double, SE3> truth_at;        // ground truth by frame time (late frames, loop checks)
+  std::set<double> truth_position_only;  // ... of which only the position is known
   std::vector<FrameRecord> records;
   StageTimes sum;
   int n_frames = 0, localized = 0, ok_frames = 0, weak_frames = 0, with_truth = 0;
@@ -292,7 +292,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     for (const FrontEnd::LateFrame& lf : fe.TakeLateFrames()) {
       FrameRecord rec{lf.t,     lf.segment,     lf.reference_keyframe, lf.T_K_C,
                       lf.T_W_C, lf.unit_factor, std::nullopt,          fe.metric()};
-      if (auto it = truth_any.find(lf.t); it != truth_any.end()) rec.truth = it->second;
+      if (auto it = truth_at.find(lf.t); it != truth_at.end()) rec.truth = it->second;
       records.push_back(rec);
       ++localized;
       if (first_init_t >= 0 && lf.t > first_init_t) ++localized_after_init;
@@ -310,7 +310,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     } else {
       gray = f.image;
     }
-    if (f.T_W_C) truth_any[f.t] = *f.T_W_C;
+    if (f.T_W_C) truth_at[f.t] = *f.T_W_C;
+    if (f.T_W_C && f.gt_position_only) truth_position_only.insert(f.t);
     const auto t0 = std::chrono::steady_clock::now();
     const TrackResult r = fe.Track(gray, f.t, f.ground_mask);
     track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -336,7 +337,6 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       if (r.state == TrackingState::kLost) lost_times.push_back(f.t);
     }
     last_state = r.state;
-    if (f.T_W_C && !f.gt_position_only) truth_at[f.t] = *f.T_W_C;
     if (first_init_t >= 0) {
       ++frames_after_init;
       usable_after_init += !r.unusable;
@@ -488,7 +488,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   for (const Constraint& c : fe.constraints()) {
     if (c.kind != ConstraintKind::kLoop || !c.verified) continue;
     const auto from = fe.view(c.from), to = fe.view(c.to);
-    if (!from || !to || !truth_at.count(from->t) || !truth_at.count(to->t)) continue;
+    auto full = [&](double t) { return truth_at.count(t) && !truth_position_only.count(t); };
+    if (!from || !to || !full(from->t) || !full(to->t)) continue;
     const SE3 truth = truth_at.at(to->t).Inverse() * truth_at.at(from->t);
     const double err = Eigen::AngleAxisd(truth.rotation().inverse() * c.T_to_from.rotation()).angle();
     const double err_t = (truth.translation() - c.T_to_from.translation()).norm();
