@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "commands.h"
+#include "tenax/explore/slam_runner.h"
 #include "tenax/io/frame_source.h"
-#include "tenax/vlm/slam_runner.h"
 
 namespace tenax::app {
 

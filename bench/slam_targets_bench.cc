@@ -14,9 +14,9 @@
 #include <tuple>
 #include <vector>
 
+#include "tenax/explore/slam_runner.h"
 #include "tenax/io/frame_source.h"
 #include "tenax/sim/sim_frame_source.h"
-#include "tenax/vlm/slam_runner.h"
 
 namespace {
 

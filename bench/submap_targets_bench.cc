@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "tenax/explore/slam_runner.h"
 #include "tenax/io/frame_source.h"
 #include "tenax/sim/recorder.h"
 #include "tenax/sim/simulator.h"
-#include "tenax/vlm/slam_runner.h"
 
 namespace {
 

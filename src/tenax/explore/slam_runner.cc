@@ -1,4 +1,4 @@
-#include "tenax/vlm/slam_runner.h"
+#include "tenax/explore/slam_runner.h"
 
 #include <algorithm>
 #include <chrono>
@@ -152,7 +152,8 @@ cv::Mat DrawTopView(const Evaluation& ev, const std::string& title) {
   for (const auto* set : {&ev.truth, &ev.aligned}) {
     for (const auto& p : *set) {
       const Eigen::Vector2d q = uv(p);
-      lo_x = std::min(lo_x, q.x()), hi_x = std::max(hi_x, q.x()), lo_y = std::min(lo_y, q.y()), hi_y = std::max(hi_y, q.y());
+      lo_x = std::min(lo_x, q.x()), hi_x = std::max(hi_x, q.x()), lo_y = std::min(lo_y, q.y()),
+      hi_y = std::max(hi_y, q.y());
     }
   }
   const double span = std::max({hi_x - lo_x, hi_y - lo_y, 1e-3});
@@ -161,7 +162,8 @@ cv::Mat DrawTopView(const Evaluation& ev, const std::string& title) {
   const double off_x = 50 + 0.5 * (500 - (hi_x - lo_x) * scale), off_y = 70 + 0.5 * (500 - (hi_y - lo_y) * scale);
   auto px = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector2d q = uv(p);
-    return cv::Point(static_cast<int>(off_x + (q.x() - lo_x) * scale), static_cast<int>(570 - off_y + 70 - (q.y() - lo_y) * scale));
+    return cv::Point(static_cast<int>(off_x + (q.x() - lo_x) * scale),
+                     static_cast<int>(570 - off_y + 70 - (q.y() - lo_y) * scale));
   };
   // Lines within each aligned group only (consecutive groups are different submaps).
   std::vector<bool> starts_group(ev.truth.size(), false);
@@ -232,9 +234,13 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       const Constraint& c = fe.constraints()[constraints_seen];
       if (c.kind != ConstraintKind::kLoop || !c.verified) continue;
       const auto from = fe.view(c.from), to = fe.view(c.to);
-      events.Write(t, "loop_constraint", {{"from", c.from}, {"to", c.to}, {"inliers", c.inliers},
-                                          {"from_segment", from ? from->segment : -1},
-                                          {"to_segment", to ? to->segment : -1}, {"scale", c.scale}});
+      events.Write(t, "loop_constraint",
+                   {{"from", c.from},
+                    {"to", c.to},
+                    {"inliers", c.inliers},
+                    {"from_segment", from ? from->segment : -1},
+                    {"to_segment", to ? to->segment : -1},
+                    {"scale", c.scale}});
     }
   };
   // Keyframes the front-end will not move again go to the back-end (with planted wrong loops in
@@ -330,7 +336,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       if (first_init_t < 0) first_init_t = f.t;
     }
     if (r.relocalized) events.Write(f.t, "relocalized", {{"reason", r.reason}, {"frame", f.index}});
-    if (r.rescaled) events.Write(f.t, "metric_scale", {{"factor", fe.stats().last_scale_factor}, {"segment", r.segment}});
+    if (r.rescaled)
+      events.Write(f.t, "metric_scale", {{"factor", fe.stats().last_scale_factor}, {"segment", r.segment}});
     if (r.state != last_state && (r.state == TrackingState::kWeak || r.state == TrackingState::kLost)) {
       events.Write(f.t, r.state == TrackingState::kLost ? "tracking_lost" : "tracking_weak",
                    {{"reason", r.reason}, {"frame", f.index}, {"segment", r.segment}, {"inliers", r.inliers}});
@@ -349,8 +356,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     }
     add_late_frames();
     feed_back_end();
-    if (o.progress) progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
-                               fe.stats().keyframes, r.segment));
+    if (o.progress)
+      progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
+                                 fe.stats().keyframes, r.segment));
   }
   fe.Finish();
   write_new_loops(last_t);
@@ -358,8 +366,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   feed_back_end();
   be.Finish();
   feed_back_end();
-  if (o.progress) progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
-                             fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
+  if (o.progress)
+    progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
+                               fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
   std::sort(records.begin(), records.end(), [](const FrameRecord& a, const FrameRecord& b) { return a.t < b.t; });
   // Each frame placed on its reference keyframe's final pose, in that keyframe's final submap.
   const std::map<int, BackEndKeyframeState> final_keyframes = be.keyframes();
@@ -592,8 +601,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     m["path_length_m"] = nullptr;
     m["ate_rmse_m"] = nullptr;
   }
-  const std::string title = cv::format("%s  ATE %.3f m over %.1f m, %d losses", o.dataset_name.c_str(), ev.ate_sim3,
-                                       ev.path, st.losses);
+  const std::string title =
+      cv::format("%s  ATE %.3f m over %.1f m, %d losses", o.dataset_name.c_str(), ev.ate_sim3, ev.path, st.losses);
   const cv::Mat top = DrawTopView(ev, title);
   std::vector<uchar> png;
   cv::imencode(".png", top, png);

@@ -32,8 +32,8 @@ struct SlamOptions {
   // the working folder, the install or the source tree); empty: none (no layer 2, no loops).
   std::string vocabulary = "models/orb_vocabulary.tnxv";
   bool progress = true;
-  std::string dataset_name;     // for metrics.json
-  bool submaps = true;          // false: one map, relocalisation only after a loss
+  std::string dataset_name;  // for metrics.json
+  bool submaps = true;       // false: one map, relocalisation only after a loss
   BackEndOptions back_end;
   // Robustness experiment: wrong loop constraints planted (between random keyframe pairs at
   // least 30 keyframes apart) so that they are this fraction of all loop constraints.

@@ -1,0 +1,76 @@
+#include "tenax/termination/completeness.h"
+
+#include "tenax/common/result.h"
+
+namespace tenax {
+
+bool CompletenessOptions::Check(std::string* why) const {
+  if (!density.Check(why) || !distribution.Check(why)) return false;
+  if (min_keyframes < 1) return *why = "min_keyframes must be >= 1", false;
+  if (evaluate_every < 1) return *why = "evaluate_every must be >= 1", false;
+  if (!(min_turn_deg > 0.0)) return *why = "min_turn_deg must be > 0", false;
+  return true;
+}
+
+CompletenessEvaluator::CompletenessEvaluator(CompletenessOptions options) : o_(options), density_(options.density) {
+  std::string why;
+  TENAX_CHECK(o_.Check(&why), why.c_str());
+}
+
+void CompletenessEvaluator::AddKeyframe(double t, int new_edges) {
+  density_.AddKeyframe(t, new_edges);
+  ++keyframes_;
+  ++since_evaluation_;
+}
+
+bool CompletenessEvaluator::ShouldEvaluate() const { return !complete_ && since_evaluation_ >= o_.evaluate_every; }
+
+const DistributionResult& CompletenessEvaluator::Evaluate(double t, const std::vector<int>& ids,
+                                                          const std::vector<Sim3>& S_M_C) {
+  since_evaluation_ = 0;
+  const FloorFrame floor = EstimateFloorFrame(S_M_C, o_.min_turn_deg);
+  last_keyframes_ = ProjectToFloor(ids, S_M_C, floor);
+  last_ = EvaluateDistribution(last_keyframes_, o_.distribution);
+  CompletenessSample s;
+  s.t = t;
+  s.keyframes = static_cast<int>(ids.size());
+  s.coarse = density_.satisfied();
+  s.n_grid = last_.n_grid;
+  s.sigma_grid = last_.sigma_grid;
+  s.cells_scored = last_.cells_scored;
+  s.cells_out_of_band = last_.cells_out_of_band;
+  s.fine = last_.satisfied;
+  samples_.push_back(s);
+  if (!complete_ && s.coarse && s.fine && s.keyframes >= o_.min_keyframes) {
+    complete_ = true;
+    complete_at_ = t;
+  }
+  return last_;
+}
+
+nlohmann::json CompletenessEvaluator::Metrics() const {
+  nlohmann::json m;
+  m["completeness_complete"] = complete_;
+  m["completeness_complete_at_s"] = complete_ ? nlohmann::json(complete_at_) : nlohmann::json(nullptr);
+  m["completeness_coarse_at_s"] =
+      density_.satisfied() ? nlohmann::json(density_.satisfied_at()) : nlohmann::json(nullptr);
+  m["completeness_density_windows"] = static_cast<int>(density_.windows().size());
+  m["completeness_evaluations"] = static_cast<int>(samples_.size());
+  m["completeness_n_grid"] = last_.n_grid;
+  m["completeness_sigma_grid"] = last_.sigma_grid;
+  m["completeness_cells_scored"] = last_.cells_scored;
+  m["completeness_cells_sparse"] = last_.cells_sparse;
+  m["completeness_cells_empty"] = last_.cells_empty;
+  m["completeness_cells_out_of_band"] = last_.cells_out_of_band;
+  m["completeness_reason"] = last_.reason;
+  m["completeness_rule"] = Eq4RuleName(o_.distribution.rule);
+  m["completeness_heading_statistic"] = HeadingStatisticName(o_.distribution.statistic);
+  m["completeness_cell_size"] = o_.distribution.cell_size;
+  m["completeness_interval_deg"] = o_.distribution.interval_deg;
+  m["completeness_N_edge"] = o_.density.edges_per_window;
+  m["completeness_N_keyframe"] = o_.density.dense_keyframes;
+  m["completeness_D_dense"] = o_.density.dense_windows;
+  return m;
+}
+
+}  // namespace tenax

@@ -1,0 +1,79 @@
+#pragma once
+// The termination condition (paper Sec. 5, Fig. 7): coarse density test (Alg. 3), then the fine
+// distribution test (Eq. 3–4), fed by the pose graph as it grows.
+//
+//   CompletenessEvaluator c(CompletenessOptions{});
+//   c.AddKeyframe(t, edges_built_for_it);                    // every new keyframe of the graph
+//   if (c.ShouldEvaluate()) c.Evaluate(t, ids, S_M_C);       // the map's keyframes now
+//   if (c.complete()) stop();
+//
+// The fine test is evaluated every `evaluate_every` keyframes from the start (so that n_grid can
+// be followed before and after the coarse test holds, as in Fig. 17), but it can only end the
+// exploration once the coarse test holds and the map has `min_keyframes` keyframes. The keyframes
+// given to Evaluate are one map's (one frame); a caller with several submaps passes its largest.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tenax/geometry/se3.h"
+#include "tenax/termination/density_evaluation.h"
+#include "tenax/termination/distribution_evaluation.h"
+#include "tenax/termination/floor_projection.h"
+
+namespace tenax {
+
+struct CompletenessOptions {
+  DensityOptions density;
+  DistributionOptions distribution;
+  int min_keyframes = 30;    // "the number of vertexes is large enough" for the fine test
+  int evaluate_every = 5;    // keyframes between two fine evaluations
+  double min_turn_deg = 10;  // floor normal from turns larger than this (floor_projection.h)
+  bool Check(std::string* why) const;
+};
+
+// One fine evaluation, for Fig. 17 and the log.
+struct CompletenessSample {
+  double t = 0.0;
+  int keyframes = 0;
+  bool coarse = false;  // the density test held
+  double n_grid = 0.0, sigma_grid = 0.0;
+  int cells_scored = 0, cells_out_of_band = 0;
+  bool fine = false;  // the distribution test held
+};
+
+class CompletenessEvaluator {
+ public:
+  explicit CompletenessEvaluator(CompletenessOptions options = {});
+
+  // A new keyframe in the graph with the edges (sequential + loop constraints) built for it.
+  void AddKeyframe(double t, int new_edges);
+  // True every evaluate_every keyframes (and never once complete).
+  bool ShouldEvaluate() const;
+  // The fine test on a map's keyframes (ids and camera → map poses, same order); records a
+  // sample and decides completeness. Returns the grid.
+  const DistributionResult& Evaluate(double t, const std::vector<int>& ids, const std::vector<Sim3>& S_M_C);
+
+  bool complete() const { return complete_; }
+  double complete_at() const { return complete_at_; }
+  const DensityEvaluation& density() const { return density_; }
+  const std::vector<CompletenessSample>& samples() const { return samples_; }
+  const DistributionResult& last_grid() const { return last_; }
+  const std::vector<PlanarKeyframe>& last_keyframes() const { return last_keyframes_; }
+  const CompletenessOptions& options() const { return o_; }
+  // metrics.json keys: completeness_* (coarse and fine times, n_grid, cells, options).
+  nlohmann::json Metrics() const;
+
+ private:
+  CompletenessOptions o_;
+  DensityEvaluation density_;
+  int keyframes_ = 0, since_evaluation_ = 0;
+  bool complete_ = false;
+  double complete_at_ = -1.0;
+  std::vector<CompletenessSample> samples_;
+  DistributionResult last_;
+  std::vector<PlanarKeyframe> last_keyframes_;
+};
+
+}  // namespace tenax

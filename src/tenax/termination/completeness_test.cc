@@ -1,0 +1,88 @@
+#include "tenax/termination/completeness.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+namespace tenax {
+namespace {
+
+// A level camera at (x, y) looking along heading ψ (map = world, z up; OpenCV camera axes).
+Sim3 LevelCamera(double x, double y, double heading) {
+  Eigen::Matrix3d R;
+  R.col(2) = Eigen::Vector3d(std::cos(heading), std::sin(heading), 0.0);  // optical axis
+  R.col(1) = -Eigen::Vector3d::UnitZ();                                   // image down
+  R.col(0) = R.col(1).cross(R.col(2));
+  return Sim3(Eigen::Quaterniond(R), Eigen::Vector3d(x, y, 0.35), 1.0);
+}
+
+struct Exploration {
+  CompletenessEvaluator evaluator{CompletenessOptions{}};
+  std::vector<int> ids;
+  std::vector<Sim3> poses;
+  double t = 0.0;
+  void Add(double x, double y, double heading, int edges) {
+    ids.push_back(static_cast<int>(ids.size()));
+    poses.push_back(LevelCamera(x, y, heading));
+    t += 1.0;
+    evaluator.AddKeyframe(t, edges);
+    if (evaluator.ShouldEvaluate()) evaluator.Evaluate(t, ids, poses);
+  }
+  // A first pass through a 3 × 3 m room, row by row, one edge (the sequential one) per keyframe.
+  void FirstPass() {
+    for (int row = 0; row < 3; ++row) {
+      for (int i = 0; i < 15; ++i) {
+        const double x = row % 2 == 0 ? 0.1 + 0.2 * i : 2.9 - 0.2 * i;
+        Add(x, row + 0.5, row % 2 == 0 ? 0.0 : std::numbers::pi, 1);
+      }
+    }
+  }
+  // Turning on the spot in a cell, 20° at a time; revisited places bring loop edges.
+  void TurnInCell(int ix, int iy) {
+    for (int k = 0; k < 18; ++k)
+      Add(ix + 0.5, iy + 0.5, -std::numbers::pi + 1e-6 + k * 20.0 * std::numbers::pi / 180.0, 3);
+  }
+};
+
+TEST(Completeness, CoarseThenFineEndsTheExploration) {
+  Exploration run;
+  run.FirstPass();
+  EXPECT_FALSE(run.evaluator.density().satisfied());
+  EXPECT_FALSE(run.evaluator.complete());
+  const double n_grid_first_pass = run.evaluator.samples().back().n_grid;
+  for (int ix = 0; ix < 3; ++ix)
+    for (int iy = 0; iy < 3; ++iy) run.TurnInCell(ix, iy);
+  if (!run.evaluator.complete()) run.evaluator.Evaluate(run.t, run.ids, run.poses);  // the last keyframes too
+  ASSERT_TRUE(run.evaluator.density().satisfied());
+  ASSERT_TRUE(run.evaluator.complete()) << run.evaluator.last_grid().reason;
+  EXPECT_GT(run.evaluator.complete_at(), run.evaluator.density().satisfied_at());
+  EXPECT_GT(run.evaluator.samples().back().n_grid, n_grid_first_pass);
+  EXPECT_EQ(run.evaluator.last_grid().cells_scored, 9);
+  // Fig. 16's windows: sparse during the first pass (30 keyframes each), dense after.
+  EXPECT_EQ(run.evaluator.density().windows().front().keyframes, 30);
+  EXPECT_EQ(run.evaluator.density().windows().back().keyframes, 10);
+  const nlohmann::json m = run.evaluator.Metrics();
+  EXPECT_TRUE(m["completeness_complete"].get<bool>());
+  EXPECT_EQ(m["completeness_cells_scored"].get<int>(), 9);
+}
+
+// Dense enough locally (the coarse test holds) but one cell only ever seen in passing: the fine
+// test keeps the exploration going — the case the coarse-to-fine design is for.
+TEST(Completeness, ALocallyDenseMapWithANeglectedCellIsNotComplete) {
+  Exploration run;
+  run.FirstPass();
+  for (int ix = 0; ix < 3; ++ix)
+    for (int iy = 0; iy < 3; ++iy)
+      if (!(ix == 2 && iy == 2)) run.TurnInCell(ix, iy);
+  for (int k = 0; k < 40; ++k) run.TurnInCell(0, 0);  // and again where it is dense already
+  EXPECT_TRUE(run.evaluator.density().satisfied());
+  EXPECT_FALSE(run.evaluator.complete());
+  const DistributionResult& g = run.evaluator.last_grid();
+  EXPECT_EQ(g.cells_out_of_band, 1);
+  EXPECT_FALSE(g.cells[2 * g.nx + 2].in_band);
+}
+
+}  // namespace
+}  // namespace tenax
