@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   tenax::app::AddDriveCommand(app, &action);
   tenax::app::AddSlamCommand(app, &action);
   tenax::app::AddVocabularyCommand(app, &action);
+  tenax::app::AddRelocalizeCommand(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

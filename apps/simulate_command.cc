@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "tenax/common/yaml_fields.h"
+#include "tenax/sim/query_renderer.h"
 #include "tenax/sim/recorder.h"
 #include "tenax/sim/simulator.h"
 
@@ -24,6 +25,7 @@ struct SimulateArgs {
   bool no_depth = false;
   int width = 0, height = 0;
   double fps = 0;
+  int queries = 0;
 };
 }  // namespace
 
@@ -49,6 +51,9 @@ void AddSimulateCommand(CLI::App& app, Action* action) {
   cmd->add_option("--width", args->width, "camera width in pixels (default 640)");
   cmd->add_option("--height", args->height, "camera height in pixels (default 480)");
   cmd->add_option("--fps", args->fps, "camera frame rate (default 15)");
+  cmd->add_option("--queries", args->queries,
+                  "instead of a drive: N images at random free poses with their true poses (relocalisation queries)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([=] {
     *action = [=]() -> int {
       RecordOptions o;
@@ -87,6 +92,17 @@ void AddSimulateCommand(CLI::App& app, Action* action) {
       auto path = ResolveWorld(world_name);
       if (!path) return Fail(path.error().message);
       o.world = *path;
+      if (args->queries > 0) {
+        QueryOptions q;
+        q.world = o.world;
+        q.count = args->queries;
+        q.seed = o.seed;
+        q.write_masks = false;  // relocalisation needs none
+        q.sim = o.sim;
+        auto metrics = RenderQueries(q, args->out);
+        if (!metrics) return Fail(metrics.error().message);
+        return 0;
+      }
       auto metrics = RecordDataset(o, args->out);
       if (!metrics) return Fail(metrics.error().message);
       return 0;

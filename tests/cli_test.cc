@@ -165,3 +165,70 @@ TEST(Cli, SlamStartsASubmapAtAKidnapAndMergesItOrRelocalisesWithout) {
   EXPECT_NE(ReadText(dir / "off" / "events.jsonl").find("\"relocalized\""), std::string::npos);
   EXPECT_EQ(RunTenax("slam" + dataset + " --loop-robustness magic --out " + (dir / "x").string()), 2);
 }
+
+// The map a run saves relocalises independent images of the same place (the run's own frames,
+// every 8th, as a separate dataset), `simulate --queries` renders query sets with their true
+// poses, and a broken map file is a clear failure.
+TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_relocalize";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ASSERT_EQ(
+      RunTenax("simulate --seconds 16 --width 320 --height 240 --no-depth --seed 3 --out " + (dir / "rec").string()),
+      0);
+  ASSERT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --save-map " + (dir / "map.tnx").string() +
+                     " --out " + (dir / "slam").string()),
+            0);
+  ASSERT_TRUE(fs::exists(dir / "map.tnx"));
+  const std::string slam = ReadText(dir / "slam" / "metrics.json");
+  EXPECT_GE(MetricOf(slam, "map_keyframes"), 10) << slam;
+  EXPECT_GE(MetricOf(slam, "completeness_evaluations"), 1) << slam;
+  for (const char* f : {"plots/completeness_grid.png", "plots/density_windows.png", "plots/grid_score.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "slam" / f)) << f;
+  }
+  // The run's own frames as queries: a separate dataset of every 8th frame.
+  fs::create_directories(dir / "self");
+  fs::create_symlink(dir / "rec" / "rgb", dir / "self" / "rgb");
+  fs::copy_file(dir / "rec" / "camera.yaml", dir / "self" / "camera.yaml");
+  fs::copy_file(dir / "rec" / "groundtruth.txt", dir / "self" / "groundtruth.txt");
+  {
+    std::ifstream in(dir / "rec" / "rgb.txt");
+    std::ofstream out(dir / "self" / "rgb.txt");
+    std::string line;
+    for (int i = 0; std::getline(in, line); ++i) {
+      if (line.empty() || line[0] == '#' || i % 8 == 0) out << line << "\n";
+    }
+  }
+  ASSERT_EQ(RunTenax("relocalize --map " + (dir / "map.tnx").string() + " --dataset tum:" + (dir / "self").string() +
+                     " --out " + (dir / "reloc").string()),
+            0);
+  const std::string reloc = ReadText(dir / "reloc" / "metrics.json");
+  EXPECT_GE(MetricOf(reloc, "queries"), 25) << reloc;
+  EXPECT_GE(MetricOf(reloc, "success_rate"), 0.7) << reloc;
+  EXPECT_GE(MetricOf(reloc, "strict_success_rate"), 0.5) << reloc;
+  for (const char* f : {"relocalization.jsonl", "trajectory.txt", "events.jsonl", "plots/queries.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "reloc" / f)) << f;
+  }
+  // Rendered queries: N images with their poses.
+  ASSERT_EQ(RunTenax("simulate --queries 12 --width 320 --height 240 --seed 4 --out " + (dir / "q").string()), 0);
+  std::ifstream gt(dir / "q" / "groundtruth.txt");
+  int poses = 0;
+  for (std::string line; std::getline(gt, line);) poses += !line.empty() && line[0] != '#';
+  EXPECT_EQ(poses, 12);
+  ASSERT_EQ(RunTenax("relocalize --map " + (dir / "map.tnx").string() + " --dataset tum:" + (dir / "q").string() +
+                     " --out " + (dir / "reloc_q").string()),
+            0);
+  EXPECT_EQ(MetricOf(ReadText(dir / "reloc_q" / "metrics.json"), "queries"), 12);
+  // A truncated map and a missing one fail with exit code 1.
+  {
+    std::ifstream in(dir / "map.tnx", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(dir / "cut.tnx", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  EXPECT_EQ(RunTenax("relocalize --map " + (dir / "cut.tnx").string() + " --dataset tum:" + (dir / "q").string() +
+                     " --out " + (dir / "x").string()),
+            1);
+  EXPECT_EQ(RunTenax("relocalize --map " + (dir / "none.tnx").string() + " --dataset tum:" + (dir / "q").string() +
+                     " --out " + (dir / "x").string()),
+            1);
+}

@@ -19,6 +19,8 @@
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
 #include "tenax/report/plot.h"
+#include "tenax/termination/completeness_plots.h"
+#include "tenax/vlm/map_file.h"
 
 namespace tenax {
 namespace {
@@ -250,9 +252,47 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   std::set<std::pair<int, int>> planted;
   int verified_loops = 0;  // real ones, handed to the back-end so far
   std::vector<double> merge_times, loop_times, lost_times;
+  CompletenessEvaluator completeness(o.completeness);
+  // The fine test grades the largest submap's keyframes as the back-end holds them now.
+  auto evaluate_completeness = [&](double t) {
+    std::map<int, std::vector<std::pair<int, Sim3>>> by_submap;
+    for (const auto& [id, kf] : be.keyframes()) by_submap[kf.submap].emplace_back(id, kf.S_M_K);
+    const std::vector<std::pair<int, Sim3>>* largest = nullptr;
+    for (const auto& [s, list] : by_submap) {
+      if (!largest || list.size() > largest->size()) largest = &list;
+    }
+    std::vector<int> ids;
+    std::vector<Sim3> poses;
+    if (largest) {
+      for (const auto& [id, S] : *largest) ids.push_back(id), poses.push_back(S);
+    }
+    const bool was_complete = completeness.complete();
+    const DistributionResult& g = completeness.Evaluate(t, ids, poses);
+    if (!was_complete && completeness.complete()) {
+      events.Write(t, "completeness_reached",
+                   {{"keyframes", static_cast<int>(ids.size())},
+                    {"n_grid", g.n_grid},
+                    {"sigma_grid", g.sigma_grid},
+                    {"cells", g.cells_scored},
+                    {"reason", g.reason}});
+    }
+  };
   auto feed_back_end = [&] {
     for (BackEndKeyframe& k : fe.TakeCompletedKeyframes()) {
-      for (const Constraint& c : k.constraints) verified_loops += c.kind == ConstraintKind::kLoop && c.verified;
+      // Its edges for the density test: covisibility edges to older keyframes (the overlap Alg. 3
+      // measures; the loop search skips covisible keyframes) and verified loops beyond them.
+      int edges = k.covisible_older;
+      for (const Constraint& c : k.constraints) {
+        const bool loop = c.kind == ConstraintKind::kLoop && c.verified;
+        verified_loops += loop;
+        edges += loop;
+      }
+      const bool coarse_before = completeness.density().satisfied();
+      completeness.AddKeyframe(k.t, edges);
+      if (!coarse_before && completeness.density().satisfied()) {
+        events.Write(k.t, "completeness_coarse",
+                     {{"windows", static_cast<int>(completeness.density().windows().size())}});
+      }
       const double f = std::clamp(o.false_loop_fraction, 0.0, 0.9);
       const int wanted = static_cast<int>(std::floor(f / (1.0 - f) * verified_loops + 1e-9));
       if (static_cast<int>(planted.size()) < wanted && handed.size() > 30) {
@@ -275,7 +315,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
         planted.insert({fake.from, fake.to});
       }
       handed.push_back(k.id);
+      const double t = k.t;
       be.AddKeyframe(std::move(k));
+      if (completeness.ShouldEvaluate()) evaluate_completeness(t);
     }
     for (const BackEndEvent& e : be.TakeEvents()) {
       if (e.type == "submaps_merged") merge_times.push_back(e.t);
@@ -366,6 +408,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   feed_back_end();
   be.Finish();
   feed_back_end();
+  if (!completeness.complete()) evaluate_completeness(last_t);  // the final map's grid
   if (o.progress)
     progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
                                fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
@@ -639,6 +682,28 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (auto s = WriteFileAtomically(out / "plots" / "error_over_time.png", std::string(buf.begin(), buf.end())); !s) {
       return s.error();
     }
+  }
+  if (auto s = WriteCompletenessPlots(completeness, first_t, o.dataset_name, out / "plots"); !s) return s.error();
+  m.update(completeness.Metrics());
+  if (completeness.complete()) m["completeness_complete_after_s"] = completeness.complete_at() - first_t;
+  if (!o.save_map.empty()) {
+    VisualMap map = be.ExportMap();
+    map.camera = source.camera();
+    if (vocabulary) {
+      map.vocabulary_checksum = vocabulary->checksum();
+      map.vocabulary_words = vocabulary->words();
+    }
+    for (VisualMapKeyframe& k : map.keyframes) {
+      if (auto it = truth_at.find(k.t); it != truth_at.end() && !truth_position_only.count(k.t))
+        k.T_W_C_truth = it->second;
+    }
+    if (auto s = SaveVisualMap(map, o.save_map); !s) return s.error();
+    m["map_file"] = o.save_map;
+    m["map_keyframes"] = static_cast<int>(map.keyframes.size());
+    events.Write(last_t, "map_saved",
+                 {{"file", o.save_map},
+                  {"keyframes", static_cast<int>(map.keyframes.size())},
+                  {"points", static_cast<int>(map.points.size())}});
   }
   events.Write(last_t, "run_end", {{"frames", n_frames}, {"losses", st.losses}});
   if (auto s = WriteJsonAtomically(out / "metrics.json", m); !s) return s.error();

@@ -13,6 +13,12 @@
 // front-end's poses in their segments' frames. The ATE aligns each final submap (and, for the
 // "before merging" figures, each segment) of at least 10 poses on its own and pools the errors.
 // With submaps off, the front-end keeps one map and only relocalises in it after a loss.
+// The termination condition (termination/completeness.h) follows the graph: every keyframe the
+// back-end receives counts its verified constraints for the density test, and every few keyframes
+// the largest submap's keyframes are graded by the distribution test; plots/completeness_grid.png,
+// density_windows.png and grid_score.png (Figs. 8, 16, 17) and completeness_* metrics.
+// With save_map, the final map (keyframes with features and ground truth where known, points,
+// submaps, pose graph, the vocabulary's identity) is written in the map.tnx format.
 
 #include <filesystem>
 #include <memory>
@@ -22,6 +28,7 @@
 
 #include "tenax/common/result.h"
 #include "tenax/io/frame_source.h"
+#include "tenax/termination/completeness.h"
 #include "tenax/vlm/front_end.h"
 
 namespace tenax {
@@ -39,6 +46,10 @@ struct SlamOptions {
   // least 30 keyframes apart) so that they are this fraction of all loop constraints.
   double false_loop_fraction = 0.0;
   uint64_t false_loop_seed = 1;
+  // The termination condition, evaluated on the graph as it grows (in a replay it cannot stop the
+  // run: the metrics say when it would have).
+  CompletenessOptions completeness;
+  std::string save_map;  // non-empty: the final map is saved there (map.tnx format)
 };
 
 // Runs the front-end over every frame of `source` and writes the outputs into `out`.

@@ -1,5 +1,5 @@
 tenax_add_module(sim
-  SOURCES sim_options.cc simulator.cc free_space.cc textures.cc drivers.cc faults.cc world_generator.cc floor_plan.cc sim_frame_source.cc recorder.cc
+  SOURCES sim_options.cc simulator.cc free_space.cc textures.cc drivers.cc faults.cc world_generator.cc floor_plan.cc sim_frame_source.cc recorder.cc query_renderer.cc
   PUBLIC_DEPS tenax::io opencv_core
   PRIVATE_DEPS mujoco::mujoco PkgConfig::OSMESA opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(tenax_sim PRIVATE TENAX_SOURCE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")

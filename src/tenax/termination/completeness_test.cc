@@ -30,19 +30,20 @@ struct Exploration {
     evaluator.AddKeyframe(t, edges);
     if (evaluator.ShouldEvaluate()) evaluator.Evaluate(t, ids, poses);
   }
-  // A first pass through a 3 × 3 m room, row by row, one edge (the sequential one) per keyframe.
+  // A first pass through a 3 × 3 m room, row by row; each keyframe is covisible with the 9 before
+  // it (what a keyframe in new space gets, measured on simulated walks).
   void FirstPass() {
     for (int row = 0; row < 3; ++row) {
       for (int i = 0; i < 15; ++i) {
         const double x = row % 2 == 0 ? 0.1 + 0.2 * i : 2.9 - 0.2 * i;
-        Add(x, row + 0.5, row % 2 == 0 ? 0.0 : std::numbers::pi, 1);
+        Add(x, row + 0.5, row % 2 == 0 ? 0.0 : std::numbers::pi, 9);
       }
     }
   }
-  // Turning on the spot in a cell, 20° at a time; revisited places bring loop edges.
+  // Turning on the spot in a cell, 20° at a time, where the map was made before: 25 edges each.
   void TurnInCell(int ix, int iy) {
     for (int k = 0; k < 18; ++k)
-      Add(ix + 0.5, iy + 0.5, -std::numbers::pi + 1e-6 + k * 20.0 * std::numbers::pi / 180.0, 3);
+      Add(ix + 0.5, iy + 0.5, -std::numbers::pi + 1e-6 + k * 20.0 * std::numbers::pi / 180.0, 25);
   }
 };
 
@@ -60,9 +61,9 @@ TEST(Completeness, CoarseThenFineEndsTheExploration) {
   EXPECT_GT(run.evaluator.complete_at(), run.evaluator.density().satisfied_at());
   EXPECT_GT(run.evaluator.samples().back().n_grid, n_grid_first_pass);
   EXPECT_EQ(run.evaluator.last_grid().cells_scored, 9);
-  // Fig. 16's windows: sparse during the first pass (30 keyframes each), dense after.
-  EXPECT_EQ(run.evaluator.density().windows().front().keyframes, 30);
-  EXPECT_EQ(run.evaluator.density().windows().back().keyframes, 10);
+  // Fig. 16's windows: sparse during the first pass (23 keyframes for 200 edges), dense after.
+  EXPECT_EQ(run.evaluator.density().windows().front().keyframes, 23);
+  EXPECT_EQ(run.evaluator.density().windows().back().keyframes, 8);
   const nlohmann::json m = run.evaluator.Metrics();
   EXPECT_TRUE(m["completeness_complete"].get<bool>());
   EXPECT_EQ(m["completeness_cells_scored"].get<int>(), 9);

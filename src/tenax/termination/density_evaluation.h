@@ -6,9 +6,12 @@
 //   if (density.satisfied()) ...         // latched once it holds
 //
 // The keyframes are counted in windows: a window closes when its keyframes have gathered N_edge
-// new edges (sequential and loop constraints); its size f_new is the number of keyframes that
-// took (S_nv of Fig. 16). Where the map is already dense, each new keyframe overlaps many older
-// ones and brings several loop edges, so windows close after few keyframes. A window is dense when
+// new edges; its size f_new is the number of keyframes that took (S_nv of Fig. 16). Where the map
+// is already dense, each new keyframe overlaps many older ones and brings many edges, so windows
+// close after few keyframes. What an edge is, is the caller's: tenax counts a keyframe's
+// covisibility edges to older keyframes (>= 15 shared map points) plus its verified loops beyond
+// them — the paper's premise is that edges grow with the overlap between keyframes, and a loop
+// search (ours, ORB-SLAM's) skips keyframes that are covisible already. A window is dense when
 // f_new < N_keyframe; d_count counts consecutive dense windows (a sparse window resets it); the
 // test holds when d_count > D_dense, and stays held (the paper's Fig. 16 ends there and the fine
 // test takes over).
@@ -19,9 +22,11 @@
 namespace tenax {
 
 struct DensityOptions {
-  int edges_per_window = 30;  // N_edge: new edges that close a window
-  int dense_keyframes = 12;   // N_keyframe: a window of fewer keyframes is dense (2.5 edges each)
-  int dense_windows = 3;      // D_dense: the test holds after more consecutive dense windows
+  // Measured on 5-minute simulated walks: a keyframe in new space is covisible with ~9 older ones
+  // (those its points stay in view for), one in a place mapped before with 20–26.
+  int edges_per_window = 200;  // N_edge: new edges that close a window
+  int dense_keyframes = 12;    // N_keyframe: a window of fewer keyframes is dense (> 16.7 edges each)
+  int dense_windows = 3;       // D_dense: the test holds after more consecutive dense windows
   bool Check(std::string* why) const;
 };
 

@@ -156,6 +156,7 @@ void BackEnd::Process(const BackEndKeyframe& k) {
     v.S_K_M = chained ? S_K_prev * vertices_.at(k.previous).S_K_M : Sim3(k.T_C_W);
   }
   vertices_[k.id] = v;
+  features_[k.id] = {k.keypoints, k.descriptors, k.point_of_feature};
   for (const auto& [id, p_C] : k.points) {
     if (!points_.count(id)) points_[id] = {k.id, p_C, -1};
   }
@@ -395,6 +396,43 @@ std::vector<BackEnd::LoopEdge> BackEnd::loop_edges() const {
     if (e.edge.kind == PoseGraphEdge::kLoop) out.push_back({e.edge.j, e.edge.i, e.switched_off});
   }
   return out;
+}
+
+VisualMap BackEnd::ExportMap() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  VisualMap m;
+  m.metric = !vertices_.empty();
+  for (const auto& [id, v] : vertices_) {
+    m.metric = m.metric && v.metric;
+    const int submap = Find(v.submap);
+    if (std::find(m.submaps.begin(), m.submaps.end(), submap) == m.submaps.end()) m.submaps.push_back(submap);
+  }
+  std::sort(m.submaps.begin(), m.submaps.end());
+  for (const auto& [id, p] : points_) {
+    if (p.fused_into >= 0) continue;
+    const Vertex& v = vertices_.at(p.anchor);
+    m.points.push_back({id, Find(v.submap), v.S_K_M.Inverse() * p.p_K});
+  }
+  for (const auto& [id, v] : vertices_) {
+    VisualMapKeyframe k;
+    k.id = id;
+    k.submap = Find(v.submap);
+    k.t = v.t;
+    k.S_M_K = v.S_K_M.Inverse();
+    if (auto f = features_.find(id); f != features_.end()) {
+      k.keypoints = f->second.keypoints;
+      k.descriptors = f->second.descriptors.clone();
+      for (int p : f->second.point_of_feature)
+        k.point_of_feature.push_back(p >= 0 && points_.count(p) ? Resolve(p) : -1);
+    }
+    if (k.descriptors.empty()) k.descriptors.create(0, 32, CV_8U);
+    m.keyframes.push_back(std::move(k));
+  }
+  for (const Edge& e : edges_) {
+    m.edges.push_back(
+        {e.edge.i, e.edge.j, e.edge.kind == PoseGraphEdge::kLoop, e.switched_off, e.edge.S_i_j, e.edge.information});
+  }
+  return m;
 }
 
 std::vector<int> BackEnd::submaps() const {

@@ -39,6 +39,7 @@
 #include "tenax/geometry/se3.h"
 #include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/pose_graph.h"
+#include "tenax/vlm/visual_map.h"
 
 namespace tenax {
 
@@ -90,6 +91,14 @@ struct BackEndKeyframe {
   // The map points the keyframe observes: id and position in this camera's frame.
   std::vector<std::pair<int, Eigen::Vector3d>> points;
   std::vector<Constraint> constraints;  // sequential (to previous) and loop constraints
+  // Older keyframes of its map sharing at least loop_min_shared_points map points with it (its
+  // covisibility edges to the past: how much of what it sees was mapped already).
+  int covisible_older = 0;
+  // Its ORB features and, per feature, the map point it sees (-1: none): kept for the saved map
+  // and relocalisation (ExportMap).
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  std::vector<int> point_of_feature;
 };
 
 // What the back-end did, for events.jsonl: "submap_created", "loop_accepted",
@@ -152,6 +161,10 @@ class BackEnd {
     bool switched_off = false;
   };
   std::vector<LoopEdge> loop_edges() const;
+  // The whole map as plain data, for map.tnx and the relocaliser: every keyframe (pose in its
+  // submap, features, surviving point per feature), point and edge. Camera and vocabulary
+  // identity are left for the caller to fill.
+  VisualMap ExportMap() const;
 
  private:
   struct Vertex {
@@ -169,6 +182,11 @@ class BackEnd {
     int anchor = -1;      // the first keyframe handed over that sees it
     Eigen::Vector3d p_K;  // in that keyframe's camera frame (and units)
     int fused_into = -1;  // an older submap's point that is the same physical point
+  };
+  struct KeyframeFeatures {
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;
+    std::vector<int> point_of_feature;
   };
   struct PendingMerge {
     Sim3 S_A_B;
@@ -193,6 +211,7 @@ class BackEnd {
   std::map<int, Vertex> vertices_;
   std::vector<Edge> edges_;
   std::map<int, Point> points_;
+  std::map<int, KeyframeFeatures> features_;
   std::vector<int> parent_;  // union-find over submaps
   std::map<int, int> submap_of_segment_;
   std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap

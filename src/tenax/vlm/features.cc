@@ -80,4 +80,14 @@ Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points,
   return out;
 }
 
+cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev) {
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(gray, mean, stddev);
+  if (!(stddev[0] < below_stddev) || !(stddev[0] > 0)) return gray;
+  const double gain = target_stddev / stddev[0];
+  cv::Mat out;
+  gray.convertTo(out, CV_8U, gain, 128.0 - gain * mean[0]);
+  return out;
+}
+
 }  // namespace tenax

@@ -28,6 +28,12 @@ struct Features {
   cv::Mat descriptors;  // CV_8U, one 32-byte row per keypoint
 };
 
+// Dim frames (night, under-exposure, a wall coming close) keep their structure at a low contrast
+// that FAST's fixed threshold misses: a frame whose grey-level standard deviation is below
+// `below_stddev` (and above 0) is stretched linearly to `target_stddev` about mid-grey, for its
+// ORB features; other frames come back as they are.
+cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev);
+
 // Detects and describes up to max_features (scaled to the image size) corners of a grayscale
 // image, at most max/cells + a share of the left-over per grid cell. `mask`, when given, is 8-bit
 // and non-zero where features may be found.

@@ -795,6 +795,14 @@ void FrontEnd::HandOver(bool all) {
       b.points.emplace_back(p, p_C);
     }
     b.median_depth = depth.empty() ? 1.0 : MedianOf(depth);
+    for (int other : map_.Covisible(id, o_.loop_min_shared_points)) b.covisible_older += other < id;
+    b.keypoints = kf.features.keypoints;
+    b.descriptors = kf.features.descriptors;
+    b.point_of_feature.reserve(kf.point_of_feature.size());
+    for (int p : kf.point_of_feature) {
+      const MapPoint* mp = p >= 0 ? map_.point(p) : nullptr;
+      b.point_of_feature.push_back(mp && !mp->bad ? p : -1);
+    }
     if (auto it = job_constraints_.find(id); it != job_constraints_.end()) {
       b.constraints = std::move(it->second);
       job_constraints_.erase(it);
@@ -1040,20 +1048,6 @@ bool FrontEnd::UpdateScale() {
   return true;
 }
 
-cv::Mat FrontEnd::Stretched(const cv::Mat& gray) const {
-  // Dim frames (night, under-exposure, a wall coming close) keep their structure at a low
-  // contrast that FAST's fixed threshold misses: for the ORB features their grey levels are
-  // stretched linearly to a usable spread, about mid-grey. KLT keeps the frame as it came (a
-  // gain that changes from frame to frame would break its brightness constancy).
-  cv::Scalar mean, stddev;
-  cv::meanStdDev(gray, mean, stddev);
-  if (!(stddev[0] < o_.stretch_below_stddev) || !(stddev[0] > 0)) return gray;
-  const double gain = o_.stretch_target_stddev / stddev[0];
-  cv::Mat out;
-  gray.convertTo(out, CV_8U, gain, 128.0 - gain * mean[0]);
-  return out;
-}
-
 TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& ground_mask) {
   TrackResult r;
   r.segment = segment_;
@@ -1070,7 +1064,7 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
     return r;
   }
   last_t_ = t;
-  feature_image_ = Stretched(input);
+  feature_image_ = StretchContrast(input, o_.stretch_below_stddev, o_.stretch_target_stddev);
   return TrackUsable(input, t, ground_mask, r);
 }
 

@@ -217,7 +217,6 @@ class FrontEnd {
   };
 
   std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
-  cv::Mat Stretched(const cv::Mat& gray) const;
   // Track after the frame check (KLT on `gray`, features on feature_image_).
   TrackResult TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r);
   void TrackKlt(const std::vector<cv::Mat>& pyramid, const cv::Mat& gray, StageTimes* times);

@@ -9,9 +9,8 @@
 #include <map>
 #include <sstream>
 
-#include <zlib.h>
-
 #include "tenax/common/atomic_file.h"
+#include "tenax/common/byte_io.h"
 
 namespace tenax {
 namespace {
@@ -20,23 +19,13 @@ constexpr char kMagic[8] = {'T', 'N', 'X', 'V', 'O', 'C', '\0', '\0'};
 constexpr size_t kNodeBytes = 4 + 4 + 8 + 32;
 constexpr size_t kHeaderBytes = 8 + 4 * 4;
 
-template <typename T>
-void Put(std::string* out, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  out->append(b, sizeof(T));
-}
-
+// Reads a value the caller has bounds-checked already (the node count fixes the file's size).
 template <typename T>
 T Get(const std::string& in, size_t* at) {
   T v;
   std::memcpy(&v, in.data() + *at, sizeof(T));
   *at += sizeof(T);
   return v;
-}
-
-std::uint32_t Crc32(const char* data, size_t n) {
-  return static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(data), static_cast<uInt>(n)));
 }
 
 // Bitwise majority of a set of 256-bit descriptors (the k-majority "mean").
@@ -227,24 +216,26 @@ double Vocabulary::Score(const BowVector& a, const BowVector& b) {
 }
 
 std::string Vocabulary::Serialize() const {
-  std::string out(kMagic, sizeof(kMagic));
-  Put<std::uint32_t>(&out, kVersion);
-  Put<std::uint32_t>(&out, static_cast<std::uint32_t>(branching_));
-  Put<std::uint32_t>(&out, static_cast<std::uint32_t>(levels_));
-  Put<std::uint32_t>(&out, static_cast<std::uint32_t>(nodes_.size()));
+  ByteWriter out;
+  out.PutBytes(kMagic, sizeof(kMagic));
+  out.Put<std::uint32_t>(kVersion);
+  out.Put<std::uint32_t>(static_cast<std::uint32_t>(branching_));
+  out.Put<std::uint32_t>(static_cast<std::uint32_t>(levels_));
+  out.Put<std::uint32_t>(static_cast<std::uint32_t>(nodes_.size()));
   for (const Node& n : nodes_) {
-    Put<std::int32_t>(&out, n.parent);
-    Put<std::int32_t>(&out, n.word);
-    Put<double>(&out, n.idf);
-    out.append(reinterpret_cast<const char*>(n.centre.data()), 32);
+    out.Put<std::int32_t>(n.parent);
+    out.Put<std::int32_t>(n.word);
+    out.Put<double>(n.idf);
+    out.PutBytes(n.centre.data(), 32);
   }
-  return out;
+  return std::move(out.bytes());
 }
 
 Status Vocabulary::Save(const std::filesystem::path& path) const {
-  std::string bytes = Serialize();
-  Put<std::uint32_t>(&bytes, Crc32(bytes.data(), bytes.size()));
-  return WriteFileAtomically(path, bytes);
+  ByteWriter w;
+  w.bytes() = Serialize();
+  w.Put<std::uint32_t>(Crc32(w.bytes().data(), w.size()));
+  return WriteFileAtomically(path, w.bytes());
 }
 
 Result<Vocabulary> Vocabulary::Load(const std::filesystem::path& path) {

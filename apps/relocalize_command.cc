@@ -1,0 +1,47 @@
+// tenax relocalize: kidnapped relocalisation of a dataset's frames in a saved map.
+
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "tenax/explore/relocalization_runner.h"
+#include "tenax/io/frame_source.h"
+
+namespace tenax::app {
+
+void AddRelocalizeCommand(CLI::App& app, Action* action) {
+  struct Args {
+    std::string map, dataset, camera, out, vocabulary = "models/orb_vocabulary.tnxv";
+    int candidates = 10;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("relocalize", "Locate independent images (no prior) in a saved map");
+  cmd->add_option("--map", a->map, "a map saved by tenax slam --save-map or tenax explore (map.tnx)")->required();
+  cmd->add_option("--dataset", a->dataset,
+                  "the query images: tum:DIR (e.g. from tenax simulate --queries), images:DIR, ...")
+      ->required();
+  cmd->add_option("--camera", a->camera, "calibration file (default: found in the dataset folder)");
+  cmd->add_option("--vocabulary", a->vocabulary, "the vocabulary the map was built with")->capture_default_str();
+  cmd->add_option("--candidates", a->candidates, "keyframes place recognition proposes per query")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->callback([=] {
+    *action = [=]() -> int {
+      std::optional<std::filesystem::path> camera;
+      if (!a->camera.empty()) camera = a->camera;
+      auto source = OpenDataset(a->dataset, camera);
+      if (!source) return Fail(source.error().message);
+      RelocalizationRunOptions o;
+      o.map = a->map;
+      o.vocabulary = a->vocabulary;
+      o.relocalizer.candidates = a->candidates;
+      o.dataset_name = a->dataset;
+      auto m = RunRelocalization(**source, o, a->out);
+      if (!m) return Fail(m.error().message);
+      return 0;
+    };
+  });
+}
+
+}  // namespace tenax::app

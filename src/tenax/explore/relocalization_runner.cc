@@ -1,0 +1,271 @@
+#include "tenax/explore/relocalization_runner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "tenax/common/atomic_file.h"
+#include "tenax/common/event_log.h"
+#include "tenax/common/progress.h"
+#include "tenax/common/shipped_file.h"
+#include "tenax/geometry/alignment.h"
+#include "tenax/geometry/trajectory.h"
+#include "tenax/vlm/map_file.h"
+
+namespace tenax {
+namespace {
+
+double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return Eigen::AngleAxisd(a.inverse() * b).angle() * 180.0 / M_PI;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+struct QueryRecord {
+  double t = 0.0;
+  bool localized = false, scored = false, near = false;
+  double error_m = 0.0, error_deg = 0.0;  // the submap placed locally
+  double error_global_m = -1.0;           // the submap placed by all its keyframes (-1: not placed)
+  Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero();
+};
+
+cv::Mat DrawQueries(const VisualMap& map, const std::vector<QueryRecord>& q, double success_m,
+                    const std::string& title) {
+  std::vector<Eigen::Vector2d> kfs;
+  for (const auto& k : map.keyframes) {
+    if (k.T_W_C_truth) kfs.emplace_back(k.T_W_C_truth->translation().head<2>());
+  }
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  auto grow = [&](const Eigen::Vector2d& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); };
+  for (const auto& p : kfs) grow(p);
+  for (const auto& r : q) {
+    if (r.scored || !r.localized) grow(r.truth.head<2>());
+  }
+  if (lo.x() > hi.x()) lo.setZero(), hi.setOnes();
+  const int size = 720, margin = 40;
+  const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1e-3});
+  const double s = (size - 2 * margin) / span;
+  cv::Mat img(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](const Eigen::Vector2d& p) {
+    return cv::Point(static_cast<int>(margin + (p.x() - lo.x()) * s),
+                     static_cast<int>(size - margin - (p.y() - lo.y()) * s));
+  };
+  for (const auto& p : kfs) cv::circle(img, px(p), 2, cv::Scalar(170, 170, 170), cv::FILLED);
+  for (const auto& r : q) {
+    const cv::Scalar colour = !r.localized                        ? cv::Scalar(40, 40, 220)
+                              : r.scored && r.error_m < success_m ? cv::Scalar(40, 170, 40)
+                                                                  : cv::Scalar(0, 140, 255);
+    cv::circle(img, px(r.truth.head<2>()), 5, colour, r.near ? cv::FILLED : 1, cv::LINE_AA);
+    if (r.localized && r.scored) cv::line(img, px(r.truth.head<2>()), px(r.estimate.head<2>()), colour, 1, cv::LINE_AA);
+  }
+  cv::putText(img, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, "grey: map keyframes; filled: near the map; green ok, orange off, red failed", {10, size - 12},
+              cv::FONT_HERSHEY_SIMPLEX, 0.42, {0, 0, 0}, 1, cv::LINE_AA);
+  return img;
+}
+
+}  // namespace
+
+Result<nlohmann::json> RunRelocalization(FrameSource& source, const RelocalizationRunOptions& o,
+                                         const std::filesystem::path& out) {
+  auto map = LoadVisualMap(o.map);
+  if (!map) return map.error();
+  const std::string vocabulary_path = FindShippedFile(o.vocabulary).string();
+  auto vocabulary = Vocabulary::Load(vocabulary_path);
+  if (!vocabulary) return vocabulary.error();
+  auto shared_vocabulary = std::make_shared<const Vocabulary>(std::move(*vocabulary));
+  // Placing each submap in the world, from its keyframes' ground truth.
+  std::map<int, std::vector<Eigen::Vector3d>> est, truth;
+  for (const auto& k : map->keyframes) {
+    if (!k.T_W_C_truth) continue;
+    est[k.submap].push_back(k.S_M_K.translation());
+    truth[k.submap].push_back(k.T_W_C_truth->translation());
+  }
+  std::map<int, Sim3> S_W_M;
+  nlohmann::json alignment_rmse = nlohmann::json::object();
+  for (const auto& [submap, e] : est) {
+    if (e.size() < 3) continue;
+    if (auto S = AlignUmeyama(e, truth[submap], true)) {
+      S_W_M[submap] = *S;
+      alignment_rmse[std::to_string(submap)] = AlignedRmse(e, truth[submap], *S);
+    }
+  }
+  // Per submap, its keyframes with truth (estimated centre, true centre), for the local placing.
+  std::map<int, std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> placed;
+  for (const auto& k : map->keyframes) {
+    if (k.T_W_C_truth) placed[k.submap].emplace_back(k.S_M_K.translation(), k.T_W_C_truth->translation());
+  }
+  // The submap placed in the world by its `local_keyframes` keyframes nearest to p_M: the error
+  // of a located query then measures the relocalisation, not the map's drift far away.
+  auto place_locally = [&](int submap, const Eigen::Vector3d& p_M) -> std::optional<Sim3> {
+    auto it = placed.find(submap);
+    if (it == placed.end() || it->second.size() < 3) return std::nullopt;
+    std::vector<std::pair<double, size_t>> by_distance;
+    for (size_t i = 0; i < it->second.size(); ++i) by_distance.emplace_back((it->second[i].first - p_M).norm(), i);
+    const size_t n = std::min(by_distance.size(), static_cast<size_t>(std::max(3, o.local_keyframes)));
+    std::partial_sort(by_distance.begin(), by_distance.begin() + n, by_distance.end());
+    std::vector<Eigen::Vector3d> e, t;
+    for (size_t k = 0; k < n; ++k) {
+      e.push_back(it->second[by_distance[k].second].first);
+      t.push_back(it->second[by_distance[k].second].second);
+    }
+    auto S = AlignUmeyama(e, t, true);
+    if (!S) return std::nullopt;
+    return *S;
+  };
+  std::vector<std::pair<int, SE3>> keyframe_truth;
+  for (const auto& k : map->keyframes) {
+    if (k.T_W_C_truth) keyframe_truth.emplace_back(k.id, *k.T_W_C_truth);
+  }
+  const VisualMap map_copy = *map;  // the relocaliser takes its own
+  auto relocalizer = Relocalizer::Create(std::move(*map), shared_vocabulary, o.relocalizer);
+  if (!relocalizer) return Error{o.map.string() + ": " + relocalizer.error().message};
+  if (auto s = EnsureDirectory(out / "plots"); !s) return s.error();
+  EventLog events;
+  if (auto s = events.Open(out / "events.jsonl"); !s) return s.error();
+  events.Write(0.0, "run_start",
+               {{"command", "relocalize"},
+                {"map", o.map.string()},
+                {"dataset", o.dataset_name},
+                {"map_keyframes", static_cast<int>(map_copy.keyframes.size())},
+                {"submaps_placed", static_cast<int>(S_W_M.size())}});
+  std::vector<QueryRecord> records;
+  std::vector<double> times;
+  std::string lines;
+  Trajectory located;
+  ProgressLine progress("relocalize", 5.0);
+  cv::Mat gray;
+  const int total = source.size();
+  while (true) {
+    auto next = source.Next();
+    if (!next) return next.error();
+    if (!*next) break;
+    const Frame& f = **next;
+    if (f.image.channels() == 3) {
+      cv::cvtColor(f.image, gray, cv::COLOR_BGR2GRAY);
+    } else {
+      gray = f.image;
+    }
+    const RelocalizationResult r = (*relocalizer)->Locate(gray);
+    times.push_back(r.ms);
+    QueryRecord q;
+    q.t = f.t;
+    q.localized = r.localized;
+    nlohmann::json j = {
+        {"t", f.t}, {"localized", r.localized}, {"reason", r.reason}, {"candidates", r.candidates}, {"ms", r.ms}};
+    nlohmann::json tried = nlohmann::json::array();
+    for (const auto& c : r.tried) tried.push_back({c.keyframe, c.score, c.matches, c.inliers, c.reason});
+    j["tried"] = tried;  // [keyframe, place score, matches, inliers, why not verified]
+    if (f.T_W_C && !f.gt_position_only) {
+      q.truth = f.T_W_C->translation();
+      double best = 1e9;
+      for (const auto& [id, k] : keyframe_truth) {
+        const double d = (k.translation() - q.truth).norm(), a = AngleDeg(k.rotation(), f.T_W_C->rotation());
+        if (d <= o.near_distance_m && a <= o.near_angle_deg) {
+          q.near = true;
+          if (d / o.near_distance_m + a / o.near_angle_deg < best) {
+            best = d / o.near_distance_m + a / o.near_angle_deg;
+            j["nearest_keyframe"] = id;
+          }
+        }
+      }
+      j["near"] = q.near;
+    }
+    if (r.localized) {
+      j["submap"] = r.submap;
+      j["keyframe"] = r.keyframe;
+      j["inliers"] = r.inliers;
+      const Eigen::Vector3d p_M = r.S_M_C.translation();
+      j["position_M"] = {p_M.x(), p_M.y(), p_M.z()};
+      if (auto it = S_W_M.find(r.submap); it != S_W_M.end()) {
+        const Sim3 S_W_C = it->second * r.S_M_C;
+        located.push_back({f.t, SE3(S_W_C.rotation(), S_W_C.translation())});
+        if (f.T_W_C && !f.gt_position_only) {
+          q.error_global_m = (S_W_C.translation() - q.truth).norm();
+          j["error_global_m"] = q.error_global_m;
+        }
+      }
+      if (auto S_local = place_locally(r.submap, p_M); S_local && f.T_W_C && !f.gt_position_only) {
+        const Sim3 S_W_C = *S_local * r.S_M_C;
+        q.estimate = S_W_C.translation();
+        q.scored = true;
+        q.error_m = (q.estimate - q.truth).norm();
+        q.error_deg = AngleDeg(S_W_C.rotation(), f.T_W_C->rotation());
+        j["error_m"] = q.error_m;
+        j["error_deg"] = q.error_deg;
+      }
+      events.Write(f.t, "relocalized", j);
+    } else {
+      events.Write(f.t, "relocalization_failed", {{"reason", r.reason}});
+    }
+    records.push_back(q);
+    lines += j.dump() + "\n";
+    if (o.progress) progress.Update(cv::format("query %d/%d", static_cast<int>(records.size()), total));
+  }
+  int localized = 0, success = 0, strict = 0, near = 0, near_success = 0, near_strict = 0, scored = 0, global = 0;
+  std::vector<double> errors;
+  for (const QueryRecord& q : records) {
+    localized += q.localized;
+    scored += q.scored;
+    const bool ok = q.scored && q.error_m < o.success_m;
+    const bool ok_strict = q.scored && q.error_m < o.strict_m && q.error_deg < o.strict_deg;
+    success += ok;
+    strict += ok_strict;
+    near += q.near;
+    near_success += q.near && ok;
+    near_strict += q.near && ok_strict;
+    if (q.scored) errors.push_back(q.error_m);
+    global += q.error_global_m >= 0.0 && q.error_global_m < o.success_m;
+  }
+  const int n = static_cast<int>(records.size());
+  auto rate = [](int a, int b) { return b > 0 ? nlohmann::json(static_cast<double>(a) / b) : nlohmann::json(nullptr); };
+  if (o.progress)
+    progress.Finish(cv::format("%d queries, %d localised, %d within %.1f m", n, localized, success, o.success_m));
+  double sum_ms = 0.0;
+  for (double t : times) sum_ms += t;
+  nlohmann::json m = {{"command", "relocalize"},
+                      {"map", o.map.string()},
+                      {"dataset", o.dataset_name},
+                      {"map_keyframes", static_cast<int>(map_copy.keyframes.size())},
+                      {"map_submaps", static_cast<int>(map_copy.submaps.size())},
+                      {"submaps_placed", static_cast<int>(S_W_M.size())},
+                      {"submap_alignment_rmse_m", alignment_rmse},
+                      {"queries", n},
+                      {"localized", localized},
+                      {"localized_rate", rate(localized, n)},
+                      {"queries_scored", scored},
+                      {"success_rate", rate(success, n)},
+                      {"strict_success_rate", rate(strict, n)},
+                      {"success_rate_global", rate(global, n)},
+                      {"near_queries", near},
+                      {"success_rate_near", rate(near_success, near)},
+                      {"strict_success_rate_near", rate(near_strict, near)},
+                      {"success_m", o.success_m},
+                      {"near_distance_m", o.near_distance_m},
+                      {"near_angle_deg", o.near_angle_deg},
+                      {"error_m_median", errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(Median(errors))},
+                      {"ms_mean", n > 0 ? sum_ms / n : 0.0},
+                      {"ms_median", Median(times)}};
+  if (auto s = WriteFileAtomically(out / "relocalization.jsonl", lines); !s) return s.error();
+  if (auto s = WriteTumTrajectory(out / "trajectory.txt", located); !s) return s.error();
+  const cv::Mat plot = DrawQueries(map_copy, records, o.success_m,
+                                   cv::format("%s: %d/%d within %.1f m (near the map: %d/%d)", o.dataset_name.c_str(),
+                                              success, n, o.success_m, near_success, near));
+  std::vector<uchar> png;
+  cv::imencode(".png", plot, png);
+  if (auto s = WriteFileAtomically(out / "plots" / "queries.png", std::string(png.begin(), png.end())); !s)
+    return s.error();
+  events.Write(n, "run_end", {{"queries", n}, {"localized", localized}});
+  if (auto s = WriteJsonAtomically(out / "metrics.json", m); !s) return s.error();
+  return m;
+}
+
+}  // namespace tenax

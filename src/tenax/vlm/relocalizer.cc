@@ -1,0 +1,195 @@
+#include "tenax/vlm/relocalizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include <Eigen/Geometry>
+
+namespace tenax {
+
+RelocalizerOptions::RelocalizerOptions() {
+  constraints.seed_min_matches = 12;
+  constraints.seed_min_inliers = 10;
+}
+
+bool RelocalizerOptions::Check(std::string* why) const {
+  if (candidates < 1) return *why = "relocalizer.candidates must be >= 1", false;
+  if (covisible_keyframes < 0) return *why = "relocalizer.covisible_keyframes must be >= 0", false;
+  if (!(ambiguity_inlier_ratio >= 0.0 && ambiguity_inlier_ratio <= 1.0)) {
+    return *why = "relocalizer.ambiguity_inlier_ratio must be in [0, 1]", false;
+  }
+  if (constraints.min_inliers < 4) return *why = "relocalizer.constraints.min_inliers must be >= 4", false;
+  return true;
+}
+
+Result<std::unique_ptr<Relocalizer>> Relocalizer::Create(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary,
+                                                         RelocalizerOptions options) {
+  std::string why;
+  if (!options.Check(&why)) return Error{why};
+  if (!vocabulary) return Error{"relocalisation needs the vocabulary the map was built with"};
+  if (map.vocabulary_checksum != vocabulary->checksum()) {
+    return Error{cv::format("the map was built with vocabulary %08x (%d words), not with this one (%08x, %d words)",
+                            map.vocabulary_checksum, map.vocabulary_words, vocabulary->checksum(),
+                            vocabulary->words())};
+  }
+  if (map.keyframes.empty()) return Error{"the map has no keyframes"};
+  return std::unique_ptr<Relocalizer>(new Relocalizer(std::move(map), std::move(vocabulary), options));
+}
+
+Relocalizer::Relocalizer(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary, RelocalizerOptions options)
+    : map_(std::move(map)), vocabulary_(std::move(vocabulary)), o_(options) {
+  std::unordered_map<int, const VisualMapPoint*> points;
+  for (const VisualMapPoint& p : map_.points) points[p.id] = &p;
+  std::unordered_map<int, std::vector<size_t>> seen_by;  // point -> keyframes
+  views_.reserve(map_.keyframes.size());
+  for (size_t i = 0; i < map_.keyframes.size(); ++i) {
+    const VisualMapKeyframe& k = map_.keyframes[i];
+    KeyframeView v;
+    v.id = k.id;
+    v.segment = k.submap;
+    v.t = k.t;
+    v.T_C_W = k.S_M_K.Inverse().Rigid();  // only the points below are used, in the camera's units
+    v.keypoints = k.keypoints;
+    v.descriptors = k.descriptors;
+    v.point_of_feature = k.point_of_feature;
+    v.p_C.assign(k.keypoints.size(), Eigen::Vector3d::Zero());
+    const Sim3 S_K_M = k.S_M_K.Inverse();
+    for (size_t f = 0; f < k.keypoints.size(); ++f) {
+      auto it = k.point_of_feature[f] >= 0 ? points.find(k.point_of_feature[f]) : points.end();
+      if (it == points.end() || it->second->submap != k.submap) {
+        v.point_of_feature[f] = -1;
+        continue;
+      }
+      v.p_C[f] = S_K_M * it->second->p_M;
+      if (v.p_C[f].z() <= 0) {
+        v.point_of_feature[f] = -1;
+        continue;
+      }
+      seen_by[it->first].push_back(i);
+    }
+    index_[k.id] = i;
+    database_.Add(k.id, vocabulary_->Transform(k.descriptors));
+    views_.push_back(std::move(v));
+  }
+  median_depth_.assign(views_.size(), 1.0);
+  for (size_t i = 0; i < views_.size(); ++i) {
+    std::vector<double> z;
+    for (size_t f = 0; f < views_[i].p_C.size(); ++f) {
+      if (views_[i].point_of_feature[f] >= 0) z.push_back(views_[i].p_C[f].z());
+    }
+    if (!z.empty()) {
+      std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+      median_depth_[i] = z[z.size() / 2];
+    }
+  }
+  covisible_.resize(views_.size());
+  for (size_t i = 0; i < views_.size(); ++i) {
+    std::map<size_t, int> shared;
+    for (int p : views_[i].point_of_feature) {
+      if (p < 0) continue;
+      for (size_t j : seen_by[p]) {
+        if (j != i) ++shared[j];
+      }
+    }
+    std::vector<std::pair<int, size_t>> ranked;
+    for (const auto& [j, n] : shared) ranked.emplace_back(-n, j);
+    std::sort(ranked.begin(), ranked.end());
+    for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < o_.covisible_keyframes; ++r) {
+      covisible_[i].push_back(ranked[r].second);
+    }
+  }
+}
+
+KeyframeView Relocalizer::LocalMap(size_t i) const {
+  // The keyframe's points and those of its covisible keyframes (same submap), in its camera
+  // frame, each point once (with the descriptor of the first keyframe that has it): more points
+  // and more views of the place than one keyframe holds.
+  const KeyframeView& w = views_[i];
+  if (covisible_[i].empty()) return w;
+  KeyframeView local = w;
+  std::set<int> have(w.point_of_feature.begin(), w.point_of_feature.end());
+  std::vector<cv::Mat> rows = {w.descriptors};
+  const Sim3 S_W_M = map_.keyframes[i].S_M_K.Inverse();
+  for (size_t j : covisible_[i]) {
+    const KeyframeView& v = views_[j];
+    const Sim3 S_W_V = S_W_M * map_.keyframes[j].S_M_K;
+    for (size_t k = 0; k < v.keypoints.size(); ++k) {
+      const int p = v.point_of_feature[k];
+      if (p < 0 || !have.insert(p).second) continue;
+      const Eigen::Vector3d p_W = S_W_V * v.p_C[k];
+      if (p_W.z() <= 0) continue;
+      local.keypoints.push_back(v.keypoints[k]);
+      rows.push_back(v.descriptors.row(static_cast<int>(k)));
+      local.point_of_feature.push_back(p);
+      local.p_C.push_back(p_W);
+    }
+  }
+  cv::vconcat(rows, local.descriptors);
+  return local;
+}
+
+RelocalizationResult Relocalizer::Locate(const cv::Mat& gray) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  RelocalizationResult out;
+  auto done = [&](std::string reason) {
+    out.reason = std::move(reason);
+    out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  };
+  if (gray.empty() || gray.type() != CV_8UC1) return done("the query is not an 8-bit grayscale image");
+  const Features f =
+      DetectGridOrb(StretchContrast(gray, o_.stretch_below_stddev, o_.stretch_target_stddev), o_.features);
+  if (f.keypoints.size() < static_cast<size_t>(o_.constraints.min_inliers)) {
+    return done(std::to_string(f.keypoints.size()) + " features in the query");
+  }
+  KeyframeView query;
+  query.id = -1;
+  query.keypoints = f.keypoints;
+  query.descriptors = f.descriptors;
+  query.point_of_feature.assign(f.keypoints.size(), -1);
+  query.p_C.assign(f.keypoints.size(), Eigen::Vector3d::Zero());
+  const std::vector<PlaceMatch> hits = database_.Query(vocabulary_->Transform(f.descriptors), o_.candidates);
+  out.candidates = static_cast<int>(hits.size());
+  Constraint best;
+  size_t best_view = 0;
+  std::vector<std::pair<size_t, Constraint>> verified;
+  for (const PlaceMatch& h : hits) {
+    const size_t i = index_.at(h.keyframe);
+    Constraint c = BuildConstraint(map_.camera, query, LocalMap(i), ConstraintKind::kLoop, o_.constraints);
+    out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason});
+    if (!c.verified) continue;
+    if (c.inliers > best.inliers) {
+      best = c;
+      best_view = i;
+    }
+    verified.emplace_back(i, std::move(c));
+  }
+  if (!best.verified) return done("none of " + std::to_string(hits.size()) + " candidate keyframes verified");
+  const Sim3 S_M_best = map_.keyframes[best_view].S_M_K * Sim3(best.T_to_from);
+  for (const auto& [i, c] : verified) {
+    const VisualMapKeyframe& k = map_.keyframes[i];
+    if (k.submap != map_.keyframes[best_view].submap || c.inliers < o_.ambiguity_inlier_ratio * best.inliers) continue;
+    if (o_.ambiguity_inlier_ratio <= 0.0) break;
+    const Sim3 S_M_other = k.S_M_K * Sim3(c.T_to_from);
+    const double rotation_deg =
+        Eigen::AngleAxisd(S_M_best.rotation().inverse() * S_M_other.rotation()).angle() * 180.0 / M_PI;
+    const double depth_M = median_depth_[best_view] * map_.keyframes[best_view].S_M_K.scale();
+    const double translation = (S_M_best.translation() - S_M_other.translation()).norm();
+    if (rotation_deg > o_.ambiguity_rotation_deg || translation > o_.ambiguity_translation * depth_M) {
+      out.candidates = static_cast<int>(hits.size());
+      return done(cv::format("ambiguous: keyframes %d (%d inliers) and %d (%d inliers) verify poses %.0f deg apart",
+                             map_.keyframes[best_view].id, best.inliers, k.id, c.inliers, rotation_deg));
+    }
+  }
+  const VisualMapKeyframe& k = map_.keyframes[best_view];
+  out.localized = true;
+  out.submap = k.submap;
+  out.keyframe = k.id;
+  out.inliers = best.inliers;
+  out.S_M_C = k.S_M_K * Sim3(best.T_to_from);  // T_to_from = T_K_query, in the keyframe's units
+  return done("keyframe " + std::to_string(k.id) + ", " + std::to_string(best.inliers) + " inliers");
+}
+
+}  // namespace tenax

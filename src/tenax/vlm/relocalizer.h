@@ -1,0 +1,92 @@
+#pragma once
+// Kidnapped relocalisation: an independent image, no prior pose, located in a saved map.
+//
+//   auto r = Relocalizer::Create(LoadVisualMap("map.tnx").value(), vocabulary, RelocalizerOptions{});
+//   RelocalizationResult q = r->Locate(gray);   // q.S_M_C: the camera in submap q.submap
+//
+// Place recognition (bag of words over the query's ORB features, the map's keyframes in an
+// inverted index) proposes the most similar keyframes; each is verified as a loop constraint is
+// (constraint_builder.h) against the keyframe's local map — its 3-D points and those of its most
+// covisible keyframes: 2-D features of the query matched by descriptor to them, PnP RANSAC, then
+// every point projected with that pose and matched again, PnP, and Ceres motion-only refinement
+// — the map itself never moves. The candidate with the most inliers wins, unless another one
+// verifies a different pose almost as well (the place is ambiguous: the query is refused).
+// Locate is const and may be called from several threads at once.
+
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "tenax/common/result.h"
+#include "tenax/vlm/constraint_builder.h"
+#include "tenax/vlm/features.h"
+#include "tenax/vlm/keyframe_database.h"
+#include "tenax/vlm/visual_map.h"
+#include "tenax/vlm/vocabulary.h"
+
+namespace tenax {
+
+struct RelocalizerOptions {
+  RelocalizerOptions();
+  int candidates = 10;  // keyframes place recognition proposes
+  FeatureOptions features;
+  // The verification (min_inliers: verified). The seed stage is looser than a loop's (10 PnP
+  // inliers of 12 matches): a query may be a metre and 30° from the nearest keyframe, and the
+  // second stage (matches by projection) must still find min_inliers.
+  ConstraintOptions constraints;
+  double stretch_below_stddev = 10.0;  // dim queries: contrast stretched for ORB (features.h)
+  double stretch_target_stddev = 40.0;
+  int covisible_keyframes = 5;  // whose points join each candidate's (its local map; 0: none)
+  // Perceptual aliasing (repeated texture, a symmetric room): when another candidate verifies a
+  // different pose (rotation or translation beyond these, translation as a fraction of the
+  // winner's median scene depth) with at least this share of the winner's inliers, the query is
+  // ambiguous and not localised. 0: off.
+  double ambiguity_inlier_ratio = 0.8;
+  double ambiguity_rotation_deg = 15.0;
+  double ambiguity_translation = 0.25;
+  bool Check(std::string* why) const;
+};
+
+struct RelocalizationResult {
+  bool localized = false;
+  std::string reason;  // why not, or which keyframe and how many inliers
+  int submap = -1, keyframe = -1;
+  int inliers = 0;
+  int candidates = 0;  // keyframes place recognition proposed
+  struct Tried {
+    int keyframe = -1;
+    double score = 0.0;  // place recognition's
+    int matches = 0, inliers = 0;
+    std::string reason;  // the verification's, when it failed
+  };
+  std::vector<Tried> tried;  // each candidate, in place recognition's order
+  Sim3 S_M_C;                // the query camera → its submap's frame (the submap's units)
+  double ms = 0.0;
+};
+
+class Relocalizer {
+ public:
+  // Fails when the vocabulary is not the one the map was built with (its checksum differs).
+  static Result<std::unique_ptr<Relocalizer>> Create(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary,
+                                                     RelocalizerOptions options);
+  RelocalizationResult Locate(const cv::Mat& gray) const;
+  const VisualMap& map() const { return map_; }
+
+ private:
+  Relocalizer(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary, RelocalizerOptions options);
+  KeyframeView LocalMap(size_t keyframe_index) const;
+
+  VisualMap map_;
+  std::shared_ptr<const Vocabulary> vocabulary_;
+  RelocalizerOptions o_;
+  KeyframeDatabase database_;
+  std::vector<KeyframeView> views_;             // per map keyframe (same order), points in its camera frame
+  std::unordered_map<int, size_t> index_;       // keyframe id -> position
+  std::vector<std::vector<size_t>> covisible_;  // per keyframe: its most covisible keyframes
+  std::vector<double> median_depth_;            // per keyframe: of its points, in its units
+};
+
+}  // namespace tenax
