@@ -25,3 +25,7 @@ target_link_libraries(submap_targets_bench PRIVATE tenax::explore tenax::vlm ten
 target_compile_options(submap_targets_bench PRIVATE -Wall -Wextra -Wno-restrict)
 target_compile_definitions(submap_targets_bench PRIVATE TENAX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(submap_targets_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+add_executable(relocalization_bench relocalization_bench.cc)
+target_link_libraries(relocalization_bench PRIVATE tenax::explore tenax::vlm tenax::sim)
+target_compile_options(relocalization_bench PRIVATE -Wall -Wextra -Wno-restrict)
+set_target_properties(relocalization_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

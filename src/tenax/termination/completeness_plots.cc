@@ -80,7 +80,7 @@ cv::Mat DrawCompletenessGrid(const DistributionResult& grid, const std::vector<P
 }
 
 cv::Mat PlotDensityWindows(const DensityEvaluation& density, double t0, const std::string& title) {
-  Series snv{"S_nv (keyframes per window)", {}, {}, {200, 90, 20}};
+  Series snv{"S_nv", {}, {}, {200, 90, 20}};
   Series limit{"N_keyframe", {}, {}, {40, 40, 220}};
   for (const DensityWindow& w : density.windows()) {
     snv.x.push_back(w.t_end - t0);
@@ -97,18 +97,21 @@ cv::Mat PlotDensityWindows(const DensityEvaluation& density, double t0, const st
 }
 
 cv::Mat PlotGridScore(const CompletenessEvaluator& e, double t0, const std::string& title) {
+  const DistributionOptions& d = e.options().distribution;
   Series n{"n_grid", {}, {}, {200, 90, 20}};
-  Series low{"n_grid - sigma_grid", {}, {}, {150, 150, 150}};
+  Series low{cv::format("n_grid - %.3g sigma_grid (band)", d.band_sigmas), {}, {}, {150, 150, 150}};
+  Series floor{"min_n_grid", {}, {}, {40, 40, 220}};
   for (const CompletenessSample& s : e.samples()) {
     n.x.push_back(s.t - t0);
     n.y.push_back(s.n_grid);
     low.x.push_back(s.t - t0);
-    low.y.push_back(s.n_grid - s.sigma_grid);
+    low.y.push_back(s.n_grid - d.band_sigmas * s.sigma_grid);
   }
+  if (!n.x.empty() && d.min_n_grid > 0) floor.x = {n.x.front(), n.x.back()}, floor.y = {d.min_n_grid, d.min_n_grid};
   std::vector<Marker> marks;
   if (e.density().satisfied()) marks.push_back({e.density().satisfied_at() - t0, {40, 40, 220}, "coarse test holds"});
   if (e.complete()) marks.push_back({e.complete_at() - t0, {40, 170, 40}, "complete"});
-  return PlotSeries({n, low}, title, "time (s)", "score", 0.0, 0.0, {720, 360}, marks);
+  return PlotSeries({n, low, floor}, title, "time (s)", "score", 0.0, 0.0, {720, 360}, marks);
 }
 
 Status WriteCompletenessPlots(const CompletenessEvaluator& e, double t0, const std::string& name,
