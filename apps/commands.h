@@ -24,6 +24,8 @@ void AddDriveCommand(CLI::App& app, Action* action);
 void AddSlamCommand(CLI::App& app, Action* action);
 void AddVocabularyCommand(CLI::App& app, Action* action);
 void AddRelocalizeCommand(CLI::App& app, Action* action);
+void AddExploreCommand(CLI::App& app, Action* action);
+void AddExperimentCommand(CLI::App& app, Action* action);
 // `tenax segment render` (training data), added by AddSegmentCommand.
 void AddSegmentRenderCommand(CLI::App& segment, Action* action);
 

@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   tenax::app::AddSlamCommand(app, &action);
   tenax::app::AddVocabularyCommand(app, &action);
   tenax::app::AddRelocalizeCommand(app, &action);
+  tenax::app::AddExploreCommand(app, &action);
+  tenax::app::AddExperimentCommand(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -232,3 +232,41 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
                      " --out " + (dir / "x").string()),
             1);
 }
+
+// The whole system for half a simulated minute: the controller drove, the VLM mapped, the
+// termination condition followed the graph, a map was saved and relocalised in, the report was
+// written — and the same seed gives the same run.
+TEST(Cli, ExploreRunsEveryModuleAndIsDeterministic) {
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_explore";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string args = "explore --seconds 30 --width 320 --height 240 --queries 8 --seed 2 --out ";
+  ASSERT_EQ(RunTenax(args + (dir / "a").string()), 0);
+  const std::string m = ReadText(dir / "a" / "metrics.json");
+  EXPECT_NE(m.find("\"terminated_by\": \"time\""), std::string::npos) << m;
+  EXPECT_NEAR(MetricOf(m, "sim_seconds"), 30.0, 0.2) << m;
+  EXPECT_GE(MetricOf(m, "control_frames"), 440) << m;  // the controller, every frame
+  EXPECT_GE(MetricOf(m, "frames"), 440) << m;          // the VLM, every frame (lock-step)
+  EXPECT_EQ(MetricOf(m, "frames_dropped_vlm"), 0) << m;
+  EXPECT_GE(MetricOf(m, "keyframes"), 10) << m;
+  EXPECT_GE(MetricOf(m, "completeness_evaluations"), 1) << m;  // the termination condition
+  EXPECT_GT(MetricOf(m, "distance_m"), 1.0) << m;
+  EXPECT_GT(MetricOf(m, "coverage_seen"), 0.1) << m;
+  EXPECT_EQ(MetricOf(m, "collisions"), 0) << m;
+  EXPECT_EQ(MetricOf(m, "reloc_queries"), 8) << m;
+  EXPECT_GE(MetricOf(m, "mapping_availability"), 0.9) << m;
+  for (const char* f : {"map.tnx", "trajectory.txt", "trajectory_true.txt", "events.jsonl", "report.html",
+                        "plots/topdown.png", "plots/coverage.png", "plots/completeness_grid.png",
+                        "plots/error_over_time.png", "relocalization/metrics.json", "queries/groundtruth.txt"}) {
+    EXPECT_TRUE(fs::exists(dir / "a" / f)) << f;
+  }
+  const std::string events = ReadText(dir / "a" / "events.jsonl");
+  for (const char* type : {"\"run_start\"", "\"initialized\"", "\"termination\"", "\"map_saved\"", "\"run_end\""}) {
+    EXPECT_NE(events.find(type), std::string::npos) << type;
+  }
+  EXPECT_NE(ReadText(dir / "a" / "report.html").find("data:image/png;base64,"), std::string::npos);
+  ASSERT_EQ(RunTenax(args + (dir / "b").string()), 0);
+  EXPECT_EQ(ReadText(dir / "b" / "trajectory.txt"), ReadText(dir / "a" / "trajectory.txt"));
+  EXPECT_EQ(ReadText(dir / "b" / "trajectory_true.txt"), ReadText(dir / "a" / "trajectory_true.txt"));
+  EXPECT_EQ(RunTenax("explore --seconds 0 --out " + (dir / "x").string()), 2);
+}

@@ -9,7 +9,9 @@
 #include "tenax/common/atomic_file.h"
 #include "tenax/common/event_log.h"
 #include "tenax/common/progress.h"
+#include "tenax/explore/closed_loop.h"
 #include "tenax/explore/coverage.h"
+#include "tenax/explore/held_command_driver.h"
 #include "tenax/geometry/trajectory.h"
 #include "tenax/report/plot.h"
 #include "tenax/sim/floor_plan.h"
@@ -19,16 +21,6 @@ namespace tenax {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Plays the command the controller chose for the last frame during the next frame period.
-class HeldCommandDriver : public Driver {
- public:
-  explicit HeldCommandDriver(const Command* command) : command_(command) {}
-  Command Next(const Simulator&) override { return *command_; }
-
- private:
-  const Command* command_;
-};
 
 double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -41,38 +33,26 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   std::string why;
   if (!o.controller.Check(&why)) return Error{"controller options: " + why};
   if (Status s = EnsureDirectory(out / "plots"); !s) return s.error();
-  auto segmenter = MakeGroundSegmenter(o.segmenter, o.segmenter_options);
-  if (!segmenter) return segmenter.error();
-  FaultSchedule faults;
-  if (o.faults) {
-    auto f = FaultSchedule::Load(*o.faults);
-    if (!f) return f.error();
-    faults = std::move(*f);
-  }
-  SimOptions sim_options = o.sim;
-  sim_options.camera.render_mask = true;   // the oracle's input and the coverage measure
-  sim_options.camera.render_depth = true;  // the coverage measure
-  auto sim = Simulator::Create(o.world, sim_options);
-  if (!sim) return sim.error();
+  auto parts = MakeClosedLoopParts(o.world, o.sim, o.segmenter, o.segmenter_options, o.faults);
+  if (!parts) return parts.error();
+  auto& segmenter = parts->segmenter;
+  FaultSchedule& faults = parts->faults;
+  const SimOptions& sim_options = parts->sim_options;
+  auto& sim = parts->sim;
   EventLog events;
   if (Status s = events.Open(out / "events.jsonl"); !s) return s.error();
   events.Write(0.0, "run_start", {{"command", "drive"}, {"world", o.world.string()}, {"segmenter", o.segmenter},
                                   {"lighting", sim_options.lighting}, {"seed", o.controller.seed}});
-  const PinholeCamera camera = (*sim)->camera();
+  const PinholeCamera camera = sim->camera();
   const double dt = 1.0 / sim_options.camera.fps;
-  const Eigen::Vector2d start = (*sim)->T_W_B().translation().head<2>();
-  CoverageGrid coverage((*sim)->world(), o.coverage_cell_m, sim_options.robot.body_radius_m, start);
+  const Eigen::Vector2d start = sim->T_W_B().translation().head<2>();
+  CoverageGrid coverage(sim->world(), o.coverage_cell_m, sim_options.robot.body_radius_m, start);
   Command held;
-  SimulatorFrameSource source(std::move(*sim), std::make_unique<HeldCommandDriver>(&held), std::move(faults),
-                              o.seconds, &events);
+  SimulatorFrameSource source(std::move(sim), std::make_unique<HeldCommandDriver>(&held), std::move(faults), o.seconds,
+                              &events);
   const Simulator& s = source.simulator();
   // The controller knows how its camera is mounted (a calibration), nothing of where it is.
-  ActiveControllerOptions controller_options = o.controller;
-  controller_options.camera_height_m = sim_options.camera.height_m;
-  controller_options.camera_pitch_deg = sim_options.camera.pitch_deg;
-  controller_options.camera_forward_m = sim_options.camera.forward_m;
-  controller_options.robot_radius_m = sim_options.robot.body_radius_m;
-  ActiveController controller(camera, controller_options);
+  ActiveController controller(camera, MountedController(o.controller, sim_options));
 
   ProgressLine progress("drive", 5.0);
   const auto wall0 = std::chrono::steady_clock::now();
@@ -91,7 +71,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     const Frame& f = **next;
     const SimFrame& truth = source.last_rendered();
     const auto t0 = std::chrono::steady_clock::now();
-    auto mask = (*segmenter)->Segment({f.image, f.ground_mask});
+    auto mask = segmenter->Segment({f.image, f.ground_mask});
     if (!mask) return mask.error();
     const auto t1 = std::chrono::steady_clock::now();
     cv::Mat small;

@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <thread>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgcodecs.hpp>
@@ -204,7 +205,8 @@ std::optional<double> RecordedCameraHeight(const std::filesystem::path& dir) {
   }
 }
 
-Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const std::filesystem::path& out) {
+Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const std::filesystem::path& out,
+                               const SlamHooks& hooks) {
   std::shared_ptr<const Vocabulary> vocabulary;
   std::string vocabulary_path;
   if (!o.vocabulary.empty()) {
@@ -214,14 +216,17 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     vocabulary = std::make_shared<const Vocabulary>(std::move(*v));
   }
   if (auto s = EnsureDirectory(out / "plots"); !s) return s.error();
-  EventLog events;
-  if (auto s = events.Open(out / "events.jsonl"); !s) return s.error();
+  EventLog own_events;
+  if (!hooks.events) {
+    if (auto s = own_events.Open(out / "events.jsonl"); !s) return s.error();
+  }
+  EventLog& events = hooks.events ? *hooks.events : own_events;
   const char* mode = ExecutionModeName(o.front_end.mode);
   FrontEndOptions fo = o.front_end;
   fo.relocalize_only = !o.submaps;
   FrontEnd fe(source.camera(), fo, vocabulary);
   BackEnd be(o.back_end);
-  events.Write(0.0, "run_start",
+  events.Write(0.0, hooks.events ? "vlm_start" : "run_start",
                {{"command", "slam"},
                 {"dataset", o.dataset_name},
                 {"mode", mode},
@@ -255,6 +260,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   CompletenessEvaluator completeness(o.completeness);
   // The fine test grades the largest submap's keyframes as the back-end holds them now.
   auto evaluate_completeness = [&](double t) {
+    // On the graph with every keyframe handed over so far (a function of the input, so the run
+    // stays deterministic); paced by the wall clock, on whatever the back-end has done.
+    if (!hooks.realtime) be.WaitIdle();
     std::map<int, std::vector<std::pair<int, Sim3>>> by_submap;
     for (const auto& [id, kf] : be.keyframes()) by_submap[kf.submap].emplace_back(id, kf.S_M_K);
     const std::vector<std::pair<int, Sim3>>* largest = nullptr;
@@ -325,6 +333,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       events.Write(e.t, e.type, e.fields);
     }
   };
+  auto wall0 = std::chrono::steady_clock::now(), vlm_free_at = wall0;
+  int frames_dropped = 0;
   std::map<double, SE3> truth_at;        // ground truth by frame time (late frames, loop checks)
   std::set<double> truth_position_only;  // ... of which only the position is known
   std::vector<FrameRecord> records;
@@ -351,8 +361,25 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (!next) return next.error();
     if (!*next) break;
     const Frame& f = **next;
-    if (n_frames == 0) first_t = f.t;
+    if (n_frames == 0) {
+      first_t = f.t;
+      wall0 = std::chrono::steady_clock::now();
+    }
     last_t = f.t;
+    if (hooks.realtime) {
+      // The simulator runs at wall-clock speed: wait for the frame's time; a VLM still busy with
+      // older frames (its work ended after this frame's time) misses it.
+      const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(f.t - first_t));
+      const auto now = std::chrono::steady_clock::now();
+      if (now < due) std::this_thread::sleep_until(due);
+      if (n_frames > 0 && vlm_free_at > due) {
+        ++frames_dropped;
+        events.Write(f.t, "frame_dropped", {{"reason", "the VLM was busy"}, {"frame", f.index}});
+        if (hooks.after_frame && hooks.after_frame(f, nullptr, completeness)) break;
+        continue;
+      }
+    }
     if (f.image.channels() == 3) {
       cv::cvtColor(f.image, gray, cv::COLOR_BGR2GRAY);
     } else {
@@ -361,7 +388,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (f.T_W_C) truth_at[f.t] = *f.T_W_C;
     if (f.T_W_C && f.gt_position_only) truth_position_only.insert(f.t);
     const auto t0 = std::chrono::steady_clock::now();
-    const TrackResult r = fe.Track(gray, f.t, f.ground_mask);
+    const TrackResult r = fe.Track(gray, f.t, hooks.ground_mask ? hooks.ground_mask(f) : f.ground_mask);
     track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++n_frames;
     sum.klt_ms += r.times.klt_ms;
@@ -401,6 +428,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (o.progress)
       progress.Update(cv::format("frame %d/%d  %s  kf %d  segment %d", n_frames, total, TrackingStateName(r.state),
                                  fe.stats().keyframes, r.segment));
+    vlm_free_at = std::chrono::steady_clock::now();
+    if (hooks.after_frame && hooks.after_frame(f, &r, completeness)) break;
   }
   fe.Finish();
   write_new_loops(last_t);
@@ -492,6 +521,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["frames_ok"] = ok_frames;
   m["frames_weak"] = weak_frames;
   m["bad_frames"] = st.bad_frames;
+  m["frames_dropped_vlm"] = frames_dropped;
   m["keyframes"] = st.keyframes;
   m["keyframes_final_map"] = static_cast<int>(fe.map().keyframes().size());
   m["map_points_final"] = fe.map().good_points();
@@ -705,7 +735,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
                   {"keyframes", static_cast<int>(map.keyframes.size())},
                   {"points", static_cast<int>(map.points.size())}});
   }
-  events.Write(last_t, "run_end", {{"frames", n_frames}, {"losses", st.losses}});
+  events.Write(last_t, hooks.events ? "vlm_end" : "run_end", {{"frames", n_frames}, {"losses", st.losses}});
   if (auto s = WriteJsonAtomically(out / "metrics.json", m); !s) return s.error();
   return m;
 }

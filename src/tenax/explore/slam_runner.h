@@ -21,11 +21,13 @@
 // submaps, pose graph, the vocabulary's identity) is written in the map.tnx format.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "tenax/common/event_log.h"
 #include "tenax/common/result.h"
 #include "tenax/io/frame_source.h"
 #include "tenax/termination/completeness.h"
@@ -52,8 +54,25 @@ struct SlamOptions {
   std::string save_map;  // non-empty: the final map is saved there (map.tnx format)
 };
 
+// What a caller that closes a loop around the VLM (tenax explore) adds to a run.
+struct SlamHooks {
+  EventLog* events = nullptr;  // the run's log, shared with the caller (else out/events.jsonl)
+  // The ground mask the VLM's metric scale uses, from the frame (a segmenter's instead of the
+  // recorded one); empty function: the frame's own mask.
+  std::function<cv::Mat(const Frame&)> ground_mask;
+  // After every frame, tracked or dropped (`result` null): true ends the run there (the frames
+  // left are not read).
+  std::function<bool(const Frame& frame, const TrackResult* result, const CompletenessEvaluator& completeness)>
+      after_frame;
+  // Wall-clock pacing: the frame source is read no faster than its timestamps, and a frame that
+  // arrives while the VLM is still behind (its processing ended after the frame's time) is
+  // dropped for the VLM ("frame_dropped" event, frames_dropped_vlm) but still goes to after_frame.
+  bool realtime = false;
+};
+
 // Runs the front-end over every frame of `source` and writes the outputs into `out`.
-Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& options, const std::filesystem::path& out);
+Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& options, const std::filesystem::path& out,
+                               const SlamHooks& hooks = {});
 
 // The camera height above the floor recorded with a simulator dataset (DIR/options.yaml, as
 // written by `tenax simulate`), if there is one.

@@ -83,10 +83,21 @@ void BackEnd::AddKeyframe(BackEndKeyframe keyframe) {
   queue_cv_.notify_one();
 }
 
-void BackEnd::Finish() {
+void BackEnd::WaitIdle() {
   if (!o_.asynchronous) return;
   std::unique_lock<std::mutex> lock(queue_mutex_);
   idle_cv_.wait(lock, [this] { return queue_.empty() && !busy_; });
+}
+
+void BackEnd::Finish() {
+  WaitIdle();
+  // The worker is idle and the caller is the only one adding keyframes.
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::map<int, int> waiting = std::move(waiting_);
+  waiting_.clear();
+  for (const auto& [submap, gauge] : waiting) {
+    if (Find(submap) == submap) Optimise(submap, gauge, vertices_.count(gauge) ? vertices_.at(gauge).t : 0.0);
+  }
 }
 
 void BackEnd::Run() {
@@ -208,7 +219,12 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
     FusePoints(loop);
     ++stats_.loops_in_graph;
     Emit(k.t, "loop_accepted", {{"from", c.from}, {"to", c.to}, {"submap", a}, {"inliers", c.inliers}});
-    Optimise(a, k.id, k.t);
+    auto last = last_optimised_.find(a);
+    if (last == last_optimised_.end() || k.id - last->second >= o_.loop_optimise_every) {
+      Optimise(a, k.id, k.t);
+    } else {
+      waiting_[a] = k.id;
+    }
     return;
   }
   // Between two submaps: a merge candidate. Its alignment of B (the other submap) into the root
@@ -321,6 +337,8 @@ void BackEnd::FusePoints(const Edge& loop) {
 
 void BackEnd::Optimise(int submap, int gauge, double t) {
   const auto t0 = std::chrono::steady_clock::now();
+  last_optimised_[submap] = gauge;
+  waiting_.erase(submap);
   PoseGraph g;
   for (const auto& [id, v] : vertices_) {
     if (Find(v.submap) == submap) g.AddVertex(id, v.S_K_M, id == gauge);

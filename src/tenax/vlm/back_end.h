@@ -75,6 +75,11 @@ struct BackEndOptions {
   double metric_log_scale = 0.1;  // no ratio measured, both maps metric: ratio 1 with this
                                   // (neither: unknown, log-scale sigma 1)
   bool front_end_shape = true;    // false: diagonal information with the sigmas above
+  // A loop within a submap re-optimises it at once only when this many keyframes have come since
+  // its last optimisation; otherwise the optimisation waits for the next loop that far on (or for
+  // Finish). Exploring robots close loops at almost every keyframe; optimising the whole submap
+  // each time costs O(keyframes²) over a run. 1: every loop at once.
+  int loop_optimise_every = 10;
   bool asynchronous = true;       // false: work inline in AddKeyframe (tests)
 };
 
@@ -139,7 +144,10 @@ class BackEnd {
 
   // Queues the keyframe (never waits for the back-end's work).
   void AddKeyframe(BackEndKeyframe keyframe);
-  // Waits until every queued keyframe is processed.
+  // Waits until every queued keyframe is processed (the graph as the last optimisation left it).
+  void WaitIdle();
+  // WaitIdle, then the optimisations loops left waiting (loop_optimise_every) are done: the final
+  // graph. More keyframes may still be added after it.
   void Finish();
 
   // Snapshots (thread-safe; complete after Finish). keyframes() and stats() wait for a running
@@ -212,6 +220,8 @@ class BackEnd {
   std::vector<Edge> edges_;
   std::map<int, Point> points_;
   std::map<int, KeyframeFeatures> features_;
+  std::map<int, int> last_optimised_;  // submap -> its newest keyframe at its last optimisation
+  std::map<int, int> waiting_;         // submaps with loops not optimised yet -> their newest keyframe
   std::vector<int> parent_;  // union-find over submaps
   std::map<int, int> submap_of_segment_;
   std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap

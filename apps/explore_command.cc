@@ -1,0 +1,80 @@
+// tenax explore: the whole system — the robot explores a world with the active controller, maps
+// it with the VLM, stops when the map is complete, and leaves a map to relocalise in.
+
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "tenax/explore/explore_runner.h"
+#include "tenax/sim/simulator.h"
+
+namespace tenax::app {
+
+void AddExploreCommand(CLI::App& app, Action* action) {
+  struct Args {
+    std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config, mode = "pmc";
+    double seconds = 600.0;
+    uint64_t seed = 0;
+    int queries = 100, width = 0, height = 0;
+    bool realtime = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("explore", "Explore a world autonomously, map it, stop when the map is complete");
+  cmd->add_option("--world", a->world, "a shipped world's name or an MJCF file")->capture_default_str();
+  cmd->add_option("--seconds", a->seconds,
+                  "the most simulated seconds (the run stops earlier when the map is complete)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--lighting", a->lighting, "day or night")
+      ->check(CLI::IsMember({"day", "night"}))
+      ->capture_default_str();
+  cmd->add_option("--faults", a->faults, "a YAML fault schedule (as for simulate)");
+  cmd->add_option("--seed", a->seed, "seed of the controller's random rotations and the query set")
+      ->capture_default_str();
+  cmd->add_flag("--realtime", a->realtime,
+                "pace the simulator at wall-clock speed and drop the frames the VLM cannot take (default: lock-step)");
+  cmd->add_option("--segmenter", a->segmenter, "oracle, classical, cnn, or onnx:FILE")->capture_default_str();
+  cmd->add_option("--mode", a->mode, "VLM execution: serial, pfb or pmc")
+      ->check(CLI::IsMember({"serial", "pfb", "pmc"}))
+      ->capture_default_str();
+  cmd->add_option("--queries", a->queries, "query images rendered after the run to measure relocalisation (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--width", a->width, "camera width (default 640)");
+  cmd->add_option("--height", a->height, "camera height (default 480)");
+  cmd->add_option("--config", a->config,
+                  "YAML with sections sim (as for simulate), controller and segmenter; unknown keys are an error");
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->callback([=] {
+    *action = [=]() -> int {
+      ExploreOptions o;
+      o.world_name = a->world;
+      o.max_seconds = a->seconds;
+      o.segmenter = a->segmenter;
+      o.seed = a->seed;
+      o.realtime = a->realtime;
+      o.queries = a->queries;
+      o.slam.front_end.mode = *ParseExecutionMode(a->mode);
+      if (!a->config.empty()) {
+        const auto error = ReadConfigFile(a->config, [&](YamlFields& f) {
+          ReadSimOptions(f.Child("sim"), &o.sim);
+          ReadActiveControllerOptions(f.Child("controller"), &o.controller);
+          ReadSegmenterOptions(f.Child("segmenter"), &o.segmenter_options);
+        });
+        if (error) return Fail(*error);
+      }
+      o.sim.lighting = a->lighting;
+      if (a->width > 0) o.sim.camera.width = a->width;
+      if (a->height > 0) o.sim.camera.height = a->height;
+      if (!a->faults.empty()) o.faults = a->faults;
+      auto world = ResolveWorld(a->world);
+      if (!world) return Fail(world.error().message);
+      o.world = *world;
+      auto m = RunExplore(o, a->out);
+      if (!m) return Fail(m.error().message);
+      return 0;
+    };
+  });
+}
+
+}  // namespace tenax::app

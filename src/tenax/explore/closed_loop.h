@@ -1,0 +1,35 @@
+#pragma once
+// The parts every closed loop in the simulator starts with (tenax drive, tenax explore): the
+// ground segmenter, the fault schedule, a simulator that also renders the true ground mask and
+// depth (the oracle segmenter's input and the coverage measure, never the controller's), and the
+// controller's options completed with how the camera is mounted on the robot (a calibration, not
+// a localization).
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "tenax/common/result.h"
+#include "tenax/control/active_controller.h"
+#include "tenax/control/ground_segmenter.h"
+#include "tenax/sim/faults.h"
+#include "tenax/sim/simulator.h"
+
+namespace tenax {
+
+struct ClosedLoopParts {
+  std::unique_ptr<GroundSegmenter> segmenter;
+  FaultSchedule faults;
+  SimOptions sim_options;  // as used: masks and depth on
+  std::unique_ptr<Simulator> sim;
+};
+
+Result<ClosedLoopParts> MakeClosedLoopParts(const std::filesystem::path& world, const SimOptions& sim,
+                                            const std::string& segmenter, const SegmenterOptions& segmenter_options,
+                                            const std::optional<std::filesystem::path>& faults);
+
+// `controller` with the camera's mounting and the robot's radius from the simulator's options.
+ActiveControllerOptions MountedController(ActiveControllerOptions controller, const SimOptions& sim);
+
+}  // namespace tenax

@@ -1,0 +1,326 @@
+#include "tenax/explore/explore_runner.h"
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "tenax/common/atomic_file.h"
+#include "tenax/common/event_log.h"
+#include "tenax/common/progress.h"
+#include "tenax/explore/closed_loop.h"
+#include "tenax/explore/coverage.h"
+#include "tenax/explore/held_command_driver.h"
+#include "tenax/explore/relocalization_runner.h"
+#include "tenax/geometry/alignment.h"
+#include "tenax/geometry/trajectory.h"
+#include "tenax/report/html_report.h"
+#include "tenax/report/plot.h"
+#include "tenax/sim/floor_plan.h"
+#include "tenax/sim/query_renderer.h"
+#include "tenax/sim/sim_frame_source.h"
+#include "tenax/vlm/map_file.h"
+
+namespace tenax {
+namespace fs = std::filesystem;
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+Status WritePng(const fs::path& path, const cv::Mat& image) {
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) return Error{path.string() + ": cannot encode the PNG"};
+  return WriteFileAtomically(path, std::string(png.begin(), png.end()));
+}
+
+std::string Fixed(const nlohmann::json& m, const char* key, const char* format = "%.3f") {
+  if (!m.contains(key) || m[key].is_null()) return "n/a";
+  if (m[key].is_boolean()) return m[key].get<bool>() ? "yes" : "no";
+  if (m[key].is_string()) return m[key].get<std::string>();
+  if (m[key].is_number_integer()) return std::to_string(m[key].get<long long>());
+  return cv::format(format, m[key].get<double>());
+}
+
+// The map's keyframes, each submap placed in the world by its keyframes' ground truth, as one
+// layer of dots per submap over the floor plan (largest submaps first colours).
+std::vector<PlanCells> KeyframeLayers(const VisualMap& map) {
+  std::map<int, std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> by_submap;
+  for (const auto& k : map.keyframes) {
+    if (k.T_W_C_truth) by_submap[k.submap].emplace_back(k.S_M_K.translation(), k.T_W_C_truth->translation());
+  }
+  // Not the path's blue.
+  const cv::Scalar colours[] = {{0, 140, 255}, {170, 50, 170}, {40, 160, 110}, {60, 60, 210}, {120, 120, 120}};
+  std::vector<std::pair<size_t, int>> order;
+  for (const auto& [s, list] : by_submap) order.emplace_back(list.size(), s);
+  std::sort(order.rbegin(), order.rend());
+  std::vector<PlanCells> layers;
+  for (size_t i = 0; i < order.size(); ++i) {
+    const auto& list = by_submap[order[i].second];
+    if (list.size() < 3) continue;
+    std::vector<Eigen::Vector3d> est, truth;
+    for (const auto& [e, t] : list) est.push_back(e), truth.push_back(t);
+    auto S = AlignUmeyama(est, truth, true);
+    if (!S) continue;
+    PlanCells c{0.06, {}, colours[std::min<size_t>(i, 4)]};
+    for (const auto& e : est) c.centres.push_back((*S * e).head<2>());
+    layers.push_back(std::move(c));
+  }
+  return layers;
+}
+
+}  // namespace
+
+ExploreOptions::ExploreOptions() { slam.front_end.mode = ExecutionMode::kPmc; }
+
+Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) {
+  if (!(o.max_seconds > 0)) return Error{"--seconds must be positive"};
+  std::string why;
+  if (!o.controller.Check(&why)) return Error{"controller options: " + why};
+  if (!o.slam.completeness.Check(&why)) return Error{"termination options: " + why};
+  if (Status s = EnsureDirectory(out / "plots"); !s) return s.error();
+  auto parts = MakeClosedLoopParts(o.world, o.sim, o.segmenter, o.segmenter_options, o.faults);
+  if (!parts) return parts.error();
+  auto& segmenter = parts->segmenter;
+  FaultSchedule& faults = parts->faults;
+  const SimOptions& sim_options = parts->sim_options;
+  auto& sim = parts->sim;
+  EventLog events;
+  if (Status s = events.Open(out / "events.jsonl"); !s) return s.error();
+  events.Write(0.0, "run_start",
+               {{"command", "explore"},
+                {"world", o.world.string()},
+                {"segmenter", o.segmenter},
+                {"lighting", sim_options.lighting},
+                {"seed", o.seed},
+                {"realtime", o.realtime},
+                {"max_seconds", o.max_seconds}});
+  const PinholeCamera camera = sim->camera();
+  const double dt = 1.0 / sim_options.camera.fps;
+  CoverageGrid coverage(sim->world(), o.coverage_cell_m, sim_options.robot.body_radius_m,
+                        sim->T_W_B().translation().head<2>());
+  Command held;
+  SimulatorFrameSource source(std::move(sim), std::make_unique<HeldCommandDriver>(&held), std::move(faults),
+                              o.max_seconds, &events);
+  const Simulator& s = source.simulator();
+  ActiveControllerOptions co = MountedController(o.controller, sim_options);
+  co.seed = o.seed;
+  ActiveController controller(camera, co);
+
+  SlamOptions so = o.slam;
+  so.progress = false;
+  so.dataset_name = "explore " + o.world_name;
+  so.save_map = (out / "map.tnx").string();
+  so.front_end.camera_height_m = sim_options.camera.height_m;
+  const int control_height =
+      std::max(8, static_cast<int>(std::lround(static_cast<double>(camera.height) * o.control_width / camera.width)));
+  // The segmenter runs once per frame: its mask goes to the VLM (metric scale from the floor) and,
+  // reduced, to the controller.
+  int masked_frame = -1;
+  cv::Mat mask, small;
+  std::optional<Error> failure;
+  auto segment = [&](const Frame& f) -> const cv::Mat& {
+    if (f.index != masked_frame) {
+      masked_frame = f.index;
+      auto m = segmenter->Segment({f.image, f.ground_mask});
+      if (!m) {
+        failure = m.error();
+        mask = cv::Mat::zeros(f.image.size(), CV_8U);
+      } else {
+        mask = *m;
+      }
+      cv::resize(mask, small, cv::Size(o.control_width, control_height), 0, 0, cv::INTER_NEAREST);
+    }
+    return mask;
+  };
+  ProgressLine progress("explore", 5.0);
+  const auto wall0 = std::chrono::steady_clock::now();
+  int frames = 0, weak_frames = 0, recoveries = 0, tracked = -1, keyframes_seen = 0;
+  std::string vlm_state = "initializing";
+  std::vector<PlanMarker> markers;
+  std::vector<double> cov_t, cov_seen, cov_visited;
+  SlamHooks hooks;
+  hooks.events = &events;
+  hooks.realtime = o.realtime;
+  hooks.ground_mask = [&](const Frame& f) { return segment(f); };
+  hooks.after_frame = [&](const Frame& f, const TrackResult* r, const CompletenessEvaluator& completeness) {
+    segment(f);
+    if (r) {
+      tracked = r->state == TrackingState::kOk || r->state == TrackingState::kWeak ? r->tracked : 0;
+      vlm_state = TrackingStateName(r->state);
+      keyframes_seen += r->keyframe;
+    }
+    TrackingHealth health;
+    health.tracked_features = tracked;
+    const ControlCommand c = controller.Step(small, health, dt);
+    held = {c.v, c.omega};
+    ++frames;
+    weak_frames += c.weak_tracking;
+    const SimFrame& truth = source.last_rendered();
+    const Eigen::Vector3d p = truth.T_W_B.translation();
+    if (c.recovery_started) {
+      events.Write(f.t, "recovery_start", {{"reason", "no ground"}, {"x", p.x()}, {"y", p.y()}});
+      markers.push_back({p.x(), p.y(), PlanMarker::Kind::kRecovery});
+      ++recoveries;
+    }
+    if (c.reorient_started) events.Write(f.t, "reorient_start", {{"x", p.x()}, {"y", p.y()}});
+    if (c.stuck_turn_started) events.Write(f.t, "stuck_turn_start", {{"x", p.x()}, {"y", p.y()}});
+    coverage.AddView(truth.ground_mask, truth.depth_m, camera, truth.T_W_C, o.coverage_range_m);
+    coverage.AddVisit(p.head<2>(), sim_options.robot.body_radius_m);
+    if (frames % static_cast<int>(sim_options.camera.fps) == 1) {
+      cov_t.push_back(f.t);
+      cov_seen.push_back(coverage.seen_fraction());
+      cov_visited.push_back(coverage.visited_fraction());
+    }
+    if (o.progress) {
+      const double wall = Seconds(wall0, std::chrono::steady_clock::now());
+      progress.Update(cv::format("t %.0f/%.0f s  %.1f fps  vlm %s  kf %d  coverage %.2f  n_grid %.2f%s  collisions %d",
+                                 f.t, o.max_seconds, frames / std::max(wall, 1e-9), vlm_state.c_str(), keyframes_seen,
+                                 coverage.seen_fraction(), completeness.last_grid().n_grid,
+                                 completeness.density().satisfied() ? " (dense)" : "", s.collisions()));
+    }
+    return (o.stop_on_completeness && completeness.complete()) || failure.has_value();
+  };
+  auto vlm = RunSlam(source, so, out, hooks);
+  if (!vlm) return vlm.error();
+  if (failure) return *failure;
+  const double wall = Seconds(wall0, std::chrono::steady_clock::now());
+  nlohmann::json m = *vlm;
+  const bool complete = m.value("completeness_complete", false);
+  const std::string terminated_by = complete && o.stop_on_completeness ? "completeness" : "time";
+  events.Write(s.time(), "termination", {{"by", terminated_by}, {"sim_seconds", s.time()}});
+  if (auto st = WriteTumTrajectory(out / "trajectory_true.txt", source.BaseTrajectory()); !st) return st.error();
+
+  m["command"] = "explore";
+  m["world"] = o.world.string();
+  m["segmenter"] = o.segmenter;
+  m["lighting"] = sim_options.lighting;
+  m["seed"] = o.seed;
+  m["realtime"] = o.realtime;
+  m["terminated_by"] = terminated_by;
+  m["sim_seconds"] = s.time();
+  m["wall_seconds"] = wall;
+  m["realtime_factor"] = s.time() / std::max(wall, 1e-9);
+  m["control_frames"] = frames;
+  m["collisions"] = s.collisions();
+  m["recoveries"] = controller.recoveries();
+  m["reorientations"] = controller.reorientations();
+  m["stuck_turns"] = controller.stuck_turns();
+  m["weak_tracking_control_frames"] = weak_frames;
+  m["distance_m"] = source.DrivenDistance();
+  m["coverage_seen"] = coverage.seen_fraction();
+  m["coverage_visited"] = coverage.visited_fraction();
+  m["frames_dropped_sim"] = source.frames_dropped();
+
+  // Relocalisation in the map left behind, on independent images.
+  if (o.queries > 0) {
+    QueryOptions q;
+    q.world = o.world;
+    q.count = o.queries;
+    q.seed = o.query_seed.value_or(o.seed + 1000);
+    q.progress = false;
+    q.sim = o.sim;
+    auto qm = RenderQueries(q, out / "queries");
+    if (!qm) return qm.error();
+    auto qs = OpenDataset("tum:" + (out / "queries").string(), std::nullopt);
+    if (!qs) return qs.error();
+    RelocalizationRunOptions ro;
+    ro.map = out / "map.tnx";
+    ro.vocabulary = o.slam.vocabulary;
+    ro.progress = false;
+    ro.dataset_name = "queries";
+    auto rm = RunRelocalization(**qs, ro, out / "relocalization");
+    if (!rm) return rm.error();
+    for (const char* k : {"success_rate", "strict_success_rate", "success_rate_near", "near_queries", "localized",
+                          "success_rate_global"}) {
+      m[std::string("reloc_") + k] = (*rm)[k];
+    }
+    m["reloc_queries"] = o.queries;
+  }
+
+  // Pictures: the true path with the map's keyframes per submap over the floor plan, coverage.
+  auto saved = LoadVisualMap(out / "map.tnx");
+  if (!saved) return saved.error();
+  std::vector<PlanCells> layers = {{coverage.cell(), coverage.Centres(0), cv::Scalar(245, 245, 245)},
+                                   {coverage.cell(), coverage.Centres(1), cv::Scalar(200, 235, 200)}};
+  for (PlanCells& l : KeyframeLayers(*saved)) layers.push_back(std::move(l));
+  for (const PlanMarker& mk : source.PlanMarkers()) markers.push_back(mk);
+  if (auto st =
+          WritePng(out / "plots" / "topdown.png", DrawFloorPlan(s.world(), source.PathXY(), markers, 80.0, layers));
+      !st) {
+    return st.error();
+  }
+  if (auto st = WritePng(out / "plots" / "coverage.png",
+                         PlotSeries({{"seen", cov_t, cov_seen, cv::Scalar(60, 160, 40)},
+                                     {"visited", cov_t, cov_visited, cv::Scalar(200, 90, 20)}},
+                                    "coverage of the reachable floor", "simulated time (s)", "fraction", 0.0, 1.0));
+      !st) {
+    return st.error();
+  }
+  events.Write(s.time(), "run_end", {{"terminated_by", terminated_by}, {"collisions", s.collisions()}});
+  if (auto st = WriteJsonAtomically(out / "metrics.json", m); !st) return st.error();
+
+  // report.html: the figures, the fault-tolerance events, the pictures.
+  HtmlReport report("tenax explore: " + o.world_name + " (" + sim_options.lighting + ", seed " +
+                    std::to_string(o.seed) + ")");
+  report.AddTable(
+      "Result", {{"terminated by", terminated_by},
+                 {"simulated seconds", Fixed(m, "sim_seconds", "%.1f")},
+                 {"wall seconds", Fixed(m, "wall_seconds", "%.1f")},
+                 {"coverage seen", Fixed(m, "coverage_seen")},
+                 {"collisions", Fixed(m, "collisions")},
+                 {"mapping availability", Fixed(m, "mapping_availability")},
+                 {"ATE after merging (% of path)", Fixed(m, "ate_percent_of_path", "%.2f")},
+                 {"keyframes", Fixed(m, "keyframes")},
+                 {"submaps created / merged / final",
+                  Fixed(m, "submaps_created") + " / " + Fixed(m, "submaps_merged") + " / " + Fixed(m, "submaps_final")},
+                 {"completeness: coarse at (s)", Fixed(m, "completeness_coarse_at_s", "%.1f")},
+                 {"completeness: n_grid", Fixed(m, "completeness_n_grid")},
+                 {"completeness", Fixed(m, "completeness_reason")},
+                 {"relocalisation success (all queries)", Fixed(m, "reloc_success_rate")},
+                 {"relocalisation success (near the map)", Fixed(m, "reloc_success_rate_near")}});
+  std::vector<std::pair<std::string, std::string>> counts;
+  const std::pair<const char*, const char*> table1[] = {{"tracking_lost", "VLM: tracking lost"},
+                                                        {"submap_created", "VLM: new submap"},
+                                                        {"submaps_merged", "VLM: submaps merged"},
+                                                        {"loop_switched_off", "VLM: loop switched off"},
+                                                        {"relocalized", "VLM: relocalised"},
+                                                        {"recovery_start", "A-C: no ground, recovery rotation"},
+                                                        {"stuck_turn_start", "A-C: stuck, turn"},
+                                                        {"collision", "A-C: collision"},
+                                                        {"frame_dropped", "frame dropped"},
+                                                        {"fault_start", "injected fault"},
+                                                        {"completeness_coarse", "T-C: coarse test holds"},
+                                                        {"completeness_reached", "T-C: map complete"},
+                                                        {"termination", "termination"}};
+  for (const auto& [type, label] : table1) {
+    auto it = events.counts().find(type);
+    counts.emplace_back(label, std::to_string(it == events.counts().end() ? 0 : it->second));
+  }
+  report.AddTable("Fault-tolerance events (paper Table 1)", counts);
+  report.AddImage("Map and path", "plots/topdown.png",
+                  "the true floor plan, the robot's true path (blue), coverage (grey: reachable, green: seen), the "
+                  "map's keyframes placed per submap (one colour per submap)");
+  report.AddImage("Estimate against ground truth", "plots/top_view.png", "the VLM's trajectory, aligned per submap");
+  report.AddImage("Localisation error over time (Fig. 14)", "plots/error_over_time.png",
+                  "with tracking losses, loop closures and merges marked");
+  report.AddImage("Completeness grid (Fig. 8)", "plots/completeness_grid.png", "cell scores and keyframe headings");
+  report.AddImage("Density windows (Fig. 16)", "plots/density_windows.png", "keyframes per N_edge edges");
+  report.AddImage("Grid score (Fig. 17)", "plots/grid_score.png", "n_grid over time");
+  report.AddImage("Coverage over time", "plots/coverage.png", "reachable floor seen and visited");
+  report.AddImage("Relocalisation queries", "relocalization/plots/queries.png",
+                  "independent images located in the map");
+  if (auto st = WriteFileAtomically(out / "report.html", report.Html(out)); !st) return st.error();
+  if (o.progress) {
+    progress.Finish(cv::format("done: %s after %.0f sim s (%.0f wall s), coverage %.2f, %d collisions, reloc %s",
+                               terminated_by.c_str(), s.time(), wall, coverage.seen_fraction(), s.collisions(),
+                               Fixed(m, "reloc_success_rate", "%.2f").c_str()));
+  }
+  return m;
+}
+
+}  // namespace tenax
