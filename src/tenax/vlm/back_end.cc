@@ -237,6 +237,16 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   const Sim3 S_a_b = vertices_.at(c.to).S_K_M.Inverse() * e.S_i_j * vertices_.at(c.from).S_K_M;
   const int root = std::min(a, b), other = std::max(a, b);
   const Sim3 S_root_other = root == a ? S_a_b : S_a_b.Inverse();
+  // Two metric submaps are in the same units: an alignment that rescales one by much is wrong (a
+  // young submap's floor scale not settled yet, or a wrong loop); a later loop can merge them.
+  if (both_metric && std::abs(std::log(S_root_other.scale())) > o_.merge_metric_log_scale) {
+    Emit(k.t, "merge_rejected",
+         {{"from", c.from},
+          {"to", c.to},
+          {"scale", S_root_other.scale()},
+          {"reason", "rescales one metric submap to the other"}});
+    return;
+  }
   auto& list = pending_[{root, other}];
   const double tol = std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
   std::vector<Edge> agreeing{loop};

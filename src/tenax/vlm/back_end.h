@@ -53,6 +53,10 @@ struct BackEndOptions {
                                     //     extent ...
   double merge_log_scale = 0.4;     // ... and this log-scale: a young submap's scale is uncertain,
                                     //     the merged Sim(3) graph settles it
+  // Between two metric submaps the alignment's own scale must be within this log-scale of 1
+  // (0.3: ±35 %); a merge that rescaled one metric map by 2.9 was seen to put a whole
+  // exploration's map 9 times too large.
+  double merge_metric_log_scale = 0.3;
   // Edge uncertainties. The front-end's information (JᵀJ of 1-px residuals of independent points)
   // is the precision of one PnP fit, far tighter than the odometry's real error, which is drift
   // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its
