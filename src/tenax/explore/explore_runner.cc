@@ -139,7 +139,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   };
   ProgressLine progress("explore", 5.0);
   const auto wall0 = std::chrono::steady_clock::now();
-  int frames = 0, weak_frames = 0, recoveries = 0, tracked = -1, keyframes_seen = 0;
+  int frames = 0, weak_frames = 0, tracked = -1, keyframes_seen = 0;
   std::string vlm_state = "initializing";
   std::vector<PlanMarker> markers;
   std::vector<double> cov_t, cov_seen, cov_visited;
@@ -165,7 +165,6 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     if (c.recovery_started) {
       events.Write(f.t, "recovery_start", {{"reason", "no ground"}, {"x", p.x()}, {"y", p.y()}});
       markers.push_back({p.x(), p.y(), PlanMarker::Kind::kRecovery});
-      ++recoveries;
     }
     if (c.reorient_started) events.Write(f.t, "reorient_start", {{"x", p.x()}, {"y", p.y()}});
     if (c.stuck_turn_started) events.Write(f.t, "stuck_turn_start", {{"x", p.x()}, {"y", p.y()}});
