@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -19,6 +20,7 @@
 #include "tenax/report/html_report.h"
 #include "tenax/report/plot.h"
 #include "tenax/sim/floor_plan.h"
+#include "tenax/sim/free_space.h"
 #include "tenax/sim/query_renderer.h"
 #include "tenax/sim/sim_frame_source.h"
 #include "tenax/vlm/map_file.h"
@@ -99,6 +101,13 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
                 {"seed", o.seed},
                 {"realtime", o.realtime},
                 {"max_seconds", o.max_seconds}});
+  if (o.random_start) {
+    std::mt19937_64 rng(o.seed);
+    const auto start = SampleFreePose(sim->world(), sim_options.robot.body_radius_m + 0.3, rng);
+    if (!start) return Error{o.world.string() + ": no free start pose found"};
+    sim->Teleport(start->x, start->y, start->yaw);
+    events.Write(0.0, "random_start", {{"x", start->x}, {"y", start->y}, {"yaw", start->yaw}});
+  }
   const PinholeCamera camera = sim->camera();
   const double dt = 1.0 / sim_options.camera.fps;
   CoverageGrid coverage(sim->world(), o.coverage_cell_m, sim_options.robot.body_radius_m,

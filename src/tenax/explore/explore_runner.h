@@ -45,6 +45,10 @@ struct ExploreOptions {
   int queries = 100;                   // rendered after the run for reloc_success_rate; 0: none
   std::optional<uint64_t> query_seed;  // of the query set (default: seed + 1000)
   bool stop_on_completeness = true;    // false: run to max_seconds (the Fig. 15 baseline)
+  // Start at a random free pose drawn from `seed` instead of the world's spawn pose (independent
+  // explorations of one world: the simulator is deterministic, and a seed alone changes only the
+  // controller's rare random rotations).
+  bool random_start = false;
   int control_width = 160;             // the mask is reduced to this width for planning
   double coverage_cell_m = 0.1, coverage_range_m = 4.0;
   bool progress = true;

@@ -24,6 +24,7 @@ Result<nlohmann::json> RunTerminationExperiment(const TerminationExperimentOptio
     a.seed = seed;
     a.query_seed = 5000 + seed;
     a.stop_on_completeness = true;
+    a.random_start = true;
     const auto dir = out / "runs" / std::to_string(i);
     if (o.explore.progress)
       progress.Update(cv::format("run %d/%d: exploring until complete (seed %llu)", i + 1, o.runs,
@@ -61,15 +62,17 @@ Result<nlohmann::json> RunTerminationExperiment(const TerminationExperimentOptio
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(),
             [&](size_t x, size_t y) { return rows[x]["seconds"].get<double>() < rows[y]["seconds"].get<double>(); });
-  Series complete{"terminated by completeness", {}, {}, {200, 90, 20}};
-  Series timed{"terminated by time (same duration)", {}, {}, {40, 40, 220}};
-  for (size_t i : order) {
-    const double t = rows[i]["seconds"].get<double>();
-    complete.x.push_back(t), complete.y.push_back(rows[i]["reloc_success_rate_complete"].get<double>());
-    timed.x.push_back(t), timed.y.push_back(rows[i]["reloc_success_rate_timed"].get<double>());
+  Series complete{"completeness", {}, {}, {200, 90, 20}};
+  Series timed{"time alone", {}, {}, {40, 40, 220}};
+  std::string durations;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = order[k];
+    complete.x.push_back(k + 1.0), complete.y.push_back(rows[i]["reloc_success_rate_complete"].get<double>());
+    timed.x.push_back(k + 1.0), timed.y.push_back(rows[i]["reloc_success_rate_timed"].get<double>());
+    durations += cv::format("%s%.0f", k ? ", " : "", rows[i]["seconds"].get<double>());
   }
-  const cv::Mat fig = PlotSeries({complete, timed}, "relocalisation rate after exploration (Fig. 15)",
-                                 "exploration duration (s)", "success rate", 0.0, 1.0);
+  const cv::Mat fig = PlotSeries({complete, timed}, "relocalisation rate by how the exploration stopped (Fig. 15)",
+                                 "run, by duration (" + durations + " s)", "success rate", 0.0, 1.0);
   std::vector<uchar> png;
   cv::imencode(".png", fig, png);
   if (auto s = WriteFileAtomically(out / "plots" / "fig15.png", std::string(png.begin(), png.end())); !s)
