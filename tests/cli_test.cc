@@ -270,3 +270,16 @@ TEST(Cli, ExploreRunsEveryModuleAndIsDeterministic) {
   EXPECT_EQ(ReadText(dir / "b" / "trajectory_true.txt"), ReadText(dir / "a" / "trajectory_true.txt"));
   EXPECT_EQ(RunTenax("explore --seconds 0 --out " + (dir / "x").string()), 2);
 }
+
+// --realtime paces the simulator by the wall clock: the run takes about as long as it simulates,
+// and every frame reaches the controller, whether the VLM took it or dropped it.
+TEST(Cli, ExploreInRealtimeKeepsPaceAndCountsDroppedFrames) {
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_explore_realtime";
+  fs::remove_all(dir);
+  ASSERT_EQ(RunTenax("explore --seconds 6 --realtime --width 320 --height 240 --queries 0 --out " + dir.string()), 0);
+  const std::string m = ReadText(dir / "metrics.json");
+  EXPECT_NE(m.find("\"realtime\": true"), std::string::npos) << m;
+  EXPECT_GE(MetricOf(m, "wall_seconds"), 5.0) << m;
+  EXPECT_GE(MetricOf(m, "frames_dropped_vlm"), 0) << m;
+  EXPECT_GE(MetricOf(m, "control_frames"), 85) << m;  // 6 s at 15 fps: the controller saw every frame
+}
