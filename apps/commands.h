@@ -4,6 +4,7 @@
 // (0 ok, 1 failure).
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "tenax/common/yaml_fields.h"
+#include "tenax/io/frame_source.h"
 
 namespace tenax::app {
 
@@ -35,6 +37,10 @@ std::optional<std::string> ReadConfigFile(const std::string& path, const std::fu
 
 // Parses "--ground-classes 3,4" into class numbers; the error names the bad item.
 std::optional<std::string> ParseGroundClasses(const std::string& text, std::vector<int>* classes);
+
+// Opens a --dataset SPEC with an optional --camera FILE (empty: the calibration found in the
+// dataset folder).
+Result<std::unique_ptr<FrameSource>> OpenDatasetArgs(const std::string& dataset, const std::string& camera);
 
 // Prints an error for the user (stderr, "tenax: " prefix) and returns 1.
 int Fail(const std::string& message);

@@ -14,6 +14,12 @@ int Fail(const std::string& message) {
   return 1;
 }
 
+Result<std::unique_ptr<FrameSource>> OpenDatasetArgs(const std::string& dataset, const std::string& camera) {
+  std::optional<std::filesystem::path> file;
+  if (!camera.empty()) file = camera;
+  return OpenDataset(dataset, file);
+}
+
 std::optional<std::string> ReadConfigFile(const std::string& path, const std::function<void(YamlFields&)>& fill) {
   auto root = LoadYamlFile(path);
   if (!root) return root.error().message;

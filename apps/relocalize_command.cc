@@ -28,9 +28,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
     *action = [=]() -> int {
-      std::optional<std::filesystem::path> camera;
-      if (!a->camera.empty()) camera = a->camera;
-      auto source = OpenDataset(a->dataset, camera);
+      auto source = OpenDatasetArgs(a->dataset, a->camera);
       if (!source) return Fail(source.error().message);
       RelocalizationRunOptions o;
       o.map = a->map;

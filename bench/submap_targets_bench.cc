@@ -17,27 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "tenax/explore/slam_runner.h"
 #include "tenax/io/frame_source.h"
 #include "tenax/sim/recorder.h"
 #include "tenax/sim/simulator.h"
 
-namespace {
-
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
-double Num(const nlohmann::json& m, const char* k) {
-  return m.contains(k) && m[k].is_number() ? m[k].get<double>() : -1.0;
-}
-
-}  // namespace
+using tenax::bench::Num;
+using tenax::bench::Split;
 
 int main(int argc, char** argv) {
   std::string worlds = "default,two_rooms", lighting = "day,night", out = "out/bench_submaps";

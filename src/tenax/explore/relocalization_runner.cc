@@ -82,7 +82,8 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
   auto vocabulary = Vocabulary::Load(vocabulary_path);
   if (!vocabulary) return vocabulary.error();
   auto shared_vocabulary = std::make_shared<const Vocabulary>(std::move(*vocabulary));
-  // Placing each submap in the world, from its keyframes' ground truth.
+  // Per submap, its keyframes with truth: estimated centres (in M) and true centres, for placing
+  // the submap in the world, as a whole and locally.
   std::map<int, std::vector<Eigen::Vector3d>> est, truth;
   for (const auto& k : map->keyframes) {
     if (!k.T_W_C_truth) continue;
@@ -98,24 +99,21 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
       alignment_rmse[std::to_string(submap)] = AlignedRmse(e, truth[submap], *S);
     }
   }
-  // Per submap, its keyframes with truth (estimated centre, true centre), for the local placing.
-  std::map<int, std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> placed;
-  for (const auto& k : map->keyframes) {
-    if (k.T_W_C_truth) placed[k.submap].emplace_back(k.S_M_K.translation(), k.T_W_C_truth->translation());
-  }
   // The submap placed in the world by its `local_keyframes` keyframes nearest to p_M: the error
   // of a located query then measures the relocalisation, not the map's drift far away.
   auto place_locally = [&](int submap, const Eigen::Vector3d& p_M) -> std::optional<Sim3> {
-    auto it = placed.find(submap);
-    if (it == placed.end() || it->second.size() < 3) return std::nullopt;
+    auto it = est.find(submap);
+    if (it == est.end() || it->second.size() < 3) return std::nullopt;
+    const std::vector<Eigen::Vector3d>& centres = it->second;
+    const std::vector<Eigen::Vector3d>& true_centres = truth.at(submap);
     std::vector<std::pair<double, size_t>> by_distance;
-    for (size_t i = 0; i < it->second.size(); ++i) by_distance.emplace_back((it->second[i].first - p_M).norm(), i);
+    for (size_t i = 0; i < centres.size(); ++i) by_distance.emplace_back((centres[i] - p_M).norm(), i);
     const size_t n = std::min(by_distance.size(), static_cast<size_t>(std::max(3, o.local_keyframes)));
     std::partial_sort(by_distance.begin(), by_distance.begin() + n, by_distance.end());
     std::vector<Eigen::Vector3d> e, t;
     for (size_t k = 0; k < n; ++k) {
-      e.push_back(it->second[by_distance[k].second].first);
-      t.push_back(it->second[by_distance[k].second].second);
+      e.push_back(centres[by_distance[k].second]);
+      t.push_back(true_centres[by_distance[k].second]);
     }
     auto S = AlignUmeyama(e, t, true);
     if (!S) return std::nullopt;
@@ -125,9 +123,9 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
   for (const auto& k : map->keyframes) {
     if (k.T_W_C_truth) keyframe_truth.emplace_back(k.id, *k.T_W_C_truth);
   }
-  const VisualMap map_copy = *map;  // the relocaliser takes its own
   auto relocalizer = Relocalizer::Create(std::move(*map), shared_vocabulary, o.relocalizer);
   if (!relocalizer) return Error{o.map.string() + ": " + relocalizer.error().message};
+  const VisualMap& saved = (*relocalizer)->map();
   if (auto s = EnsureDirectory(out / "plots"); !s) return s.error();
   EventLog events;
   if (auto s = events.Open(out / "events.jsonl"); !s) return s.error();
@@ -135,7 +133,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
                {{"command", "relocalize"},
                 {"map", o.map.string()},
                 {"dataset", o.dataset_name},
-                {"map_keyframes", static_cast<int>(map_copy.keyframes.size())},
+                {"map_keyframes", static_cast<int>(saved.keyframes.size())},
                 {"submaps_placed", static_cast<int>(S_W_M.size())}});
   std::vector<QueryRecord> records;
   std::vector<double> times;
@@ -234,8 +232,8 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
   nlohmann::json m = {{"command", "relocalize"},
                       {"map", o.map.string()},
                       {"dataset", o.dataset_name},
-                      {"map_keyframes", static_cast<int>(map_copy.keyframes.size())},
-                      {"map_submaps", static_cast<int>(map_copy.submaps.size())},
+                      {"map_keyframes", static_cast<int>(saved.keyframes.size())},
+                      {"map_submaps", static_cast<int>(saved.submaps.size())},
                       {"submaps_placed", static_cast<int>(S_W_M.size())},
                       {"submap_alignment_rmse_m", alignment_rmse},
                       {"queries", n},
@@ -256,7 +254,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
                       {"ms_median", Median(times)}};
   if (auto s = WriteFileAtomically(out / "relocalization.jsonl", lines); !s) return s.error();
   if (auto s = WriteTumTrajectory(out / "trajectory.txt", located); !s) return s.error();
-  const cv::Mat plot = DrawQueries(map_copy, records, o.success_m,
+  const cv::Mat plot = DrawQueries(saved, records, o.success_m,
                                    cv::format("%s: %d/%d within %.1f m (near the map: %d/%d)", o.dataset_name.c_str(),
                                               success, n, o.success_m, near_success, near));
   std::vector<uchar> png;
