@@ -13,6 +13,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string map, dataset, camera, out, vocabulary = "models/orb_vocabulary.tnxv";
     int candidates = 10;
+    bool diagnose = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("relocalize", "Locate independent images (no prior) in a saved map");
@@ -25,6 +26,8 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
   cmd->add_option("--candidates", a->candidates, "keyframes place recognition proposes per query")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--diagnose", a->diagnose,
+                "also verify each query near the map against its truly nearest keyframes (near_verified_rate)");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
     *action = [=]() -> int {
@@ -35,6 +38,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
       o.vocabulary = a->vocabulary;
       o.relocalizer.candidates = a->candidates;
       o.dataset_name = a->dataset;
+      o.diagnose_near = a->diagnose;
       auto m = RunRelocalization(**source, o, a->out);
       if (!m) return Fail(m.error().message);
       return 0;

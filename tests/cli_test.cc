@@ -200,12 +200,17 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
     }
   }
   ASSERT_EQ(RunTenax("relocalize --map " + (dir / "map.tnx").string() + " --dataset tum:" + (dir / "self").string() +
-                     " --out " + (dir / "reloc").string()),
+                     " --diagnose --out " + (dir / "reloc").string()),
             0);
   const std::string reloc = ReadText(dir / "reloc" / "metrics.json");
   EXPECT_GE(MetricOf(reloc, "queries"), 25) << reloc;
   EXPECT_GE(MetricOf(reloc, "success_rate"), 0.7) << reloc;
   EXPECT_GE(MetricOf(reloc, "strict_success_rate"), 0.5) << reloc;
+  // Every frame of the run is near its own keyframes; place recognition proposes them, and
+  // verification against them alone (--diagnose) locates the frames too.
+  EXPECT_GE(MetricOf(reloc, "near_queries"), 25) << reloc;
+  EXPECT_GE(MetricOf(reloc, "near_retrieval_rate"), 0.7) << reloc;
+  EXPECT_GE(MetricOf(reloc, "near_verified_rate"), 0.7) << reloc;
   for (const char* f : {"relocalization.jsonl", "trajectory.txt", "events.jsonl", "plots/queries.png"}) {
     EXPECT_TRUE(fs::exists(dir / "reloc" / f)) << f;
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -32,10 +33,59 @@ double Median(std::vector<double> v) {
 struct QueryRecord {
   double t = 0.0;
   bool localized = false, scored = false, near = false;
+  bool retrieved_near = false;            // place recognition proposed a keyframe near the query
+  bool near_verified = false;             // diagnosis: verification against the near keyframes located it
   double error_m = 0.0, error_deg = 0.0;  // the submap placed locally
   double error_global_m = -1.0;           // the submap placed by all its keyframes (-1: not placed)
   Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero();
 };
+
+// The Sim(3) placing a submap in the world near p_M, from its keyframes nearest to p_M (estimated
+// poses S_M_K, true poses T_W_K). Well posed on purpose: a robot turning on the spot leaves
+// dozens of keyframes at one point, where an alignment of the centres has no scale, and a
+// corridor leaves them on a line, without roll about it; so the neighbourhood grows until the
+// true centres spread `min_spread_m` (standard deviation along their principal axis; or all are
+// used), and each keyframe adds the points one metre (in world units) along its optical axis and
+// its down axis, which fix the rotation.
+std::optional<Sim3> PlaceLocally(const std::vector<Sim3>& S_M_K, const std::vector<SE3>& T_W_K,
+                                 const Eigen::Vector3d& p_M, int nearest, double min_spread_m) {
+  std::vector<std::pair<double, size_t>> by_distance;
+  for (size_t i = 0; i < S_M_K.size(); ++i) by_distance.emplace_back((S_M_K[i].translation() - p_M).norm(), i);
+  std::sort(by_distance.begin(), by_distance.end());
+  auto spread = [&](size_t n) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < n; ++k) mean += T_W_K[by_distance[k].second].translation();
+    mean /= static_cast<double>(n);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (size_t k = 0; k < n; ++k) {
+      const Eigen::Vector3d d = T_W_K[by_distance[k].second].translation() - mean;
+      cov += d * d.transpose();
+    }
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov / n).eigenvalues();
+    return std::sqrt(std::max(0.0, ev(2)));  // ascending: the largest
+  };
+  size_t n = std::min(by_distance.size(), static_cast<size_t>(std::max(3, nearest)));
+  while (n < by_distance.size() && spread(n) < min_spread_m) n = std::min(by_distance.size(), n * 3 / 2 + 1);
+  std::vector<Eigen::Vector3d> e, t;
+  for (size_t k = 0; k < n; ++k) {
+    e.push_back(S_M_K[by_distance[k].second].translation());
+    t.push_back(T_W_K[by_distance[k].second].translation());
+  }
+  auto S = AlignUmeyama(e, t, true);
+  if (!S) return std::nullopt;
+  const double map_units_per_metre = 1.0 / S->scale();
+  for (size_t k = 0; k < n; ++k) {
+    const Sim3& S_k = S_M_K[by_distance[k].second];
+    const SE3& T_k = T_W_K[by_distance[k].second];
+    for (const Eigen::Vector3d axis : {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY()}) {
+      e.push_back(S_k.translation() + S_k.rotation() * axis * map_units_per_metre);
+      t.push_back(T_k.translation() + T_k.rotation() * axis);
+    }
+  }
+  auto S_full = AlignUmeyama(e, t, true);
+  if (!S_full) return *S;
+  return *S_full;
+}
 
 cv::Mat DrawQueries(const VisualMap& map, const std::vector<QueryRecord>& q, double success_m,
                     const std::string& title) {
@@ -82,13 +132,17 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
   auto vocabulary = Vocabulary::Load(vocabulary_path);
   if (!vocabulary) return vocabulary.error();
   auto shared_vocabulary = std::make_shared<const Vocabulary>(std::move(*vocabulary));
-  // Per submap, its keyframes with truth: estimated centres (in M) and true centres, for placing
-  // the submap in the world, as a whole and locally.
+  // Per submap, its keyframes with truth: estimated poses (in M) and true poses, for placing the
+  // submap in the world, as a whole and locally.
   std::map<int, std::vector<Eigen::Vector3d>> est, truth;
+  std::map<int, std::vector<Sim3>> est_pose;
+  std::map<int, std::vector<SE3>> true_pose;
   for (const auto& k : map->keyframes) {
     if (!k.T_W_C_truth) continue;
     est[k.submap].push_back(k.S_M_K.translation());
     truth[k.submap].push_back(k.T_W_C_truth->translation());
+    est_pose[k.submap].push_back(k.S_M_K);
+    true_pose[k.submap].push_back(*k.T_W_C_truth);
   }
   std::map<int, Sim3> S_W_M;
   nlohmann::json alignment_rmse = nlohmann::json::object();
@@ -99,25 +153,12 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
       alignment_rmse[std::to_string(submap)] = AlignedRmse(e, truth[submap], *S);
     }
   }
-  // The submap placed in the world by its `local_keyframes` keyframes nearest to p_M: the error
-  // of a located query then measures the relocalisation, not the map's drift far away.
+  // The submap placed in the world by its keyframes nearest to p_M: the error of a located query
+  // then measures the relocalisation, not the map's drift far away.
   auto place_locally = [&](int submap, const Eigen::Vector3d& p_M) -> std::optional<Sim3> {
-    auto it = est.find(submap);
-    if (it == est.end() || it->second.size() < 3) return std::nullopt;
-    const std::vector<Eigen::Vector3d>& centres = it->second;
-    const std::vector<Eigen::Vector3d>& true_centres = truth.at(submap);
-    std::vector<std::pair<double, size_t>> by_distance;
-    for (size_t i = 0; i < centres.size(); ++i) by_distance.emplace_back((centres[i] - p_M).norm(), i);
-    const size_t n = std::min(by_distance.size(), static_cast<size_t>(std::max(3, o.local_keyframes)));
-    std::partial_sort(by_distance.begin(), by_distance.begin() + n, by_distance.end());
-    std::vector<Eigen::Vector3d> e, t;
-    for (size_t k = 0; k < n; ++k) {
-      e.push_back(centres[by_distance[k].second]);
-      t.push_back(true_centres[by_distance[k].second]);
-    }
-    auto S = AlignUmeyama(e, t, true);
-    if (!S) return std::nullopt;
-    return *S;
+    auto it = est_pose.find(submap);
+    if (it == est_pose.end() || it->second.size() < 3) return std::nullopt;
+    return PlaceLocally(it->second, true_pose.at(submap), p_M, o.local_keyframes, o.local_spread_m);
   };
   std::vector<std::pair<int, SE3>> keyframe_truth;
   for (const auto& k : map->keyframes) {
@@ -164,18 +205,40 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     j["tried"] = tried;  // [keyframe, place score, matches, inliers, why not verified]
     if (f.T_W_C && !f.gt_position_only) {
       q.truth = f.T_W_C->translation();
-      double best = 1e9;
+      std::vector<std::pair<double, int>> near_keyframes;  // (distance in near units, id)
       for (const auto& [id, k] : keyframe_truth) {
         const double d = (k.translation() - q.truth).norm(), a = AngleDeg(k.rotation(), f.T_W_C->rotation());
         if (d <= o.near_distance_m && a <= o.near_angle_deg) {
-          q.near = true;
-          if (d / o.near_distance_m + a / o.near_angle_deg < best) {
-            best = d / o.near_distance_m + a / o.near_angle_deg;
-            j["nearest_keyframe"] = id;
+          near_keyframes.emplace_back(d / o.near_distance_m + a / o.near_angle_deg, id);
+        }
+      }
+      std::sort(near_keyframes.begin(), near_keyframes.end());
+      q.near = !near_keyframes.empty();
+      j["near"] = q.near;
+      if (q.near) {
+        j["nearest_keyframe"] = near_keyframes.front().second;
+        for (const auto& c : r.tried) {
+          for (const auto& [score, id] : near_keyframes) q.retrieved_near = q.retrieved_near || c.keyframe == id;
+        }
+        j["retrieved_near"] = q.retrieved_near;
+      }
+      if (q.near && o.diagnose_near) {
+        std::vector<int> ids;
+        for (size_t i = 0; i < near_keyframes.size() && static_cast<int>(i) < o.relocalizer.candidates; ++i) {
+          ids.push_back(near_keyframes[i].second);
+        }
+        const RelocalizationResult d = (*relocalizer)->LocateAmong(gray, ids);
+        nlohmann::json dt = nlohmann::json::array();
+        for (const auto& c : d.tried) dt.push_back({c.keyframe, c.matches, c.inliers, c.reason});
+        j["near_verification"] = {{"localized", d.localized}, {"reason", d.reason}, {"tried", dt}};
+        if (d.localized) {
+          if (auto S_local = place_locally(d.submap, d.S_M_C.translation())) {
+            const double e = ((*S_local * d.S_M_C).translation() - q.truth).norm();
+            j["near_verification"]["error_m"] = e;
+            q.near_verified = e < o.success_m;
           }
         }
       }
-      j["near"] = q.near;
     }
     if (r.localized) {
       j["submap"] = r.submap;
@@ -209,6 +272,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     if (o.progress) progress.Update(cv::format("query %d/%d", static_cast<int>(records.size()), total));
   }
   int localized = 0, success = 0, strict = 0, near = 0, near_success = 0, near_strict = 0, scored = 0, global = 0;
+  int retrieved_near = 0, near_verified = 0;
   std::vector<double> errors;
   for (const QueryRecord& q : records) {
     localized += q.localized;
@@ -220,6 +284,8 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     near += q.near;
     near_success += q.near && ok;
     near_strict += q.near && ok_strict;
+    retrieved_near += q.retrieved_near;
+    near_verified += q.near_verified;
     if (q.scored) errors.push_back(q.error_m);
     global += q.error_global_m >= 0.0 && q.error_global_m < o.success_m;
   }
@@ -246,12 +312,14 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
                       {"near_queries", near},
                       {"success_rate_near", rate(near_success, near)},
                       {"strict_success_rate_near", rate(near_strict, near)},
+                      {"near_retrieval_rate", rate(retrieved_near, near)},
                       {"success_m", o.success_m},
                       {"near_distance_m", o.near_distance_m},
                       {"near_angle_deg", o.near_angle_deg},
                       {"error_m_median", errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(Median(errors))},
                       {"ms_mean", n > 0 ? sum_ms / n : 0.0},
                       {"ms_median", Median(times)}};
+  if (o.diagnose_near) m["near_verified_rate"] = rate(near_verified, near);
   if (auto s = WriteFileAtomically(out / "relocalization.jsonl", lines); !s) return s.error();
   if (auto s = WriteTumTrajectory(out / "trajectory.txt", located); !s) return s.error();
   const cv::Mat plot = DrawQueries(saved, records, o.success_m,

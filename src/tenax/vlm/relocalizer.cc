@@ -130,7 +130,13 @@ KeyframeView Relocalizer::LocalMap(size_t i) const {
   return local;
 }
 
-RelocalizationResult Relocalizer::Locate(const cv::Mat& gray) const {
+RelocalizationResult Relocalizer::Locate(const cv::Mat& gray) const { return Verify(gray, nullptr); }
+
+RelocalizationResult Relocalizer::LocateAmong(const cv::Mat& gray, const std::vector<int>& keyframes) const {
+  return Verify(gray, &keyframes);
+}
+
+RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<int>* given) const {
   const auto t0 = std::chrono::steady_clock::now();
   RelocalizationResult out;
   auto done = [&](std::string reason) {
@@ -150,7 +156,14 @@ RelocalizationResult Relocalizer::Locate(const cv::Mat& gray) const {
   query.descriptors = f.descriptors;
   query.point_of_feature.assign(f.keypoints.size(), -1);
   query.p_C.assign(f.keypoints.size(), Eigen::Vector3d::Zero());
-  const std::vector<PlaceMatch> hits = database_.Query(vocabulary_->Transform(f.descriptors), o_.candidates);
+  std::vector<PlaceMatch> hits;
+  if (given) {
+    for (int id : *given) {
+      if (index_.count(id)) hits.push_back({id, 0.0});
+    }
+  } else {
+    hits = database_.Query(vocabulary_->Transform(f.descriptors), o_.candidates);
+  }
   out.candidates = static_cast<int>(hits.size());
   Constraint best;
   size_t best_view = 0;

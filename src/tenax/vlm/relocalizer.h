@@ -73,11 +73,16 @@ class Relocalizer {
   static Result<std::unique_ptr<Relocalizer>> Create(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary,
                                                      RelocalizerOptions options);
   RelocalizationResult Locate(const cv::Mat& gray) const;
+  // The same verification against the given keyframes (ids; unknown ones skipped) instead of
+  // place recognition's proposals: relocalisation with a prior (the keyframes near a rough
+  // pose), or a diagnosis of whether a failure is recognition's or verification's.
+  RelocalizationResult LocateAmong(const cv::Mat& gray, const std::vector<int>& keyframes) const;
   const VisualMap& map() const { return map_; }
 
  private:
   Relocalizer(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary, RelocalizerOptions options);
   KeyframeView LocalMap(size_t keyframe_index) const;
+  RelocalizationResult Verify(const cv::Mat& gray, const std::vector<int>* keyframes) const;  // null: recognition
 
   VisualMap map_;
   std::shared_ptr<const Vocabulary> vocabulary_;
