@@ -89,4 +89,59 @@ Result<GroundScale> EstimateGroundScale(const std::vector<Eigen::Vector3d>& g, c
   return r;
 }
 
+Result<GroundScale> EstimateGroundOffsetScale(const std::vector<Eigen::Vector3d>& g,
+                                              const std::vector<Eigen::Vector3d>& centres, double camera_height_m,
+                                              const Eigen::Vector3d& normal, int min_points,
+                                              double max_relative_error) {
+  if (!(camera_height_m > 0)) return Error{"ground scale: camera height unknown"};
+  if (static_cast<int>(g.size()) < min_points) {
+    return Error{"ground scale: " + std::to_string(g.size()) + " floor points, need " + std::to_string(min_points)};
+  }
+  if (centres.empty()) return Error{"ground scale: no keyframes"};
+  if (!(normal.norm() > 0)) return Error{"ground scale: no floor normal"};
+  Eigen::Vector3d n = normal.normalized();
+  std::vector<double> offsets, above;
+  for (const auto& p : g) offsets.push_back(n.dot(p));
+  for (const auto& c : centres) above.push_back(n.dot(c));
+  double floor = Median(offsets);
+  double camera = Median(above);
+  if (camera < floor) {  // the normal points down: turn it up (towards the cameras)
+    n = -n;
+    for (double& o : offsets) o = -o;
+    for (double& a : above) a = -a;
+    floor = -floor, camera = -camera;
+  }
+  const double height0 = camera - floor;
+  if (!(height0 > 0)) return Error{"ground scale: the cameras lie on the floor"};
+  std::vector<double> in;
+  for (double o : offsets) {
+    if (std::abs(o - floor) < 0.2 * height0) in.push_back(o);
+  }
+  if (in.size() < 0.6 * static_cast<double>(g.size()) || static_cast<int>(in.size()) < min_points / 2) {
+    return Error{"ground scale: only " + std::to_string(in.size()) + " of " + std::to_string(g.size()) +
+                 " floor points lie on one plane across the known normal"};
+  }
+  double mean = 0.0;
+  for (double o : in) mean += o;
+  mean /= static_cast<double>(in.size());
+  double var = 0.0;
+  for (double o : in) var += (o - mean) * (o - mean);
+  const double stderr_offset = std::sqrt(var / (in.size() - 1) / in.size());
+  std::vector<double> h;
+  for (double a : above) {
+    if (a - mean <= 0) return Error{"ground scale: the keyframes are on both sides of the floor"};
+    h.push_back(a - mean);
+  }
+  GroundScale r;
+  r.height_map = Median(h);
+  r.scale = camera_height_m / r.height_map;
+  r.plane = {n.x(), n.y(), n.z(), -mean};
+  r.inliers = static_cast<int>(in.size());
+  r.relative_error = stderr_offset / r.height_map;
+  if (r.relative_error > max_relative_error) {
+    return Error{"ground scale: uncertain (standard error " + std::to_string(100.0 * r.relative_error) + " %)"};
+  }
+  return r;
+}
+
 }  // namespace tenax
