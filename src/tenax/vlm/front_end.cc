@@ -135,7 +135,6 @@ void FrontEnd::Reset() {
   initialized_ = false;
   have_velocity_ = false;
   metric_ = false;
-  young_fits_ = 0;  // the floor's normal in the camera frame stays known: the camera did not move on the robot
   have_reference_ = false;
   keyframes_since_scale_ = 0;
 }
@@ -765,8 +764,8 @@ void FrontEnd::Finish() {
 }
 
 void FrontEnd::HandOver(bool all) {
-  // A map whose scale is not known yet, or still young, may be rescaled as a whole.
-  if (!all && o_.camera_height_m > 0 && (!metric_ || young_fits_ < o_.scale_young_fits)) return;
+  // A metric map whose scale is not known yet may still be rescaled as a whole.
+  if (!all && o_.camera_height_m > 0 && !metric_) return;
   const std::vector<int> latest = map_.LatestKeyframes(std::max(o_.local_ba_keyframes, o_.scale_keyframes) + 1);
   const std::set<int> moving(latest.begin(), latest.end());
   int previous = -1;
@@ -968,25 +967,21 @@ void FrontEnd::DropBadTracks() {
 
 bool FrontEnd::UpdateScale() {
   if (!(o_.camera_height_m > 0)) return false;
-  // A young map — its first scale_young_fits estimates — is measured whole at every keyframe and
-  // scaled all at once: the first estimates rest on a few, poorly triangulated floor points, and
-  // the later ones on more. Then drift is corrected every scale_every keyframes, locally:
-  // monocular scale drifts slowly, so the old part of a metric map stays right and only the
-  // latest keyframes are off. Their scale is seen in the floor points made since the oldest of
-  // them (points triangulated at the drifted scale lie s times too far below the cameras); the
-  // correction scales those keyframes and points about the oldest one's centre, so the
-  // trajectory stays continuous there.
-  const bool whole = !metric_ || young_fits_ < o_.scale_young_fits;
-  if (!whole && keyframes_since_scale_ < o_.scale_every) return false;
+  // Until the map is metric, try at every keyframe with the whole (young) map, and scale it all.
+  // Then correct drift every scale_every keyframes, locally: monocular scale drifts slowly, so the
+  // old part of a metric map stays right and only the latest keyframes are off. Their scale is
+  // seen in the floor points made since the oldest of them (points triangulated at the drifted
+  // scale lie s times too far below the cameras); the correction scales those keyframes and
+  // points about the oldest one's centre, so the trajectory stays continuous there.
+  if (metric_ && keyframes_since_scale_ < o_.scale_every) return false;
   keyframes_since_scale_ = 0;
   // Only keyframes since the last relocalisation: the correction scales about the oldest of them,
   // and one from before the gap (anywhere in the map) would carry the new ones far away.
   std::vector<int> recent = map_.LatestKeyframes(o_.scale_keyframes);
   recent.erase(std::remove_if(recent.begin(), recent.end(), [&](int k) { return k < relocalized_from_keyframe_; }),
                recent.end());
-  if (recent.empty() || (!whole && recent.size() < 2)) return false;
-  if (whole && metric_) ++young_fits_;  // attempts count: a young map is handed over after them
-  const int pivot = whole ? map_.keyframes().begin()->first : recent.back();
+  if (recent.empty() || (metric_ && recent.size() < 2)) return false;
+  const int pivot = metric_ ? recent.back() : map_.keyframes().begin()->first;
   auto first_seen = [](const MapPoint& p) {
     int k = std::numeric_limits<int>::max();
     for (const auto& o : p.observations) k = std::min(k, o.keyframe);
@@ -1000,42 +995,16 @@ bool FrontEnd::UpdateScale() {
     if (p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
   }
   for (int k : recent) centres.push_back(map_.keyframe(k)->T_C_W.Inverse().translation());
-  // Once the floor's normal is known it is not fitted again but carried by the cameras: the
-  // camera is rigid on the robot, so the normal is fixed in the camera frame, and the latest
-  // keyframes' orientations give it in the map frame (rotation drift included) — for the
-  // corrections and for the young maps of later submaps.
-  Result<GroundScale> s = Error{"no estimate"};
-  if (!floor_normal_known_) {
-    s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
-    if (s) {
-      floor_normal_C_ = Eigen::Vector3d::Zero();
-      for (int k : recent) floor_normal_C_ += map_.keyframe(k)->T_C_W.rotation() * s->plane.head<3>();
-      floor_normal_C_.normalize();
-    }
-  } else {
-    Eigen::Vector3d n_W = Eigen::Vector3d::Zero();
-    for (int k : recent) n_W += map_.keyframe(k)->T_C_W.rotation().inverse() * floor_normal_C_;
-    s = EstimateGroundOffsetScale(ground, centres, o_.camera_height_m, n_W, o_.min_ground_points,
-                                  o_.scale_max_relative_error);
-  }
-  if (metric_ && young_fits_ >= o_.scale_young_fits) floor_normal_known_ = true;
+  auto s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
   if (!s) return false;
   std::vector<int> renewed;  // keyframes whose snapshots must be seen in the new units
-  if (whole) {
-    if (!metric_) young_fits_ = 1;
+  if (!metric_) {
     map_.Scale(s->scale);
     T_C_W_last_ = SE3(T_C_W_last_.rotation(), T_C_W_last_.translation() * s->scale);
     for (const auto& [id, kf] : map_.keyframes()) renewed.push_back(id);
   } else {
-    // A metric map is corrected only when the latest part drifted by more than 2 %; a step beyond
-    // scale_max_step is not drift over a few keyframes but a bad measurement (counted). The
-    // windows overlap (scale_keyframes against scale_every), so each correction is damped.
+    // A metric map is corrected only when the latest part drifted by more than 2 %.
     if (std::abs(s->scale - 1.0) < 0.02) return false;
-    if (s->scale > o_.scale_max_step || s->scale < 1.0 / o_.scale_max_step) {
-      ++stats_.rescales_rejected;
-      return false;
-    }
-    s->scale = std::pow(s->scale, o_.scale_damping);
     const Eigen::Vector3d c = map_.keyframe(pivot)->T_C_W.Inverse().translation();
     auto rescale_pose = [&](const SE3& T_C_W) {
       const Eigen::Vector3d centre = c + s->scale * (T_C_W.Inverse().translation() - c);
@@ -1059,7 +1028,7 @@ bool FrontEnd::UpdateScale() {
   std::set<int> rescaled;
   for (int k : renewed) {
     if (views_.count(k)) views_[k] = MakeView(*map_.keyframe(k));
-    if (whole || k != pivot) rescaled.insert(k);
+    if (!(metric_ && k == pivot)) rescaled.insert(k);
   }
   for (int k : rescaled) {
     auto [it, fresh] = unit_factor_.emplace(k, 1.0);

@@ -97,12 +97,6 @@ struct FrontEndOptions {
   int min_ground_points = 40;
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
-  // Corrections of a metric map: refused when the scale's standard error exceeds this or the
-  // step exceeds scale_max_step (or its inverse); applied as scale^scale_damping.
-  int scale_young_fits = 10;  // whole-map estimates of a new map before it is only corrected locally
-  double scale_max_relative_error = 0.03;
-  double scale_max_step = 3.0;
-  double scale_damping = 1.0;
   // Frames darker / brighter than these means, or with less texture (grey-level standard
   // deviation), are marked lost at once. Of the others, those whose spread is below
   // stretch_below_stddev (night, under-exposure) are stretched linearly to stretch_target_stddev
@@ -157,7 +151,6 @@ struct FrontEndStats {
   int relocalizations = 0, relocalization_attempts = 0;
   int late_frames = 0;  // frames localised afterwards in a map that was initialising
   int rescales = 0;
-  int rescales_rejected = 0;  // corrections refused as implausible steps
   double last_scale_factor = 1.0;
 };
 
@@ -294,9 +287,6 @@ class FrontEnd {
   int tracked_at_last_kf_ = 0;
   int frame_index_ = 0;
   bool metric_ = false;
-  int young_fits_ = 0;  // whole-map scale estimates of this map so far
-  bool floor_normal_known_ = false;
-  Eigen::Vector3d floor_normal_C_ = Eigen::Vector3d::Zero();  // the floor's normal in the camera frame
   int keyframes_since_scale_ = 0;
   bool lost_ = false;                  // relocalize_only: waiting to be found again
   int relocalized_from_keyframe_ = 0;  // the first keyframe made after the last relocalisation

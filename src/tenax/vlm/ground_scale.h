@@ -20,7 +20,6 @@ struct GroundScale {
   double height_map = 0.0;        // median camera height above the plane, map units
   Eigen::Vector4d plane{0, 0, 1, 0};  // n (unit) and d: n.p + d = 0, map frame
   int inliers = 0;
-  double relative_error = 0.0;  // EstimateGroundOffsetScale: the scale's standard error / scale
 };
 
 // Needs at least `min_points` floor points of which 60 % fit one plane within 2 % of the median
@@ -28,16 +27,5 @@ struct GroundScale {
 Result<GroundScale> EstimateGroundScale(const std::vector<Eigen::Vector3d>& ground_points_W,
                                         const std::vector<Eigen::Vector3d>& camera_centres_W, double camera_height_m,
                                         int min_points = 40, uint64_t seed = 1);
-
-// The same measurement when the floor's normal is known (unit, map frame; its sign does not
-// matter): only the plane's offset is estimated — the median of the points' offsets along the
-// normal, then the mean of those within 20 % of the camera height of it (at least 60 % of them).
-// A plane fitted to a few square metres of floor tilts with the points' noise, and the tilt
-// moves the cameras' height above it; a normal that comes from the whole map does not. Fails
-// also when the scale's standard error (from the inliers' spread) exceeds max_relative_error.
-Result<GroundScale> EstimateGroundOffsetScale(const std::vector<Eigen::Vector3d>& ground_points_W,
-                                              const std::vector<Eigen::Vector3d>& camera_centres_W,
-                                              double camera_height_m, const Eigen::Vector3d& normal_W,
-                                              int min_points = 40, double max_relative_error = 0.03);
 
 }  // namespace tenax
