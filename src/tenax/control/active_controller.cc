@@ -12,6 +12,8 @@ const char* ControlCommand::ModeName() const {
     case Mode::kGoal: return "goal";
     case Mode::kBlocked: return "blocked";
     case Mode::kRecovery: return "recovery";
+    case Mode::kLoop:
+      return "loop";
   }
   return "?";
 }
@@ -26,6 +28,13 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   if (!(recovery_min_deg > 0 && recovery_max_deg >= recovery_min_deg)) return fail("recovery angles must satisfy 0 < min <= max");
   if (!(camera_height_m > 0.02)) return fail("camera_height_m must be positive");
   if (!(reorient_min_s >= 0 && reorient_max_s >= reorient_min_s)) return fail("need 0 <= reorient_min_s <= reorient_max_s");
+  if (!(loop_min_s >= 0 && loop_max_s >= loop_min_s)) return fail("need 0 <= loop_min_s <= loop_max_s");
+  if (loop_max_s > 0 && !(loop_radius_m > 0 && loop_speed > 0 && loop_speed <= v_max)) {
+    return fail("look-around loops need loop_radius_m > 0 and 0 < loop_speed <= v_max");
+  }
+  if (!(loop_keep_free_m >= 0 && loop_free_ahead_m >= loop_keep_free_m)) {
+    return fail("need 0 <= loop_keep_free_m <= loop_free_ahead_m");
+  }
   if (!(camera_pitch_deg > 0 && camera_pitch_deg < 80)) return fail("camera_pitch_deg must be in (0, 80): the floor must be seen");
   if (!(min_obstacle_height_m >= 0 && min_obstacle_height_m < camera_height_m)) {
     return fail("min_obstacle_height_m must be in [0, camera_height_m)");
@@ -82,6 +91,12 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("recovery_max_deg", &o->recovery_max_deg);
   f.Get("reorient_min_s", &o->reorient_min_s);
   f.Get("reorient_max_s", &o->reorient_max_s);
+  f.Get("loop_min_s", &o->loop_min_s);
+  f.Get("loop_max_s", &o->loop_max_s);
+  f.Get("loop_radius_m", &o->loop_radius_m);
+  f.Get("loop_speed", &o->loop_speed);
+  f.Get("loop_free_ahead_m", &o->loop_free_ahead_m);
+  f.Get("loop_keep_free_m", &o->loop_keep_free_m);
   f.Get("stuck_window_s", &o->stuck_window_s);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
@@ -260,6 +275,45 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       reorient_after_ = -1.0;
     }
   }
+  // A look-around loop (see the options): begun after a random spell of goal driving with room
+  // ahead, driven as one circle, given up for any turn, a lost goal or a closing way.
+  if (o_.loop_max_s > 0.0 && loop_left_ <= 0.0 && recovery_left_ <= 0.0 && c.plan.has_goal) {
+    if (loop_after_ < 0.0) {
+      std::uniform_real_distribution<double> spell(o_.loop_min_s, o_.loop_max_s);
+      loop_after_ = spell(rng_);
+    }
+    if (loop_time_ >= loop_after_ && c.free_ahead >= o_.loop_free_ahead_m) {
+      std::bernoulli_distribution left(0.5);
+      loop_left_ = 2.0 * M_PI;
+      loop_sign_ = left(rng_) ? 1.0 : -1.0;
+      loop_time_ = 0.0;
+      loop_after_ = -1.0;
+      ++loops_;
+      c.loop_started = true;
+    }
+  }
+  if (loop_left_ > 0.0) {
+    const double v = o_.loop_speed;
+    const double omega = loop_sign_ * std::min(v / o_.loop_radius_m, omega_cap);
+    const bool free =
+        !o_.use_memory || memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m);
+    if (recovery_left_ > 0.0 || !c.plan.has_goal || c.free_ahead < o_.loop_keep_free_m || !free) {
+      loop_left_ = 0.0;
+      ++loops_abandoned_;
+      c.loop_abandoned = true;
+    } else {
+      loop_left_ -= std::abs(omega) * dt;
+      c.mode = ControlCommand::Mode::kLoop;
+      c.v = v;
+      c.omega = omega;
+      have_last_error_ = false;
+      integral_ = 0.0;
+      c.memory_nearest = memory_.NearestDistance();
+      last_v_ = c.v;
+      last_omega_ = c.omega;
+      return c;
+    }
+  }
   if (recovery_left_ > 0.0) {
     const bool turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead_m;
     if (reorienting_ || !turned_so_far_ok || recovery_left_ > M_PI) {
@@ -319,7 +373,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     c.memory_stop = true;
     if (std::abs(omega) < 0.3) omega = (error >= 0 ? 1.0 : -1.0) * std::min(o_.blocked_turn_rate, omega_cap);
   }
-  if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt;
+  if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt;
   c.memory_nearest = memory_.NearestDistance();
   c.v = v;
   c.omega = omega;

@@ -74,6 +74,21 @@ struct ActiveControllerOptions {
   // 0 disables.
   double reorient_min_s = 40.0;
   double reorient_max_s = 120.0;
+  // Beyond the paper: look-around loops. After a random spell of goal driving, uniform in
+  // [loop_min_s, loop_max_s] (seeded), and once at least loop_free_ahead_m of corridor is free
+  // ahead, the robot drives one whole circle of radius loop_radius_m at loop_speed, to a random
+  // side. It sees the place from every heading while moving (parallax for monocular tracking,
+  // which a turn on the spot lacks): what the termination condition's distribution test
+  // (Eq. 3-4) asks of every cell, and what relocalisation from any direction needs. A loop is
+  // given up when the goal is lost, the corridor ahead is shorter than loop_keep_free_m (the
+  // circle stays within its diameter; the blind zone below the camera is the obstacle memory's)
+  // or the arc meets a remembered obstacle. loop_max_s 0 disables.
+  double loop_min_s = 10.0;
+  double loop_max_s = 30.0;
+  double loop_radius_m = 0.35;
+  double loop_speed = 0.12;
+  double loop_free_ahead_m = 1.2;
+  double loop_keep_free_m = 0.6;
   // Stuck: over the last stuck_window_s the robot went less than 5 cm and its heading moved less
   // than 90 deg net (dithering between "blocked" and "held by the memory", turning left and right
   // in turn). It then turns whole by a random angle (90-270 deg) to look elsewhere. 0 disables.
@@ -90,7 +105,7 @@ struct ActiveControllerOptions {
 void ReadActiveControllerOptions(YamlFields& fields, ActiveControllerOptions* options);
 
 struct ControlCommand {
-  enum class Mode { kGoal, kBlocked, kRecovery } mode = Mode::kGoal;
+  enum class Mode { kGoal, kBlocked, kRecovery, kLoop } mode = Mode::kGoal;
   double v = 0.0;        // m/s
   double omega = 0.0;    // rad/s, positive = left
   double bearing = 0.0;  // the goal's bearing, rad, positive = left
@@ -99,6 +114,8 @@ struct ControlCommand {
   bool recovery_started = false;  // a new recovery began at this step
   bool reorient_started = false;  // a random re-orientation began at this step
   bool stuck_turn_started = false; // a turn out of a stuck spell began at this step
+  bool loop_started = false;       // a look-around loop began at this step
+  bool loop_abandoned = false;     // the loop under way was given up at this step
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
@@ -116,6 +133,8 @@ class ActiveController {
   int recoveries() const { return recoveries_; }
   int reorientations() const { return reorientations_; }
   int stuck_turns() const { return stuck_turns_; }
+  int loops() const { return loops_; }                      // look-around loops begun
+  int loops_abandoned() const { return loops_abandoned_; }  // of them, given up
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
   // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
@@ -161,6 +180,11 @@ class ActiveController {
   double reorient_after_ = -1.0; // the current random interval (< 0: not drawn yet)
   bool reorienting_ = false;     // the turn under way is a re-orientation (turned whole)
   int stuck_turns_ = 0;
+  double loop_left_ = 0.0;  // radians of the look-around loop still to drive
+  double loop_sign_ = 1.0;
+  double loop_time_ = 0.0;    // seconds driven towards goals since the last loop
+  double loop_after_ = -1.0;  // the current random interval (< 0: not drawn yet)
+  int loops_ = 0, loops_abandoned_ = 0;
   StuckDetector stuck_;
 };
 

@@ -92,6 +92,7 @@ TEST(ActiveController, ReorientsByARandomTurnAfterARandomSpellOfDriving) {
   o.use_memory = false;
   o.reorient_min_s = 10.0;
   o.reorient_max_s = 20.0;
+  o.loop_max_s = 0.0;
   ActiveController c(Camera(), o);
   const cv::Mat open = Floor(30);
   double t = 0.0, turned = 0.0, started_at = -1.0;
@@ -111,6 +112,52 @@ TEST(ActiveController, ReorientsByARandomTurnAfterARandomSpellOfDriving) {
   off.reorient_max_s = off.reorient_min_s = 0.0;
   ActiveController never(Camera(), off);
   for (int i = 0; i < 15 * 60; ++i) EXPECT_FALSE(never.Step(open, {}, kDt).reorient_started);
+}
+
+TEST(ActiveController, DrivesOneLookAroundLoopAfterARandomSpellAndGivesItUpWithoutGround) {
+  ActiveControllerOptions o;
+  o.use_memory = false;
+  o.reorient_max_s = o.reorient_min_s = 0.0;
+  o.loop_min_s = 5.0;
+  o.loop_max_s = 8.0;
+  o.loop_free_ahead_m = 1.0;
+  ActiveController c(Camera(), o);
+  const cv::Mat open = Floor(10);
+  ASSERT_GE(c.FreeAhead(open), o.loop_free_ahead_m);
+  double t = 0.0, started_at = -1.0, turned = 0.0, ended_at = -1.0;
+  for (int i = 0; i < 15 * 40 && ended_at < 0; ++i, t += kDt) {
+    const ControlCommand cmd = c.Step(open, {}, kDt);
+    if (cmd.loop_started) started_at = t;
+    if (cmd.mode == ControlCommand::Mode::kLoop) {
+      EXPECT_DOUBLE_EQ(cmd.v, o.loop_speed);
+      EXPECT_NEAR(std::abs(cmd.omega), o.loop_speed / o.loop_radius_m, 1e-12);
+      turned += std::abs(cmd.omega) * kDt;
+    } else if (started_at >= 0) {
+      ended_at = t;
+      EXPECT_EQ(cmd.mode, ControlCommand::Mode::kGoal);
+    }
+  }
+  EXPECT_GE(started_at, 5.0 - kDt);  // goal driving only counts
+  EXPECT_LE(started_at, 8.0 + 2 * kDt);
+  EXPECT_NEAR(turned, 2.0 * M_PI, 0.05);  // one whole circle
+  EXPECT_EQ(c.loops(), 1);
+  EXPECT_EQ(c.loops_abandoned(), 0);
+  // The next loop meets a floor that vanishes: it is given up and the recovery takes over.
+  const cv::Mat none(kH, kW, CV_8UC1, cv::Scalar(0));
+  bool abandoned = false;
+  for (int i = 0; i < 15 * 20 && !abandoned; ++i) {
+    const ControlCommand cmd = c.Step(c.loops() == 2 ? none : open, {}, kDt);
+    if (cmd.loop_abandoned) {
+      abandoned = true;
+      EXPECT_EQ(cmd.mode, ControlCommand::Mode::kRecovery);
+    }
+  }
+  EXPECT_TRUE(abandoned);
+  EXPECT_EQ(c.loops_abandoned(), 1);
+  ActiveControllerOptions off = o;
+  off.loop_max_s = off.loop_min_s = 0.0;
+  ActiveController never(Camera(), off);
+  for (int i = 0; i < 15 * 30; ++i) EXPECT_FALSE(never.Step(open, {}, kDt).loop_started);
 }
 
 TEST(ActiveController, NoGroundStartsASeededRandomRecoveryRotation) {

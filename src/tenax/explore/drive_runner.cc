@@ -88,6 +88,12 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
                                            {"x", p.x()},
                                            {"y", p.y()}});
     }
+    if (c.loop_started) events.Write(f.t, "look_around_loop", {{"x", p.x()}, {"y", p.y()}});
+    if (c.loop_abandoned) {
+      events.Write(
+          f.t, "look_around_abandoned",
+          {{"reason", "goal or way ahead lost, or a remembered obstacle on the arc"}, {"x", p.x()}, {"y", p.y()}});
+    }
     if (c.stuck_turn_started) {
       events.Write(f.t, "stuck_turn_start", {{"reason", "under 5 cm and 90 deg net motion in the stuck window"},
                                              {"x", p.x()},
@@ -171,6 +177,8 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   m["recoveries"] = controller.recoveries();
   m["reorientations"] = controller.reorientations();
   m["stuck_turns"] = controller.stuck_turns();
+  m["look_around_loops"] = controller.loops();
+  m["look_around_abandoned"] = controller.loops_abandoned();
   m["coverage_seen"] = coverage.seen_fraction();
   m["coverage_visited"] = coverage.visited_fraction();
   m["reachable_cells"] = coverage.reachable();
