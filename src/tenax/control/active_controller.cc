@@ -297,10 +297,16 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     const double omega = loop_sign_ * std::min(v / o_.loop_radius_m, omega_cap);
     const bool free =
         !o_.use_memory || memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m);
-    if (recovery_left_ > 0.0 || !c.plan.has_goal || c.free_ahead < o_.loop_keep_free_m || !free) {
+    const char* why = recovery_left_ > 0.0                 ? "turn"
+                      : !c.plan.has_goal                   ? "no goal"
+                      : c.free_ahead < o_.loop_keep_free_m ? "way ahead"
+                      : !free                              ? "remembered obstacle"
+                                                           : nullptr;
+    if (why) {
       loop_left_ = 0.0;
       ++loops_abandoned_;
       c.loop_abandoned = true;
+      c.loop_abandon_reason = why;
     } else {
       loop_left_ -= std::abs(omega) * dt;
       c.mode = ControlCommand::Mode::kLoop;

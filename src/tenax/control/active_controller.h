@@ -116,6 +116,7 @@ struct ControlCommand {
   bool stuck_turn_started = false; // a turn out of a stuck spell began at this step
   bool loop_started = false;       // a look-around loop began at this step
   bool loop_abandoned = false;     // the loop under way was given up at this step
+  const char* loop_abandon_reason = "";  // why: "turn", "no goal", "way ahead", "remembered obstacle"
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;

@@ -150,6 +150,7 @@ TEST(ActiveController, DrivesOneLookAroundLoopAfterARandomSpellAndGivesItUpWitho
     if (cmd.loop_abandoned) {
       abandoned = true;
       EXPECT_EQ(cmd.mode, ControlCommand::Mode::kRecovery);
+      EXPECT_STREQ(cmd.loop_abandon_reason, "turn");  // no ground: a recovery turn began
     }
   }
   EXPECT_TRUE(abandoned);

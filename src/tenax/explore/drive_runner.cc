@@ -90,9 +90,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     }
     if (c.loop_started) events.Write(f.t, "look_around_loop", {{"x", p.x()}, {"y", p.y()}});
     if (c.loop_abandoned) {
-      events.Write(
-          f.t, "look_around_abandoned",
-          {{"reason", "goal or way ahead lost, or a remembered obstacle on the arc"}, {"x", p.x()}, {"y", p.y()}});
+      events.Write(f.t, "look_around_abandoned", {{"reason", c.loop_abandon_reason}, {"x", p.x()}, {"y", p.y()}});
     }
     if (c.stuck_turn_started) {
       events.Write(f.t, "stuck_turn_start", {{"reason", "under 5 cm and 90 deg net motion in the stuck window"},

@@ -178,7 +178,8 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     if (c.reorient_started) events.Write(f.t, "reorient_start", {{"x", p.x()}, {"y", p.y()}});
     if (c.stuck_turn_started) events.Write(f.t, "stuck_turn_start", {{"x", p.x()}, {"y", p.y()}});
     if (c.loop_started) events.Write(f.t, "look_around_loop", {{"x", p.x()}, {"y", p.y()}});
-    if (c.loop_abandoned) events.Write(f.t, "look_around_abandoned", {{"x", p.x()}, {"y", p.y()}});
+    if (c.loop_abandoned)
+      events.Write(f.t, "look_around_abandoned", {{"reason", c.loop_abandon_reason}, {"x", p.x()}, {"y", p.y()}});
     coverage.AddView(truth.ground_mask, truth.depth_m, camera, truth.T_W_C, o.coverage_range_m);
     coverage.AddVisit(p.head<2>(), sim_options.robot.body_radius_m);
     if (frames % static_cast<int>(sim_options.camera.fps) == 1) {
