@@ -298,6 +298,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     const bool free =
         !o_.use_memory || memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m);
     const char* why = recovery_left_ > 0.0                 ? "turn"
+                      : c.weak_tracking                    ? "weak tracking"
                       : !c.plan.has_goal                   ? "no goal"
                       : c.free_ahead < o_.loop_keep_free_m ? "way ahead"
                       : !free                              ? "remembered obstacle"

@@ -80,7 +80,8 @@ struct ActiveControllerOptions {
   // side. It sees the place from every heading while moving (parallax for monocular tracking,
   // which a turn on the spot lacks): what the termination condition's distribution test
   // (Eq. 3-4) asks of every cell, and what relocalisation from any direction needs. A loop is
-  // given up when the goal is lost, the corridor ahead is shorter than loop_keep_free_m (the
+  // given up when tracking turns weak (a loop is optional; the way back to tracking is not),
+  // the goal is lost, the corridor ahead is shorter than loop_keep_free_m (the
   // circle stays within its diameter; the blind zone below the camera is the obstacle memory's)
   // or the arc meets a remembered obstacle. loop_max_s 0 disables.
   double loop_min_s = 10.0;
@@ -116,7 +117,7 @@ struct ControlCommand {
   bool stuck_turn_started = false; // a turn out of a stuck spell began at this step
   bool loop_started = false;       // a look-around loop began at this step
   bool loop_abandoned = false;     // the loop under way was given up at this step
-  const char* loop_abandon_reason = "";  // why: "turn", "no goal", "way ahead", "remembered obstacle"
+  const char* loop_abandon_reason = "";  // why: "turn", "weak tracking", "no goal", "way ahead", "remembered obstacle"
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;

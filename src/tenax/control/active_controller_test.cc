@@ -155,6 +155,16 @@ TEST(ActiveController, DrivesOneLookAroundLoopAfterARandomSpellAndGivesItUpWitho
   }
   EXPECT_TRUE(abandoned);
   EXPECT_EQ(c.loops_abandoned(), 1);
+  // And one whose tracking turns weak is given up for that.
+  ActiveController w(Camera(), o);
+  TrackingHealth weak;
+  weak.tracked_features = 10;
+  const char* why = "";
+  for (int i = 0; i < 15 * 20 && w.loops_abandoned() == 0; ++i) {
+    const ControlCommand cmd = w.Step(open, w.loops() == 1 ? weak : TrackingHealth{}, kDt);
+    if (cmd.loop_abandoned) why = cmd.loop_abandon_reason;
+  }
+  EXPECT_STREQ(why, "weak tracking");
   ActiveControllerOptions off = o;
   off.loop_max_s = off.loop_min_s = 0.0;
   ActiveController never(Camera(), off);
