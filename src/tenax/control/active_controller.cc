@@ -276,8 +276,9 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     }
   }
   // A look-around loop (see the options): begun after a random spell of goal driving with room
-  // ahead, driven as one circle, given up for any turn, a lost goal or a closing way.
-  if (o_.loop_max_s > 0.0 && loop_left_ <= 0.0 && recovery_left_ <= 0.0 && c.plan.has_goal) {
+  // ahead and tracking not weak, driven as one circle, given up for any turn, weak tracking, a
+  // lost goal, a closing way or a remembered obstacle on the arc.
+  if (o_.loop_max_s > 0.0 && loop_left_ <= 0.0 && recovery_left_ <= 0.0 && c.plan.has_goal && !c.weak_tracking) {
     if (loop_after_ < 0.0) {
       std::uniform_real_distribution<double> spell(o_.loop_min_s, o_.loop_max_s);
       loop_after_ = spell(rng_);

@@ -76,14 +76,13 @@ struct ActiveControllerOptions {
   double reorient_max_s = 120.0;
   // Beyond the paper: look-around loops. After a random spell of goal driving, uniform in
   // [loop_min_s, loop_max_s] (seeded), and once at least loop_free_ahead_m of corridor is free
-  // ahead, the robot drives one whole circle of radius loop_radius_m at loop_speed, to a random
-  // side. It sees the place from every heading while moving (parallax for monocular tracking,
-  // which a turn on the spot lacks): what the termination condition's distribution test
-  // (Eq. 3-4) asks of every cell, and what relocalisation from any direction needs. A loop is
-  // given up when tracking turns weak (a loop is optional; the way back to tracking is not),
-  // the goal is lost, the corridor ahead is shorter than loop_keep_free_m (the
-  // circle stays within its diameter; the blind zone below the camera is the obstacle memory's)
-  // or the arc meets a remembered obstacle. loop_max_s 0 disables.
+  // ahead while tracking is not weak, the robot drives one whole circle of radius loop_radius_m at loop_speed, to a
+  // random side. It sees the place from every heading while moving (parallax for monocular tracking, which a turn on
+  // the spot lacks): what the termination condition's distribution test (Eq. 3-4) asks of every cell, and what
+  // relocalisation from any direction needs. A loop is given up when tracking turns weak (a loop is optional; the way
+  // back to tracking is not), the goal is lost, the corridor ahead is shorter than loop_keep_free_m (the circle stays
+  // within its diameter; the blind zone below the camera is the obstacle memory's) or the arc meets a remembered
+  // obstacle. loop_max_s 0 disables.
   double loop_min_s = 10.0;
   double loop_max_s = 30.0;
   double loop_radius_m = 0.35;
