@@ -3,6 +3,7 @@
 #include <memory>
 #include <sstream>
 
+#include "closed_loop_args.h"
 #include "commands.h"
 #include "tenax/explore/drive_runner.h"
 #include "tenax/sim/simulator.h"
@@ -36,28 +37,19 @@ void AddDriveCommand(CLI::App& app, Action* action) {
       DriveOptions o;
       o.seconds = a->seconds;
       o.segmenter = a->segmenter;
-      o.controller.seed = a->seed;
-      if (!a->config.empty()) {
-        const auto error = ReadConfigFile(a->config, [&](YamlFields& f) {
-          ReadSimOptions(f.Child("sim"), &o.sim);
-          ReadActiveControllerOptions(f.Child("controller"), &o.controller);
-          ReadSegmenterOptions(f.Child("segmenter"), &o.segmenter_options);
-        });
-        if (error) return Fail(*error);
-        o.controller.seed = a->seed;
+      if (auto error = ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options)) {
+        return Fail(*error);
       }
+      o.controller.seed = a->seed;  // the flag over the file
       if (!a->ground_classes.empty()) {
         if (const auto error = ParseGroundClasses(a->ground_classes, &o.segmenter_options.cnn.ground_classes)) {
           return Fail(*error);
         }
       }
-      o.sim.lighting = a->lighting;
-      if (a->width > 0) o.sim.camera.width = a->width;
-      if (a->height > 0) o.sim.camera.height = a->height;
-      if (!a->faults.empty()) o.faults = a->faults;
-      auto world = ResolveWorld(a->world);
-      if (!world) return Fail(world.error().message);
-      o.world = *world;
+      if (auto error = ApplyClosedLoopFlags({a->world, a->lighting, a->faults, a->width, a->height}, &o.sim, &o.faults,
+                                            &o.world)) {
+        return Fail(*error);
+      }
       auto m = RunDrive(o, a->out);
       if (!m) return Fail(m.error().message);
       return 0;

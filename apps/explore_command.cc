@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "closed_loop_args.h"
 #include "commands.h"
 #include "tenax/explore/explore_runner.h"
 #include "tenax/sim/simulator.h"
@@ -55,21 +56,13 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.realtime = a->realtime;
       o.queries = a->queries;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
-      if (!a->config.empty()) {
-        const auto error = ReadConfigFile(a->config, [&](YamlFields& f) {
-          ReadSimOptions(f.Child("sim"), &o.sim);
-          ReadActiveControllerOptions(f.Child("controller"), &o.controller);
-          ReadSegmenterOptions(f.Child("segmenter"), &o.segmenter_options);
-        });
-        if (error) return Fail(*error);
+      if (auto error = ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options)) {
+        return Fail(*error);
       }
-      o.sim.lighting = a->lighting;
-      if (a->width > 0) o.sim.camera.width = a->width;
-      if (a->height > 0) o.sim.camera.height = a->height;
-      if (!a->faults.empty()) o.faults = a->faults;
-      auto world = ResolveWorld(a->world);
-      if (!world) return Fail(world.error().message);
-      o.world = *world;
+      if (auto error = ApplyClosedLoopFlags({a->world, a->lighting, a->faults, a->width, a->height}, &o.sim, &o.faults,
+                                            &o.world)) {
+        return Fail(*error);
+      }
       auto m = RunExplore(o, a->out);
       if (!m) return Fail(m.error().message);
       return 0;

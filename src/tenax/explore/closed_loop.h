@@ -10,6 +10,10 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "tenax/common/event_log.h"
 #include "tenax/common/result.h"
 #include "tenax/control/active_controller.h"
 #include "tenax/control/ground_segmenter.h"
@@ -31,5 +35,13 @@ Result<ClosedLoopParts> MakeClosedLoopParts(const std::filesystem::path& world, 
 
 // `controller` with the camera's mounting and the robot's radius from the simulator's options.
 ActiveControllerOptions MountedController(ActiveControllerOptions controller, const SimOptions& sim);
+
+// The controller's behaviour counts as metrics: recoveries, reorientations, stuck_turns,
+// look_around_loops, look_around_abandoned.
+void AddControllerCounts(const ActiveController& controller, nlohmann::json* metrics);
+
+// The look-around loop events of one control step (look_around_loop, look_around_abandoned
+// with its reason), at the robot's true position p_W.
+void WriteLookAroundEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p_W);
 
 }  // namespace tenax

@@ -88,10 +88,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
                                            {"x", p.x()},
                                            {"y", p.y()}});
     }
-    if (c.loop_started) events.Write(f.t, "look_around_loop", {{"x", p.x()}, {"y", p.y()}});
-    if (c.loop_abandoned) {
-      events.Write(f.t, "look_around_abandoned", {{"reason", c.loop_abandon_reason}, {"x", p.x()}, {"y", p.y()}});
-    }
+    WriteLookAroundEvents(events, f.t, c, p);
     if (c.stuck_turn_started) {
       events.Write(f.t, "stuck_turn_start", {{"reason", "under 5 cm and 90 deg net motion in the stuck window"},
                                              {"x", p.x()},
@@ -172,11 +169,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   m["memory_stop_fraction"] = frames ? static_cast<double>(memory_stops) / frames : 0.0;
   m["translating_fraction"] = frames ? static_cast<double>(translating) / frames : 0.0;
   m["distance_m"] = distance;
-  m["recoveries"] = controller.recoveries();
-  m["reorientations"] = controller.reorientations();
-  m["stuck_turns"] = controller.stuck_turns();
-  m["look_around_loops"] = controller.loops();
-  m["look_around_abandoned"] = controller.loops_abandoned();
+  AddControllerCounts(controller, &m);
   m["coverage_seen"] = coverage.seen_fraction();
   m["coverage_visited"] = coverage.visited_fraction();
   m["reachable_cells"] = coverage.reachable();

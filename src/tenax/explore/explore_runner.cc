@@ -177,9 +177,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     }
     if (c.reorient_started) events.Write(f.t, "reorient_start", {{"x", p.x()}, {"y", p.y()}});
     if (c.stuck_turn_started) events.Write(f.t, "stuck_turn_start", {{"x", p.x()}, {"y", p.y()}});
-    if (c.loop_started) events.Write(f.t, "look_around_loop", {{"x", p.x()}, {"y", p.y()}});
-    if (c.loop_abandoned)
-      events.Write(f.t, "look_around_abandoned", {{"reason", c.loop_abandon_reason}, {"x", p.x()}, {"y", p.y()}});
+    WriteLookAroundEvents(events, f.t, c, p);
     coverage.AddView(truth.ground_mask, truth.depth_m, camera, truth.T_W_C, o.coverage_range_m);
     coverage.AddVisit(p.head<2>(), sim_options.robot.body_radius_m);
     if (frames % static_cast<int>(sim_options.camera.fps) == 1) {
@@ -218,11 +216,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   m["realtime_factor"] = s.time() / std::max(wall, 1e-9);
   m["control_frames"] = frames;
   m["collisions"] = s.collisions();
-  m["recoveries"] = controller.recoveries();
-  m["reorientations"] = controller.reorientations();
-  m["stuck_turns"] = controller.stuck_turns();
-  m["look_around_loops"] = controller.loops();
-  m["look_around_abandoned"] = controller.loops_abandoned();
+  AddControllerCounts(controller, &m);
   m["weak_tracking_control_frames"] = weak_frames;
   m["distance_m"] = source.DrivenDistance();
   m["coverage_seen"] = coverage.seen_fraction();

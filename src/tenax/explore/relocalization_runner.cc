@@ -134,23 +134,25 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
   auto shared_vocabulary = std::make_shared<const Vocabulary>(std::move(*vocabulary));
   // Per submap, its keyframes with truth: estimated poses (in M) and true poses, for placing the
   // submap in the world, as a whole and locally.
-  std::map<int, std::vector<Eigen::Vector3d>> est, truth;
   std::map<int, std::vector<Sim3>> est_pose;
   std::map<int, std::vector<SE3>> true_pose;
   for (const auto& k : map->keyframes) {
     if (!k.T_W_C_truth) continue;
-    est[k.submap].push_back(k.S_M_K.translation());
-    truth[k.submap].push_back(k.T_W_C_truth->translation());
     est_pose[k.submap].push_back(k.S_M_K);
     true_pose[k.submap].push_back(*k.T_W_C_truth);
   }
   std::map<int, Sim3> S_W_M;
   nlohmann::json alignment_rmse = nlohmann::json::object();
-  for (const auto& [submap, e] : est) {
-    if (e.size() < 3) continue;
-    if (auto S = AlignUmeyama(e, truth[submap], true)) {
+  for (const auto& [submap, poses] : est_pose) {
+    if (poses.size() < 3) continue;
+    std::vector<Eigen::Vector3d> e, t;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      e.push_back(poses[i].translation());
+      t.push_back(true_pose.at(submap)[i].translation());
+    }
+    if (auto S = AlignUmeyama(e, t, true)) {
       S_W_M[submap] = *S;
-      alignment_rmse[std::to_string(submap)] = AlignedRmse(e, truth[submap], *S);
+      alignment_rmse[std::to_string(submap)] = AlignedRmse(e, t, *S);
     }
   }
   // The submap placed in the world by its keyframes nearest to p_M: the error of a located query
