@@ -14,6 +14,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
     std::string map, dataset, camera, out, vocabulary = "models/orb_vocabulary.tnxv";
     int candidates = 10;
     bool diagnose = false;
+    std::string ground_robot_prior = "auto";
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("relocalize", "Locate independent images (no prior) in a saved map");
@@ -26,6 +27,11 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
   cmd->add_option("--candidates", a->candidates, "keyframes place recognition proposes per query")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--ground-robot-prior", a->ground_robot_prior,
+                  "auto: when the map's keyframes moved as a ground robot does, verify candidates over heading and "
+                  "floor position (two-point RANSAC) and require level poses; off: the general 6-DoF verification")
+      ->check(CLI::IsMember({"auto", "off"}))
+      ->capture_default_str();
   cmd->add_flag("--diagnose", a->diagnose,
                 "also verify each query near the map against its truly nearest keyframes (near_verified_rate)");
   cmd->add_option("--out", a->out, "output folder")->required();
@@ -37,6 +43,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
       o.map = a->map;
       o.vocabulary = a->vocabulary;
       o.relocalizer.candidates = a->candidates;
+      o.relocalizer.ground_robot_prior = a->ground_robot_prior == "auto";
       o.dataset_name = a->dataset;
       o.diagnose_near = a->diagnose;
       auto m = RunRelocalization(**source, o, a->out);

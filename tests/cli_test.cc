@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+
+#include <nlohmann/json.hpp>
 
 namespace {
 namespace fs = std::filesystem;
@@ -211,6 +214,11 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
   EXPECT_GE(MetricOf(reloc, "near_queries"), 25) << reloc;
   EXPECT_GE(MetricOf(reloc, "near_retrieval_rate"), 0.7) << reloc;
   EXPECT_GE(MetricOf(reloc, "near_verified_rate"), 0.7) << reloc;
+  // The robot's keyframes turn about one axis and stay level: the ground-robot prior is used, and
+  // the camera's estimated pitch is the simulated one (17° down).
+  const nlohmann::json reloc_json = nlohmann::json::parse(reloc);
+  EXPECT_TRUE(reloc_json["ground_robot_prior"].get<bool>()) << reloc;
+  EXPECT_NEAR(std::asin(-reloc_json["camera_up"]["up_C"][2].get<double>()) * 180 / M_PI, 17.0, 1.5) << reloc;
   for (const char* f : {"relocalization.jsonl", "trajectory.txt", "events.jsonl", "plots/queries.png"}) {
     EXPECT_TRUE(fs::exists(dir / "reloc" / f)) << f;
   }
@@ -224,6 +232,10 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
                      " --out " + (dir / "reloc_q").string()),
             0);
   EXPECT_EQ(MetricOf(ReadText(dir / "reloc_q" / "metrics.json"), "queries"), 12);
+  ASSERT_EQ(RunTenax("relocalize --map " + (dir / "map.tnx").string() + " --dataset tum:" + (dir / "q").string() +
+                     " --ground-robot-prior off --out " + (dir / "reloc_6dof").string()),
+            0);
+  EXPECT_FALSE(nlohmann::json::parse(ReadText(dir / "reloc_6dof" / "metrics.json"))["ground_robot_prior"].get<bool>());
   // A truncated map and a missing one fail with exit code 1.
   {
     std::ifstream in(dir / "map.tnx", std::ios::binary);

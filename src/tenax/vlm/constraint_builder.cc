@@ -139,26 +139,20 @@ Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cu
 
 const char* ConstraintKindName(ConstraintKind k) { return k == ConstraintKind::kSequential ? "sequential" : "loop"; }
 
-Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
-                           ConstraintKind kind, const ConstraintOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Constraint out;
-  out.kind = kind;
-  out.from = cur.id;
-  out.to = ref.id;
+namespace {
+
+// Verification after the first correspondences: with a seed pose (loops), every reference point
+// projected and matched again and PnP on those; then Ceres refinement, the information matrix and
+// the scale ratio. `pnp` is the first stage's result on `c` when there is no seed pose.
+Constraint Finish(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
+                  const ConstraintOptions& o, Constraint out, Correspondences c, PnpInFront pnp, const SE3* seed,
+                  std::chrono::steady_clock::time_point t0) {
   auto done = [&](std::string reason) {
     out.reason = std::move(reason);
     if (!out.verified) out.inlier_features.clear(), out.inlier_points.clear();
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };
-  const bool guided = kind == ConstraintKind::kLoop && o.guided_radius_px > 0;
-  const int first_matches = guided ? o.seed_min_matches : o.min_matches;
-  const int first_inliers = guided ? o.seed_min_inliers : o.min_inliers;
-  Correspondences c = kind == ConstraintKind::kSequential ? ByMapPoint(cur, ref) : ByDescriptor(cur, ref, o);
-  out.matches = static_cast<int>(c.p_ref.size());
-  if (out.matches < first_matches)
-    return done(std::to_string(out.matches) + " matches (< " + std::to_string(first_matches) + ")");
   auto normalise = [&](Correspondences* k) {
     k->x_cur.clear();
     for (int fi : k->cur_feature) {
@@ -166,27 +160,22 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
       k->x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
     }
   };
-  normalise(&c);
   const double f = std::max(camera.fx, camera.fy);
   PnpOptions po;
   po.threshold_px = o.threshold_px;
   po.focal_px = f;
   po.iterations = o.ransac_iterations;
   po.method = cv::SOLVEPNP_AP3P;
-  po.min_inliers = first_inliers;
-  PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
-  if (!pnp.ok)
-    return done(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(first_inliers) + ")");
-  if (guided) {
+  po.min_inliers = o.min_inliers;
+  if (seed) {
     // The seed pose finds the rest of the shared points by projection; the loop must hold on them.
     const double radius = o.guided_radius_px * std::max(0.5, camera.width / 640.0);
-    c = ByProjection(camera, cur, ref, pnp.T_C_W, radius, o, &out.projected);
+    c = ByProjection(camera, cur, ref, *seed, radius, o, &out.projected);
     out.matches = static_cast<int>(c.p_ref.size());
     if (out.matches < o.min_matches) {
       return done(std::to_string(out.matches) + " matches by projection (< " + std::to_string(o.min_matches) + ")");
     }
     normalise(&c);
-    po.min_inliers = o.min_inliers;
     pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
     if (!pnp.ok) {
       return done(std::to_string(pnp.ransac_inliers) + " PnP inliers after projection (< " +
@@ -243,6 +232,56 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   }
   out.verified = true;
   return done("");
+}
+
+}  // namespace
+
+Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
+                           ConstraintKind kind, const ConstraintOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Constraint out;
+  out.kind = kind;
+  out.from = cur.id;
+  out.to = ref.id;
+  auto fail = [&](std::string reason) {
+    out.reason = std::move(reason);
+    out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  };
+  const bool guided = kind == ConstraintKind::kLoop && o.guided_radius_px > 0;
+  const int first_matches = guided ? o.seed_min_matches : o.min_matches;
+  const int first_inliers = guided ? o.seed_min_inliers : o.min_inliers;
+  Correspondences c = kind == ConstraintKind::kSequential ? ByMapPoint(cur, ref) : ByDescriptor(cur, ref, o);
+  out.matches = static_cast<int>(c.p_ref.size());
+  if (out.matches < first_matches)
+    return fail(std::to_string(out.matches) + " matches (< " + std::to_string(first_matches) + ")");
+  for (int fi : c.cur_feature) {
+    const cv::Point2f uv = cur.keypoints[fi].pt;
+    c.x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
+  }
+  PnpOptions po;
+  po.threshold_px = o.threshold_px;
+  po.focal_px = std::max(camera.fx, camera.fy);
+  po.iterations = o.ransac_iterations;
+  po.method = cv::SOLVEPNP_AP3P;
+  po.min_inliers = first_inliers;
+  PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
+  if (!pnp.ok)
+    return fail(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(first_inliers) + ")");
+  if (guided) {
+    const SE3 seed = pnp.T_C_W;
+    return Finish(camera, cur, ref, o, std::move(out), {}, {}, &seed, t0);
+  }
+  return Finish(camera, cur, ref, o, std::move(out), std::move(c), std::move(pnp), nullptr, t0);
+}
+
+Constraint BuildConstraintFromSeed(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
+                                   const SE3& T_cur_ref, const ConstraintOptions& options) {
+  Constraint out;
+  out.kind = ConstraintKind::kLoop;
+  out.from = cur.id;
+  out.to = ref.id;
+  return Finish(camera, cur, ref, options, std::move(out), {}, {}, &T_cur_ref, std::chrono::steady_clock::now());
 }
 
 std::vector<Constraint> BuildConstraints(const PinholeCamera& camera, const KeyframeView& current,

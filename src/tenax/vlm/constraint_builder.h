@@ -87,6 +87,13 @@ struct ConstraintOptions {
 Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& current, const KeyframeView& reference,
                            ConstraintKind kind, const ConstraintOptions& options);
 
+// A loop constraint from a seed pose found elsewhere (T_cur_ref, e.g. the relocaliser's planar
+// RANSAC): every reference point projected with it and matched, PnP RANSAC on those matches,
+// refinement — the second stage of a loop's verification.
+Constraint BuildConstraintFromSeed(const PinholeCamera& camera, const KeyframeView& current,
+                                   const KeyframeView& reference, const SE3& T_cur_ref,
+                                   const ConstraintOptions& options);
+
 // The sequential constraint to references[0] (when `first_is_sequential`) and loop constraints to
 // the others, in that order; `parallel` builds them concurrently on oneTBB's threads.
 std::vector<Constraint> BuildConstraints(const PinholeCamera& camera, const KeyframeView& current,

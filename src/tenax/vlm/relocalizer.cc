@@ -5,6 +5,8 @@
 #include <map>
 #include <set>
 
+#include <opencv2/features2d.hpp>
+
 #include <Eigen/Geometry>
 
 namespace tenax {
@@ -21,6 +23,13 @@ bool RelocalizerOptions::Check(std::string* why) const {
     return *why = "relocalizer.ambiguity_inlier_ratio must be in [0, 1]", false;
   }
   if (constraints.min_inliers < 4) return *why = "relocalizer.constraints.min_inliers must be >= 4", false;
+  if (planar_min_inliers < 4) return *why = "relocalizer.planar_min_inliers must be >= 4", false;
+  if (planar_neighbours < 1) return *why = "relocalizer.planar_neighbours must be >= 1", false;
+  if (planar_pose.iterations < 1 || planar_pose.min_inliers < 2 || !(planar_pose.threshold_px > 0)) {
+    return *why = "relocalizer.planar_pose needs iterations >= 1, min_inliers >= 2, threshold_px > 0", false;
+  }
+  if (!(max_tilt_deg > 0) || !(max_height > 0))
+    return *why = "relocalizer.max_tilt_deg and max_height must be > 0", false;
   return true;
 }
 
@@ -84,6 +93,13 @@ Relocalizer::Relocalizer(VisualMap map, std::shared_ptr<const Vocabulary> vocabu
       median_depth_[i] = z[z.size() / 2];
     }
   }
+  std::vector<Sim3> S_M_K;
+  std::vector<int> submap;
+  for (const VisualMapKeyframe& k : map_.keyframes) {
+    S_M_K.push_back(k.S_M_K);
+    submap.push_back(k.submap);
+  }
+  up_ = EstimateCameraUp(S_M_K, submap);
   covisible_.resize(views_.size());
   for (size_t i = 0; i < views_.size(); ++i) {
     std::map<size_t, int> shared;
@@ -104,8 +120,9 @@ Relocalizer::Relocalizer(VisualMap map, std::shared_ptr<const Vocabulary> vocabu
 
 KeyframeView Relocalizer::LocalMap(size_t i) const {
   // The keyframe's points and those of its covisible keyframes (same submap), in its camera
-  // frame, each point once (with the descriptor of the first keyframe that has it): more points
-  // and more views of the place than one keyframe holds.
+  // frame: more points and more views of the place than one keyframe holds. With
+  // every_observation a point seen by several of them comes with each one's descriptor (the
+  // query's viewpoint may be closer to any of them), otherwise once, with the first one's.
   const KeyframeView& w = views_[i];
   if (covisible_[i].empty()) return w;
   KeyframeView local = w;
@@ -117,7 +134,8 @@ KeyframeView Relocalizer::LocalMap(size_t i) const {
     const Sim3 S_W_V = S_W_M * map_.keyframes[j].S_M_K;
     for (size_t k = 0; k < v.keypoints.size(); ++k) {
       const int p = v.point_of_feature[k];
-      if (p < 0 || !have.insert(p).second) continue;
+      if (p < 0) continue;
+      if (!have.insert(p).second && !o_.every_observation) continue;
       const Eigen::Vector3d p_W = S_W_V * v.p_C[k];
       if (p_W.z() <= 0) continue;
       local.keypoints.push_back(v.keypoints[k]);
@@ -128,6 +146,56 @@ KeyframeView Relocalizer::LocalMap(size_t i) const {
   }
   cv::vconcat(rows, local.descriptors);
   return local;
+}
+
+Constraint Relocalizer::VerifyPlanar(const KeyframeView& query, size_t i) const {
+  const KeyframeView local = LocalMap(i);
+  Constraint c;
+  c.kind = ConstraintKind::kLoop;
+  c.from = query.id;
+  c.to = local.id;
+  std::vector<int> rows;
+  for (size_t r = 0; r < local.point_of_feature.size(); ++r) {
+    if (local.point_of_feature[r] >= 0) rows.push_back(static_cast<int>(r));
+  }
+  if (static_cast<int>(rows.size()) < o_.planar_pose.min_inliers || query.descriptors.empty()) {
+    c.reason = std::to_string(rows.size()) + " map points";
+    return c;
+  }
+  cv::Mat descriptors(static_cast<int>(rows.size()), 32, CV_8U);
+  for (size_t k = 0; k < rows.size(); ++k) local.descriptors.row(rows[k]).copyTo(descriptors.row(static_cast<int>(k)));
+  std::vector<std::vector<cv::DMatch>> knn;
+  cv::BFMatcher(cv::NORM_HAMMING).knnMatch(query.descriptors, descriptors, knn, o_.planar_neighbours);
+  std::vector<Eigen::Vector3d> p_K;
+  std::vector<Eigen::Vector2d> x_Q;
+  for (const auto& m : knn) {
+    for (const cv::DMatch& d : m) {
+      if (d.distance > o_.constraints.max_descriptor_distance) break;
+      p_K.push_back(local.p_C[rows[d.trainIdx]]);
+      const cv::Point2f uv = query.keypoints[d.queryIdx].pt;
+      x_Q.push_back(map_.camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
+    }
+  }
+  c.matches = static_cast<int>(p_K.size());
+  PlanarPoseOptions po = o_.planar_pose;
+  po.focal_px = std::max(map_.camera.fx, map_.camera.fy);
+  po.threshold_px = o_.planar_pose.threshold_px * std::max(0.5, map_.camera.width / 640.0);
+  const PlanarPose seed = SolvePlanarPoseRansac(p_K, x_Q, up_.up_C, po);
+  if (!seed.ok) {
+    c.reason = cv::format("%zu planar inliers of %d matches (< %d)", seed.inliers.size(), c.matches, po.min_inliers);
+    return c;
+  }
+  ConstraintOptions co = o_.constraints;
+  co.min_inliers = co.min_matches = o_.planar_min_inliers;
+  c = BuildConstraintFromSeed(map_.camera, query, local, seed.T_Q_K, co);
+  if (!c.verified) return c;
+  const PlanarDeviation d = DeviationFromPlanar(c.T_to_from.Inverse(), up_.up_C);
+  if (d.tilt_deg > o_.max_tilt_deg || std::abs(d.height) > o_.max_height * median_depth_[i]) {
+    c.verified = false;
+    c.reason = cv::format("not level: tilted %.1f deg, %.2f of the scene depth above the keyframe", d.tilt_deg,
+                          d.height / median_depth_[i]);
+  }
+  return c;
 }
 
 RelocalizationResult Relocalizer::Locate(const cv::Mat& gray) const { return Verify(gray, nullptr); }
@@ -170,7 +238,9 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
   std::vector<std::pair<size_t, Constraint>> verified;
   for (const PlaceMatch& h : hits) {
     const size_t i = index_.at(h.keyframe);
-    Constraint c = BuildConstraint(map_.camera, query, LocalMap(i), ConstraintKind::kLoop, o_.constraints);
+    Constraint c = uses_ground_robot_prior()
+                       ? VerifyPlanar(query, i)
+                       : BuildConstraint(map_.camera, query, LocalMap(i), ConstraintKind::kLoop, o_.constraints);
     out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason});
     if (!c.verified) continue;
     if (c.inliers > best.inliers) {

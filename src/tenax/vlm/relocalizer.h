@@ -24,6 +24,7 @@
 #include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/features.h"
 #include "tenax/vlm/keyframe_database.h"
+#include "tenax/vlm/planar_pose.h"
 #include "tenax/vlm/visual_map.h"
 #include "tenax/vlm/vocabulary.h"
 
@@ -40,6 +41,7 @@ struct RelocalizerOptions {
   double stretch_below_stddev = 10.0;  // dim queries: contrast stretched for ORB (features.h)
   double stretch_target_stddev = 40.0;
   int covisible_keyframes = 5;  // whose points join each candidate's (its local map; 0: none)
+  bool every_observation = true;  // a local-map point brings the descriptor of each keyframe that sees it
   // Perceptual aliasing (repeated texture, a symmetric room): when another candidate verifies a
   // different pose (rotation or translation beyond these, translation as a fraction of the
   // winner's median scene depth) with at least this share of the winner's inliers, the query is
@@ -47,6 +49,23 @@ struct RelocalizerOptions {
   double ambiguity_inlier_ratio = 0.8;
   double ambiguity_rotation_deg = 15.0;
   double ambiguity_translation = 0.25;
+  // The ground-robot prior (planar_pose.h), used when the map's keyframes moved as a ground
+  // robot does (turns about one axis, no climbing): each candidate is verified from a seed pose
+  // found by two-point RANSAC over the heading and the position on the floor, on descriptor
+  // matches without the ratio test (each query feature's `planar_neighbours` nearest map points
+  // within the constraints' max_descriptor_distance) — repeated textures make the ratio test
+  // throw away most true matches. The verified pose must then be level with the keyframe's
+  // (tilt, and height as a fraction of the keyframe's median scene depth), which also refuses
+  // wrong poses that the 6-DoF verification accepts.
+  // planar_min_inliers: the verification's matches by projection and PnP inliers under the
+  // prior, below the 6-DoF path's constraints.min_inliers — a level pose explained by 20 points
+  // is rarely wrong (measured: docs/BENCHMARKS.md).
+  bool ground_robot_prior = true;
+  int planar_neighbours = 2;
+  int planar_min_inliers = 20;
+  PlanarPoseOptions planar_pose;
+  double max_tilt_deg = 5.0;
+  double max_height = 0.1;
   bool Check(std::string* why) const;
 };
 
@@ -78,11 +97,15 @@ class Relocalizer {
   // pose), or a diagnosis of whether a failure is recognition's or verification's.
   RelocalizationResult LocateAmong(const cv::Mat& gray, const std::vector<int>& keyframes) const;
   const VisualMap& map() const { return map_; }
+  // The camera's up direction the map's keyframes show, and whether they moved as a ground robot.
+  const CameraUp& camera_up() const { return up_; }
+  bool uses_ground_robot_prior() const { return o_.ground_robot_prior && up_.planar; }
 
  private:
   Relocalizer(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary, RelocalizerOptions options);
   KeyframeView LocalMap(size_t keyframe_index) const;
   RelocalizationResult Verify(const cv::Mat& gray, const std::vector<int>* keyframes) const;  // null: recognition
+  Constraint VerifyPlanar(const KeyframeView& query, size_t keyframe_index) const;
 
   VisualMap map_;
   std::shared_ptr<const Vocabulary> vocabulary_;
@@ -92,6 +115,7 @@ class Relocalizer {
   std::unordered_map<int, size_t> index_;       // keyframe id -> position
   std::vector<std::vector<size_t>> covisible_;  // per keyframe: its most covisible keyframes
   std::vector<double> median_depth_;            // per keyframe: of its points, in its units
+  CameraUp up_;
 };
 
 }  // namespace tenax
