@@ -97,6 +97,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("loop_speed", &o->loop_speed);
   f.Get("loop_free_ahead_m", &o->loop_free_ahead_m);
   f.Get("loop_keep_free_m", &o->loop_keep_free_m);
+  f.Get("loop_wanted_min_s", &o->loop_wanted_min_s);
   f.Get("stuck_window_s", &o->stuck_window_s);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
@@ -283,7 +284,10 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       std::uniform_real_distribution<double> spell(o_.loop_min_s, o_.loop_max_s);
       loop_after_ = spell(rng_);
     }
-    if (loop_time_ >= loop_after_ && c.free_ahead >= o_.loop_free_ahead_m) {
+    const bool wanted = health.place_incomplete && o_.loop_wanted_min_s >= 0.0 && loop_time_ >= o_.loop_wanted_min_s;
+    if ((loop_time_ >= loop_after_ || wanted) && c.free_ahead >= o_.loop_free_ahead_m) {
+      c.loop_wanted = loop_time_ < loop_after_;
+      loops_wanted_ += c.loop_wanted;
       std::bernoulli_distribution left(0.5);
       loop_left_ = 2.0 * M_PI;
       loop_sign_ = left(rng_) ? 1.0 : -1.0;

@@ -27,8 +27,11 @@
 namespace tenax {
 
 // What the VLM says about tracking; tracked_features < 0 means unknown (no VLM in the loop).
+// place_incomplete: the termination condition's grid says the cell the robot is mapping now has
+// been seen from too few headings (explore_runner.cc) — a wish for a look-around loop, not a pose.
 struct TrackingHealth {
   int tracked_features = -1;
+  bool place_incomplete = false;
 };
 
 struct ActiveControllerOptions {
@@ -82,13 +85,16 @@ struct ActiveControllerOptions {
   // relocalisation from any direction needs. A loop is given up when tracking turns weak (a loop is optional; the way
   // back to tracking is not), the goal is lost, the corridor ahead is shorter than loop_keep_free_m (the circle stays
   // within its diameter; the blind zone below the camera is the obstacle memory's) or the arc meets a remembered
-  // obstacle. loop_max_s 0 disables.
+  // obstacle. loop_max_s 0 disables. When the VLM reports the place incomplete (TrackingHealth),
+  // a loop may begin after only loop_wanted_min_s of goal driving (the cell is not left to
+  // chance); loop_wanted_min_s < 0 (the default: measured worse, docs/CONTROL.md) ignores it.
   double loop_min_s = 10.0;
   double loop_max_s = 30.0;
   double loop_radius_m = 0.35;
   double loop_speed = 0.12;
   double loop_free_ahead_m = 1.2;
   double loop_keep_free_m = 0.6;
+  double loop_wanted_min_s = -1.0;
   // Stuck: over the last stuck_window_s the robot went less than 5 cm and its heading moved less
   // than 90 deg net (dithering between "blocked" and "held by the memory", turning left and right
   // in turn). It then turns whole by a random angle (90-270 deg) to look elsewhere. 0 disables.
@@ -115,6 +121,7 @@ struct ControlCommand {
   bool reorient_started = false;  // a random re-orientation began at this step
   bool stuck_turn_started = false; // a turn out of a stuck spell began at this step
   bool loop_started = false;       // a look-around loop began at this step
+  bool loop_wanted = false;        // it began because the place was reported incomplete
   bool loop_abandoned = false;     // the loop under way was given up at this step
   const char* loop_abandon_reason = "";  // why: "turn", "weak tracking", "no goal", "way ahead", "remembered obstacle"
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
@@ -135,6 +142,7 @@ class ActiveController {
   int reorientations() const { return reorientations_; }
   int stuck_turns() const { return stuck_turns_; }
   int loops() const { return loops_; }                      // look-around loops begun
+  int loops_wanted() const { return loops_wanted_; }        // of them, begun for an incomplete place
   int loops_abandoned() const { return loops_abandoned_; }  // of them, given up
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
@@ -185,7 +193,7 @@ class ActiveController {
   double loop_sign_ = 1.0;
   double loop_time_ = 0.0;    // seconds driven towards goals since the last loop
   double loop_after_ = -1.0;  // the current random interval (< 0: not drawn yet)
-  int loops_ = 0, loops_abandoned_ = 0;
+  int loops_ = 0, loops_abandoned_ = 0, loops_wanted_ = 0;
   StuckDetector stuck_;
 };
 

@@ -171,6 +171,39 @@ TEST(ActiveController, DrivesOneLookAroundLoopAfterARandomSpellAndGivesItUpWitho
   for (int i = 0; i < 15 * 30; ++i) EXPECT_FALSE(never.Step(open, {}, kDt).loop_started);
 }
 
+// The VLM reports the place incomplete: the loop begins after loop_wanted_min_s of goal driving
+// instead of the random spell, and is counted as wanted; a negative loop_wanted_min_s ignores it.
+TEST(ActiveController, BeginsALookAroundLoopSoonWhereThePlaceIsIncomplete) {
+  ActiveControllerOptions o;
+  o.use_memory = false;
+  o.reorient_max_s = o.reorient_min_s = 0.0;
+  o.loop_min_s = 20.0;
+  o.loop_max_s = 30.0;
+  o.loop_free_ahead_m = 1.0;
+  const cv::Mat open = Floor(10);
+  TrackingHealth incomplete;
+  incomplete.place_incomplete = true;
+  for (const double wanted_after : {3.0, -1.0}) {
+    o.loop_wanted_min_s = wanted_after;
+    ActiveController c(Camera(), o);
+    double t = 0.0, started_at = -1.0;
+    bool wanted = false;
+    for (int i = 0; i < 15 * 40 && started_at < 0; ++i, t += kDt) {
+      const ControlCommand cmd = c.Step(open, incomplete, kDt);
+      if (cmd.loop_started) started_at = t, wanted = cmd.loop_wanted;
+    }
+    if (wanted_after > 0) {
+      EXPECT_NEAR(started_at, 3.0, 2 * kDt);
+      EXPECT_TRUE(wanted);
+      EXPECT_EQ(c.loops_wanted(), 1);
+    } else {
+      EXPECT_GE(started_at, 20.0 - kDt);  // the random spell, as without the wish
+      EXPECT_FALSE(wanted);
+      EXPECT_EQ(c.loops_wanted(), 0);
+    }
+  }
+}
+
 TEST(ActiveController, NoGroundStartsASeededRandomRecoveryRotation) {
   const cv::Mat none(kH, kW, CV_8UC1, cv::Scalar(0));
   double turned[2] = {0, 0};

@@ -37,10 +37,14 @@ void AddControllerCounts(const ActiveController& controller, nlohmann::json* m) 
   (*m)["stuck_turns"] = controller.stuck_turns();
   (*m)["look_around_loops"] = controller.loops();
   (*m)["look_around_abandoned"] = controller.loops_abandoned();
+  (*m)["look_around_wanted"] = controller.loops_wanted();
 }
 
 void WriteLookAroundEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p) {
-  if (c.loop_started) events.Write(t, "look_around_loop", {{"x", p.x()}, {"y", p.y()}});
+  if (c.loop_started) {
+    events.Write(t, "look_around_loop",
+                 {{"x", p.x()}, {"y", p.y()}, {"reason", c.loop_wanted ? "incomplete place" : "random spell"}});
+  }
   if (c.loop_abandoned) {
     events.Write(t, "look_around_abandoned", {{"reason", c.loop_abandon_reason}, {"x", p.x()}, {"y", p.y()}});
   }

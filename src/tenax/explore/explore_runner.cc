@@ -152,6 +152,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   std::string vlm_state = "initializing";
   std::vector<PlanMarker> markers;
   std::vector<double> cov_t, cov_seen, cov_visited;
+  IncompletePlace place;
   SlamHooks hooks;
   hooks.events = &events;
   hooks.realtime = o.realtime;
@@ -165,6 +166,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     }
     TrackingHealth health;
     health.tracked_features = tracked;
+    health.place_incomplete = place.Incomplete(f.t, completeness);
     const ControlCommand c = controller.Step(small, health, dt);
     held = {c.v, c.omega};
     ++frames;

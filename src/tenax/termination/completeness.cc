@@ -1,5 +1,7 @@
 #include "tenax/termination/completeness.h"
 
+#include <algorithm>
+
 #include "tenax/common/result.h"
 
 namespace tenax {
@@ -71,6 +73,17 @@ nlohmann::json CompletenessEvaluator::Metrics() const {
   m["completeness_N_keyframe"] = o_.density.dense_keyframes;
   m["completeness_D_dense"] = o_.density.dense_windows;
   return m;
+}
+
+bool IncompletePlace::Incomplete(double t, const CompletenessEvaluator& completeness) {
+  const std::vector<PlanarKeyframe>& keyframes = completeness.last_keyframes();
+  if (keyframes.empty()) return false;
+  const PlanarKeyframe& newest = *std::max_element(
+      keyframes.begin(), keyframes.end(), [](const PlanarKeyframe& a, const PlanarKeyframe& b) { return a.id < b.id; });
+  if (newest.id != newest_) newest_ = newest.id, newest_at_ = t;
+  if (t - newest_at_ > fresh_s_) return false;
+  const GridCell* cell = CellAt(completeness.last_grid(), newest.x, newest.y);
+  return cell && (!cell->scored || !cell->in_band);
 }
 
 }  // namespace tenax

@@ -76,4 +76,21 @@ class CompletenessEvaluator {
   std::vector<PlanarKeyframe> last_keyframes_;
 };
 
+// Beyond the paper: whether the place being mapped now is incomplete — the explorer's reason for
+// a look-around loop there (control/active_controller.h). True when the cell of the graded map's
+// newest keyframe is sparse or scored outside Eq. 4's band (below min_cell_score, or the band's
+// lower edge), and that map is the one growing: its newest keyframe arrived within fresh_s of t.
+// After a tracking loss the robot maps a new submap, and the graded one says nothing about where
+// it is now.
+class IncompletePlace {
+ public:
+  explicit IncompletePlace(double fresh_s = 5.0) : fresh_s_(fresh_s) {}
+  bool Incomplete(double t, const CompletenessEvaluator& completeness);
+
+ private:
+  double fresh_s_;
+  int newest_ = -1;
+  double newest_at_ = -1e300;
+};
+
 }  // namespace tenax

@@ -85,5 +85,21 @@ TEST(Completeness, ALocallyDenseMapWithANeglectedCellIsNotComplete) {
   EXPECT_FALSE(g.cells[2 * g.nx + 2].in_band);
 }
 
+// The explorer's wish for a look-around loop: the newest keyframe's cell, seen in one direction,
+// is incomplete; once turned in, it is not; and a map that stopped growing says nothing.
+TEST(IncompletePlace, FollowsTheNewestKeyframesCellWhileItsMapGrows) {
+  Exploration run;
+  IncompletePlace place(5.0);
+  run.FirstPass();  // the last keyframes pass through cell (2, 2) heading along +x
+  EXPECT_TRUE(place.Incomplete(run.t, run.evaluator));
+  run.TurnInCell(2, 2);
+  run.evaluator.Evaluate(run.t, run.ids, run.poses);
+  EXPECT_FALSE(place.Incomplete(run.t, run.evaluator)) << run.evaluator.last_grid().reason;
+  for (int k = 0; k < 5; ++k) run.Add(0.5, 1.1 + 0.2 * k, std::numbers::pi / 2, 9);  // up through (0, 1): one direction
+  run.evaluator.Evaluate(run.t, run.ids, run.poses);
+  EXPECT_TRUE(place.Incomplete(run.t, run.evaluator));
+  EXPECT_FALSE(place.Incomplete(run.t + 6.0, run.evaluator));  // no new keyframe for 6 s: another map grows
+}
+
 }  // namespace
 }  // namespace tenax

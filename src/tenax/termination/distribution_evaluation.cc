@@ -109,4 +109,12 @@ DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyfr
   return r;
 }
 
+const GridCell* CellAt(const DistributionResult& grid, double x, double y) {
+  if (grid.nx <= 0 || grid.ny <= 0 || !(grid.cell_size > 0)) return nullptr;
+  const double fx = std::floor((x - grid.x0) / grid.cell_size), fy = std::floor((y - grid.y0) / grid.cell_size);
+  if (fx < 0 || fy < 0 || fx >= grid.nx || fy >= grid.ny) return nullptr;
+  const size_t i = static_cast<size_t>(fy) * grid.nx + static_cast<size_t>(fx);
+  return i < grid.cells.size() ? &grid.cells[i] : nullptr;
+}
+
 }  // namespace tenax

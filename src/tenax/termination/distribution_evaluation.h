@@ -96,6 +96,9 @@ struct DistributionResult {
 // Eq. 3's score of a cell's statistics against the ideal ones, capped at max_score.
 double CellScore(const HeadingStats& cell, const HeadingStats& ideal, double max_score);
 
+// The cell holding floor point (x, y), or null when the grid does not reach it.
+const GridCell* CellAt(const DistributionResult& grid, double x, double y);
+
 DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyframes,
                                         const DistributionOptions& options);
 
