@@ -297,6 +297,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     progress.Finish(cv::format("%d queries, %d localised, %d within %.1f m", n, localized, success, o.success_m));
   double sum_ms = 0.0;
   for (double t : times) sum_ms += t;
+  const CameraUp& up = (*relocalizer)->camera_up();
   nlohmann::json m = {{"command", "relocalize"},
                       {"map", o.map.string()},
                       {"dataset", o.dataset_name},
@@ -306,13 +307,11 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
                       {"submap_alignment_rmse_m", alignment_rmse},
                       {"ground_robot_prior", (*relocalizer)->uses_ground_robot_prior()},
                       {"camera_up",
-                       {{"up_C",
-                         {(*relocalizer)->camera_up().up_C.x(), (*relocalizer)->camera_up().up_C.y(),
-                          (*relocalizer)->camera_up().up_C.z()}},
-                        {"planar", (*relocalizer)->camera_up().planar},
-                        {"turns", (*relocalizer)->camera_up().turns},
-                        {"axis_deviation_deg", (*relocalizer)->camera_up().axis_deviation_deg},
-                        {"elevation_deg", (*relocalizer)->camera_up().elevation_deg}}},
+                       {{"up_C", {up.up_C.x(), up.up_C.y(), up.up_C.z()}},
+                        {"planar", up.planar},
+                        {"turns", up.turns},
+                        {"axis_deviation_deg", up.axis_deviation_deg},
+                        {"elevation_deg", up.elevation_deg}}},
                       {"queries", n},
                       {"localized", localized},
                       {"localized_rate", rate(localized, n)},

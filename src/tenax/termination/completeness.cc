@@ -76,14 +76,18 @@ nlohmann::json CompletenessEvaluator::Metrics() const {
 }
 
 bool IncompletePlace::Incomplete(double t, const CompletenessEvaluator& completeness) {
-  const std::vector<PlanarKeyframe>& keyframes = completeness.last_keyframes();
-  if (keyframes.empty()) return false;
-  const PlanarKeyframe& newest = *std::max_element(
-      keyframes.begin(), keyframes.end(), [](const PlanarKeyframe& a, const PlanarKeyframe& b) { return a.id < b.id; });
-  if (newest.id != newest_) newest_ = newest.id, newest_at_ = t;
-  if (t - newest_at_ > fresh_s_) return false;
-  const GridCell* cell = CellAt(completeness.last_grid(), newest.x, newest.y);
-  return cell && (!cell->scored || !cell->in_band);
+  if (completeness.samples().size() != evaluations_) {  // a new grid: look at its newest keyframe
+    evaluations_ = completeness.samples().size();
+    const std::vector<PlanarKeyframe>& keyframes = completeness.last_keyframes();
+    if (keyframes.empty()) return incomplete_ = false;
+    const PlanarKeyframe& newest =
+        *std::max_element(keyframes.begin(), keyframes.end(),
+                          [](const PlanarKeyframe& a, const PlanarKeyframe& b) { return a.id < b.id; });
+    if (newest.id != newest_) newest_ = newest.id, newest_at_ = t;
+    const GridCell* cell = CellAt(completeness.last_grid(), newest.x, newest.y);
+    incomplete_ = cell && (!cell->scored || !cell->in_band);
+  }
+  return incomplete_ && t - newest_at_ <= fresh_s_;
 }
 
 }  // namespace tenax

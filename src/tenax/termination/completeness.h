@@ -89,8 +89,10 @@ class IncompletePlace {
 
  private:
   double fresh_s_;
+  size_t evaluations_ = 0;  // the evaluator's samples when last looked at
   int newest_ = -1;
   double newest_at_ = -1e300;
+  bool incomplete_ = false;  // the newest keyframe's cell, at that evaluation
 };
 
 }  // namespace tenax

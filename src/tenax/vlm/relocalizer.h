@@ -9,7 +9,9 @@
 // (constraint_builder.h) against the keyframe's local map — its 3-D points and those of its most
 // covisible keyframes: 2-D features of the query matched by descriptor to them, PnP RANSAC, then
 // every point projected with that pose and matched again, PnP, and Ceres motion-only refinement
-// — the map itself never moves. The candidate with the most inliers wins, unless another one
+// — the map itself never moves. When the map's keyframes moved as a ground robot's camera does,
+// the seed pose comes from the ground-robot prior instead (planar_pose.h, see the options). The
+// candidate with the most inliers wins, unless another one
 // verifies a different pose almost as well (the place is ambiguous: the query is refused).
 // Locate is const and may be called from several threads at once.
 
@@ -58,8 +60,8 @@ struct RelocalizerOptions {
   // (tilt, and height as a fraction of the keyframe's median scene depth), which also refuses
   // wrong poses that the 6-DoF verification accepts.
   // planar_min_inliers: the verification's matches by projection and PnP inliers under the
-  // prior, below the 6-DoF path's constraints.min_inliers — a level pose explained by 20 points
-  // is rarely wrong (measured: docs/BENCHMARKS.md).
+  // prior, below the 6-DoF path's constraints.min_inliers: 20 gave the most correct poses at a
+  // precision of 0.73 in the lab world, 15 one more at 0.49 (docs/BENCHMARKS.md).
   bool ground_robot_prior = true;
   int planar_neighbours = 2;
   int planar_min_inliers = 20;
