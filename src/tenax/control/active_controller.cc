@@ -229,6 +229,17 @@ void ActiveController::StartTurn(bool whole) {
   reorienting_ = whole;
 }
 
+ControlCommand ActiveController::Scripted(ControlCommand c, ControlCommand::Mode mode, double v, double omega) {
+  c.mode = mode;
+  c.v = v;
+  c.omega = omega;
+  have_last_error_ = false;  // the PID starts afresh when goal driving resumes
+  integral_ = 0.0;
+  last_v_ = v;
+  last_omega_ = omega;
+  return c;
+}
+
 ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHealth& health, double dt) {
   ControlCommand c;
   cv::Mat mask = mask_in;
@@ -315,15 +326,8 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       c.loop_abandon_reason = why;
     } else {
       loop_left_ -= std::abs(omega) * dt;
-      c.mode = ControlCommand::Mode::kLoop;
-      c.v = v;
-      c.omega = omega;
-      have_last_error_ = false;
-      integral_ = 0.0;
       c.memory_nearest = memory_.NearestDistance();
-      last_v_ = c.v;
-      last_omega_ = c.omega;
-      return c;
+      return Scripted(c, ControlCommand::Mode::kLoop, v, omega);
     }
   }
   if (recovery_left_ > 0.0) {
@@ -331,14 +335,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     if (reorienting_ || !turned_so_far_ok || recovery_left_ > M_PI) {
       const double rate = c.weak_tracking ? std::min(o_.recovery_rate, omega_cap) : o_.recovery_rate;
       recovery_left_ -= rate * dt;
-      c.mode = ControlCommand::Mode::kRecovery;
-      c.omega = recovery_sign_ * rate;
-      c.v = 0.0;
-      have_last_error_ = false;
-      integral_ = 0.0;
-      last_v_ = c.v;
-      last_omega_ = c.omega;
-      return c;
+      return Scripted(c, ControlCommand::Mode::kRecovery, 0.0, recovery_sign_ * rate);
     }
     recovery_left_ = 0.0;
   }

@@ -158,6 +158,9 @@ class ActiveController {
   cv::Mat StandingObstacles(const cv::Mat& mask) const;
 
  private:
+  // A motion the controller drives by script (a recovery turn, a look-around loop) instead of the
+  // PID: c with this mode and command, the PID's state reset, the command remembered.
+  ControlCommand Scripted(ControlCommand c, ControlCommand::Mode mode, double v, double omega);
   // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
   void PrepareRows(int width, int height) const;
   double FreeAheadOf(const cv::Mat& obstacles) const;

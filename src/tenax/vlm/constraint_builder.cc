@@ -141,6 +141,33 @@ const char* ConstraintKindName(ConstraintKind k) { return k == ConstraintKind::k
 
 namespace {
 
+// The current keyframe's normalized coordinates of the correspondences' features.
+void Normalise(const PinholeCamera& camera, const KeyframeView& cur, Correspondences* c) {
+  c->x_cur.clear();
+  for (int fi : c->cur_feature) {
+    const cv::Point2f uv = cur.keypoints[fi].pt;
+    c->x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
+  }
+}
+
+PnpOptions ConstraintPnp(const PinholeCamera& camera, const ConstraintOptions& o, int min_inliers) {
+  PnpOptions po;
+  po.threshold_px = o.threshold_px;
+  po.focal_px = std::max(camera.fx, camera.fy);
+  po.iterations = o.ransac_iterations;
+  po.method = cv::SOLVEPNP_AP3P;
+  po.min_inliers = min_inliers;
+  return po;
+}
+
+Constraint Unverified(ConstraintKind kind, const KeyframeView& cur, const KeyframeView& ref) {
+  Constraint out;
+  out.kind = kind;
+  out.from = cur.id;
+  out.to = ref.id;
+  return out;
+}
+
 // Verification after the first correspondences: with a seed pose (loops), every reference point
 // projected and matched again and PnP on those; then Ceres refinement, the information matrix and
 // the scale ratio. `pnp` is the first stage's result on `c` when there is no seed pose.
@@ -153,20 +180,8 @@ Constraint Finish(const PinholeCamera& camera, const KeyframeView& cur, const Ke
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };
-  auto normalise = [&](Correspondences* k) {
-    k->x_cur.clear();
-    for (int fi : k->cur_feature) {
-      const cv::Point2f uv = cur.keypoints[fi].pt;
-      k->x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
-    }
-  };
   const double f = std::max(camera.fx, camera.fy);
-  PnpOptions po;
-  po.threshold_px = o.threshold_px;
-  po.focal_px = f;
-  po.iterations = o.ransac_iterations;
-  po.method = cv::SOLVEPNP_AP3P;
-  po.min_inliers = o.min_inliers;
+  const PnpOptions po = ConstraintPnp(camera, o, o.min_inliers);
   if (seed) {
     // The seed pose finds the rest of the shared points by projection; the loop must hold on them.
     const double radius = o.guided_radius_px * std::max(0.5, camera.width / 640.0);
@@ -175,7 +190,7 @@ Constraint Finish(const PinholeCamera& camera, const KeyframeView& cur, const Ke
     if (out.matches < o.min_matches) {
       return done(std::to_string(out.matches) + " matches by projection (< " + std::to_string(o.min_matches) + ")");
     }
-    normalise(&c);
+    Normalise(camera, cur, &c);
     pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
     if (!pnp.ok) {
       return done(std::to_string(pnp.ransac_inliers) + " PnP inliers after projection (< " +
@@ -239,10 +254,7 @@ Constraint Finish(const PinholeCamera& camera, const KeyframeView& cur, const Ke
 Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
                            ConstraintKind kind, const ConstraintOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  Constraint out;
-  out.kind = kind;
-  out.from = cur.id;
-  out.to = ref.id;
+  Constraint out = Unverified(kind, cur, ref);
   auto fail = [&](std::string reason) {
     out.reason = std::move(reason);
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -255,17 +267,8 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
   out.matches = static_cast<int>(c.p_ref.size());
   if (out.matches < first_matches)
     return fail(std::to_string(out.matches) + " matches (< " + std::to_string(first_matches) + ")");
-  for (int fi : c.cur_feature) {
-    const cv::Point2f uv = cur.keypoints[fi].pt;
-    c.x_cur.push_back(camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
-  }
-  PnpOptions po;
-  po.threshold_px = o.threshold_px;
-  po.focal_px = std::max(camera.fx, camera.fy);
-  po.iterations = o.ransac_iterations;
-  po.method = cv::SOLVEPNP_AP3P;
-  po.min_inliers = first_inliers;
-  PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
+  Normalise(camera, cur, &c);
+  PnpInFront pnp = SolvePnpInFront(c.p_ref, c.x_cur, ConstraintPnp(camera, o, first_inliers));
   if (!pnp.ok)
     return fail(std::to_string(pnp.ransac_inliers) + " PnP inliers (< " + std::to_string(first_inliers) + ")");
   if (guided) {
@@ -277,11 +280,8 @@ Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur,
 
 Constraint BuildConstraintFromSeed(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
                                    const SE3& T_cur_ref, const ConstraintOptions& options) {
-  Constraint out;
-  out.kind = ConstraintKind::kLoop;
-  out.from = cur.id;
-  out.to = ref.id;
-  return Finish(camera, cur, ref, options, std::move(out), {}, {}, &T_cur_ref, std::chrono::steady_clock::now());
+  return Finish(camera, cur, ref, options, Unverified(ConstraintKind::kLoop, cur, ref), {}, {}, &T_cur_ref,
+                std::chrono::steady_clock::now());
 }
 
 std::vector<Constraint> BuildConstraints(const PinholeCamera& camera, const KeyframeView& current,

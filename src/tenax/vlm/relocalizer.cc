@@ -148,7 +148,8 @@ KeyframeView Relocalizer::LocalMap(size_t i) const {
   return local;
 }
 
-Constraint Relocalizer::VerifyPlanar(const KeyframeView& query, size_t i) const {
+Constraint Relocalizer::VerifyPlanar(const KeyframeView& query, const std::vector<Eigen::Vector2d>& x_query,
+                                     size_t i) const {
   const KeyframeView local = LocalMap(i);
   Constraint c;
   c.kind = ConstraintKind::kLoop;
@@ -172,8 +173,7 @@ Constraint Relocalizer::VerifyPlanar(const KeyframeView& query, size_t i) const 
     for (const cv::DMatch& d : m) {
       if (d.distance > o_.constraints.max_descriptor_distance) break;
       p_K.push_back(local.p_C[rows[d.trainIdx]]);
-      const cv::Point2f uv = query.keypoints[d.queryIdx].pt;
-      x_Q.push_back(map_.camera.Unproject(Eigen::Vector2d(uv.x, uv.y)).head<2>());
+      x_Q.push_back(x_query[d.queryIdx]);
     }
   }
   c.matches = static_cast<int>(p_K.size());
@@ -233,13 +233,19 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
     hits = database_.Query(vocabulary_->Transform(f.descriptors), o_.candidates);
   }
   out.candidates = static_cast<int>(hits.size());
+  std::vector<Eigen::Vector2d> x_query;  // normalized, once for every candidate (the prior's path)
+  if (uses_ground_robot_prior()) {
+    for (const cv::KeyPoint& k : query.keypoints) {
+      x_query.push_back(map_.camera.Unproject(Eigen::Vector2d(k.pt.x, k.pt.y)).head<2>());
+    }
+  }
   Constraint best;
   size_t best_view = 0;
   std::vector<std::pair<size_t, Constraint>> verified;
   for (const PlaceMatch& h : hits) {
     const size_t i = index_.at(h.keyframe);
     Constraint c = uses_ground_robot_prior()
-                       ? VerifyPlanar(query, i)
+                       ? VerifyPlanar(query, x_query, i)
                        : BuildConstraint(map_.camera, query, LocalMap(i), ConstraintKind::kLoop, o_.constraints);
     out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason});
     if (!c.verified) continue;

@@ -107,7 +107,8 @@ class Relocalizer {
   Relocalizer(VisualMap map, std::shared_ptr<const Vocabulary> vocabulary, RelocalizerOptions options);
   KeyframeView LocalMap(size_t keyframe_index) const;
   RelocalizationResult Verify(const cv::Mat& gray, const std::vector<int>* keyframes) const;  // null: recognition
-  Constraint VerifyPlanar(const KeyframeView& query, size_t keyframe_index) const;
+  Constraint VerifyPlanar(const KeyframeView& query, const std::vector<Eigen::Vector2d>& x_query,
+                          size_t keyframe_index) const;
 
   VisualMap map_;
   std::shared_ptr<const Vocabulary> vocabulary_;
