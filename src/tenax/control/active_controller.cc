@@ -41,6 +41,10 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   }
   if (!(min_free_ahead_m >= 0 && slow_free_ahead_m >= min_free_ahead_m)) return fail("need 0 <= min_free_ahead_m <= slow_free_ahead_m");
   if (!(planner.line_interval_deg > 0) || planner.lines_each_side < 0) return fail("planner lines must be positive");
+  if (!(confined_window_s >= 0)) return fail("confined_window_s must be >= 0 (0 disables)");
+  if (confined_window_s > 0 && !(confined_radius_m > 0)) return fail("confined_radius_m must be positive");
+  if (!(escape_free_ahead_m >= 0 && escape_drive_m >= 0))
+    return fail("escape_free_ahead_m and escape_drive_m must be >= 0");
   return true;
 }
 
@@ -99,6 +103,10 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("loop_keep_free_m", &o->loop_keep_free_m);
   f.Get("loop_wanted_min_s", &o->loop_wanted_min_s);
   f.Get("stuck_window_s", &o->stuck_window_s);
+  f.Get("confined_window_s", &o->confined_window_s);
+  f.Get("confined_radius_m", &o->confined_radius_m);
+  f.Get("escape_free_ahead_m", &o->escape_free_ahead_m);
+  f.Get("escape_drive_m", &o->escape_drive_m);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
   f.Get("weak_omega_max", &o->weak_omega_max);
@@ -113,7 +121,8 @@ ActiveController::ActiveController(const PinholeCamera& camera, ActiveController
       o_(options),
       planner_(options.planner),
       rng_(options.seed),
-      stuck_(options.stuck_window_s) {}
+      stuck_(options.stuck_window_s),
+      confined_(options.confined_window_s, options.confined_radius_m) {}
 
 void ActiveController::PrepareRows(int w, int h) const {
   if (w == rows_w_ && h == rows_h_) return;
@@ -220,13 +229,16 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
   return feet;
 }
 
-void ActiveController::StartTurn(bool whole) {
+void ActiveController::StartTurn(TurnKind kind) {
   std::uniform_real_distribution<double> angle(o_.recovery_min_deg, o_.recovery_max_deg);
   std::bernoulli_distribution left(0.5);
   recovery_left_ = angle(rng_) * M_PI / 180.0;
   recovery_sign_ = left(rng_) ? 1.0 : -1.0;
-  // A whole turn (re-orientation, stuck) skips the early exit that recoveries from "no ground" have.
-  reorienting_ = whole;
+  // An escape turns up to a whole circle, to stop at the first long corridor (see Step).
+  if (kind == TurnKind::kEscape) recovery_left_ = 2.0 * M_PI;
+  turn_kind_ = kind;
+  turned_ = 0.0;
+  escape_left_m_ = 0.0;
 }
 
 ControlCommand ActiveController::Scripted(ControlCommand c, ControlCommand::Mode mode, double v, double omega) {
@@ -254,6 +266,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   }
   // The motion commanded over the last period enters the stuck window.
   const bool stuck = stuck_.Update(last_v_, last_omega_, dt);
+  const bool confined = confined_.Update(last_v_, last_omega_, dt);
   c.weak_tracking = health.tracked_features >= 0 && health.tracked_features < o_.weak_features;
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
@@ -263,15 +276,21 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // under way is finished first, unless plenty of ground is back after a quarter turn.
   const bool plenty = c.plan.ground_pixels > 0.1 * mask.total();
   if (!c.plan.has_goal && recovery_left_ <= 0.0) {
-    StartTurn(false);
+    StartTurn(TurnKind::kRecovery);
     ++recoveries_;
     c.recovery_started = true;
   }
   // Stuck (see the options): a whole turn by a random angle, to look elsewhere.
   if (stuck && recovery_left_ <= 0.0) {
-    StartTurn(true);
+    StartTurn(TurnKind::kWhole);
     ++stuck_turns_;
     c.stuck_turn_started = true;
+  }
+  // Confined (see the options): driving in a limit cycle in one spot; a whole turn breaks it.
+  if (confined && !stuck && recovery_left_ <= 0.0) {
+    StartTurn(TurnKind::kEscape);
+    ++confined_turns_;
+    c.confined_turn_started = true;
   }
   // Random re-orientation after a random spell of goal driving (see the options).
   if (o_.reorient_max_s > 0.0 && c.plan.has_goal && recovery_left_ <= 0.0) {
@@ -280,7 +299,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       reorient_after_ = spell(rng_);
     }
     if (goal_time_ >= reorient_after_) {
-      StartTurn(true);
+      StartTurn(TurnKind::kWhole);
       ++reorientations_;
       c.reorient_started = true;
       goal_time_ = 0.0;
@@ -331,15 +350,24 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     }
   }
   if (recovery_left_ > 0.0) {
-    const bool turned_so_far_ok = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead_m;
-    if (reorienting_ || !turned_so_far_ok || recovery_left_ > M_PI) {
+    // A recovery from "no ground" ends once plenty of ground with a free corridor is back in its
+    // second half; an escape from a confined spell once a long corridor is ahead after a quarter
+    // turn, and then holds that heading; a whole turn (re-orientation, stuck) turns all of it.
+    bool done = false;
+    if (turn_kind_ == TurnKind::kRecovery) {
+      done = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead_m && recovery_left_ <= M_PI;
+    } else if (turn_kind_ == TurnKind::kEscape) {
+      done = turned_ >= M_PI / 2 && c.plan.has_goal && c.free_ahead >= o_.escape_free_ahead_m;
+    }
+    if (!done) {
       const double rate = c.weak_tracking ? std::min(o_.recovery_rate, omega_cap) : o_.recovery_rate;
       recovery_left_ -= rate * dt;
+      turned_ += rate * dt;
       return Scripted(c, ControlCommand::Mode::kRecovery, 0.0, recovery_sign_ * rate);
     }
     recovery_left_ = 0.0;
+    if (turn_kind_ == TurnKind::kEscape) escape_left_m_ = o_.escape_drive_m;
   }
-  reorienting_ = false;
 
   // Signed bearing of the goal: left of the image centre is positive (turn left).
   const double scale = camera_.width > 0 ? static_cast<double>(camera_.width) / mask.cols : 1.0;
@@ -369,6 +397,19 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   } else {
     blocked_sign_ = 0.0;
   }
+  // Leaving a confined spot: straight on along the corridor the escape turn found, not back
+  // towards the goal that led into the spot, until escape_drive_m is driven or the way closes.
+  if (escape_left_m_ > 0.0) {
+    if (c.mode == ControlCommand::Mode::kBlocked || !c.plan.has_goal) {
+      escape_left_m_ = 0.0;
+    } else {
+      c.escaping = true;
+      omega = 0.0;
+      v = o_.v_max *
+          std::clamp((c.free_ahead - o_.min_free_ahead_m) / std::max(o_.slow_free_ahead_m - o_.min_free_ahead_m, 1e-6),
+                     0.25, 1.0);
+    }
+  }
   if (c.mode != ControlCommand::Mode::kBlocked && c.weak_tracking) {
     // Weak tracking: slower, and never a pure rotation while there is room ahead.
     v = std::max(v * o_.weak_speed_scale, o_.arc_speed);
@@ -380,9 +421,11 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       !memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m)) {
     v = 0.0;
     c.memory_stop = true;
+    escape_left_m_ = 0.0;
     if (std::abs(omega) < 0.3) omega = (error >= 0 ? 1.0 : -1.0) * std::min(o_.blocked_turn_rate, omega_cap);
   }
   if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt;
+  if (escape_left_m_ > 0.0) escape_left_m_ = std::max(0.0, escape_left_m_ - std::abs(v) * dt);
   c.memory_nearest = memory_.NearestDistance();
   c.v = v;
   c.omega = omega;

@@ -20,6 +20,7 @@
 
 #include "tenax/camera/pinhole_camera.h"
 #include "tenax/common/yaml_fields.h"
+#include "tenax/control/confinement_detector.h"
 #include "tenax/control/goal_planner.h"
 #include "tenax/control/obstacle_memory.h"
 #include "tenax/control/stuck_detector.h"
@@ -99,6 +100,19 @@ struct ActiveControllerOptions {
   // than 90 deg net (dithering between "blocked" and "held by the memory", turning left and right
   // in turn). It then turns whole by a random angle (90-270 deg) to look elsewhere. 0 disables.
   double stuck_window_s = 8.0;
+  // Confined (confinement_detector.h): over the last confined_window_s every dead-reckoned
+  // position of the robot stayed within confined_radius_m of their mean, although it drove (a
+  // limit cycle of "blocked", a turn towards a goal along the wall, a few centimetres, "blocked"
+  // again, seen for minutes in corners). It then escapes: a turn to a random side, up to a whole
+  // circle, that stops at the first heading at least a quarter turn from the start with
+  // escape_free_ahead_m of corridor free ahead; then it holds that heading for escape_drive_m (or
+  // until the way closes) instead of steering back to the goal that led into the spot. The window is long enough that
+  // the slowest driving (arc_speed 0.06 m/s) leaves the disc in 9 s and a look-around loop's
+  // circle (radius 0.35 m) is wider. confined_window_s 0 disables.
+  double confined_window_s = 20.0;
+  double confined_radius_m = 0.25;
+  double escape_free_ahead_m = 1.2;
+  double escape_drive_m = 1.0;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak
   double weak_omega_max = 0.45;    // rad/s cap while weak (arcs, not spins)
@@ -120,6 +134,8 @@ struct ControlCommand {
   bool recovery_started = false;  // a new recovery began at this step
   bool reorient_started = false;  // a random re-orientation began at this step
   bool stuck_turn_started = false; // a turn out of a stuck spell began at this step
+  bool confined_turn_started = false;  // a turn out of a confined spell began at this step
+  bool escaping = false;               // holding the heading found by that turn
   bool loop_started = false;       // a look-around loop began at this step
   bool loop_wanted = false;        // it began because the place was reported incomplete
   bool loop_abandoned = false;     // the loop under way was given up at this step
@@ -141,6 +157,7 @@ class ActiveController {
   int recoveries() const { return recoveries_; }
   int reorientations() const { return reorientations_; }
   int stuck_turns() const { return stuck_turns_; }
+  int confined_turns() const { return confined_turns_; }
   int loops() const { return loops_; }                      // look-around loops begun
   int loops_wanted() const { return loops_wanted_; }        // of them, begun for an incomplete place
   int loops_abandoned() const { return loops_abandoned_; }  // of them, given up
@@ -164,8 +181,10 @@ class ActiveController {
   // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
   void PrepareRows(int width, int height) const;
   double FreeAheadOf(const cv::Mat& obstacles) const;
+  // What a turn is for: how it may end early (see Step).
+  enum class TurnKind { kRecovery, kWhole, kEscape };
   // Starts a rotation by a seeded random angle (recovery_min_deg..max, random side).
-  void StartTurn(bool whole);
+  void StartTurn(TurnKind kind);
   // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
   // obstacle pixel.
   std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles) const;
@@ -190,14 +209,18 @@ class ActiveController {
   int reorientations_ = 0;
   double goal_time_ = 0.0;       // seconds driven towards goals since the last turn
   double reorient_after_ = -1.0; // the current random interval (< 0: not drawn yet)
-  bool reorienting_ = false;     // the turn under way is a re-orientation (turned whole)
+  TurnKind turn_kind_ = TurnKind::kRecovery;  // of the turn under way
+  double turned_ = 0.0;                       // radians turned so far in it
+  double escape_left_m_ = 0.0;                // metres still to hold the escape's heading
   int stuck_turns_ = 0;
+  int confined_turns_ = 0;
   double loop_left_ = 0.0;  // radians of the look-around loop still to drive
   double loop_sign_ = 1.0;
   double loop_time_ = 0.0;    // seconds driven towards goals since the last loop
   double loop_after_ = -1.0;  // the current random interval (< 0: not drawn yet)
   int loops_ = 0, loops_abandoned_ = 0, loops_wanted_ = 0;
   StuckDetector stuck_;
+  ConfinementDetector confined_;
 };
 
 }  // namespace tenax

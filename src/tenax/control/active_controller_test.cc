@@ -251,5 +251,48 @@ TEST(ActiveController, WeakTrackingSlowsDownAndArcsInsteadOfSpinning) {
   EXPECT_NE(b.omega, 0.0);
 }
 
+TEST(ActiveController, TurnsWholeWhenItKeepsMovingWithoutGettingAnywhere) {
+  // A wall close ahead in every view, with weak tracking: the robot backs off along tight arcs,
+  // always turning, never stuck (it moves), but it stays in one spot.
+  const cv::Mat wall = Floor(100);
+  ActiveControllerOptions o;
+  o.use_memory = false;
+  ActiveController c(Camera(), o);
+  double first = -1.0;
+  for (int i = 0; i < 15 * 30; ++i) {
+    const ControlCommand cmd = c.Step(wall, TrackingHealth{20}, kDt);
+    if (cmd.confined_turn_started && first < 0) first = i * kDt;
+  }
+  EXPECT_GE(first, o.confined_window_s - 2 * kDt);
+  EXPECT_LE(first, o.confined_window_s + 2 * kDt);
+  EXPECT_EQ(c.confined_turns(), 1);
+  EXPECT_EQ(c.stuck_turns(), 0);
+  // The escape turn ends once a long corridor is ahead, after at least a quarter turn, and the
+  // robot then holds that heading for escape_drive_m although the goal lies to the left.
+  cv::Mat open_left = Floor(50);
+  open_left(cv::Rect(0, 5, 50, 45)).setTo(255);
+  ActiveController escaping(Camera(), o);
+  for (int i = 0; i < 15 * 30 && escaping.confined_turns() == 0; ++i) escaping.Step(wall, TrackingHealth{20}, kDt);
+  ASSERT_EQ(escaping.confined_turns(), 1);
+  double turned = 0.0, held_m = 0.0;
+  ControlCommand cmd;
+  for (int i = 0; i < 15 * 60; ++i) {
+    cmd = escaping.Step(open_left, TrackingHealth{500}, kDt);
+    if (cmd.mode == ControlCommand::Mode::kRecovery) turned += std::abs(cmd.omega) * kDt;
+    if (!cmd.escaping && held_m > 0) break;
+    if (cmd.escaping) {
+      EXPECT_EQ(cmd.omega, 0.0);
+      held_m += cmd.v * kDt;
+    }
+  }
+  EXPECT_NEAR(turned, M_PI / 2, 0.1);
+  EXPECT_NEAR(held_m, o.escape_drive_m, 0.05);
+  EXPECT_GT(cmd.omega, 0.0);  // then towards the goal again
+  o.confined_window_s = 0.0;
+  ActiveController off(Camera(), o);
+  for (int i = 0; i < 15 * 30; ++i) off.Step(wall, TrackingHealth{20}, kDt);
+  EXPECT_EQ(off.confined_turns(), 0);
+}
+
 }  // namespace
 }  // namespace tenax

@@ -35,6 +35,7 @@ void AddControllerCounts(const ActiveController& controller, nlohmann::json* m) 
   (*m)["recoveries"] = controller.recoveries();
   (*m)["reorientations"] = controller.reorientations();
   (*m)["stuck_turns"] = controller.stuck_turns();
+  (*m)["confined_turns"] = controller.confined_turns();
   (*m)["look_around_loops"] = controller.loops();
   (*m)["look_around_abandoned"] = controller.loops_abandoned();
   (*m)["look_around_wanted"] = controller.loops_wanted();

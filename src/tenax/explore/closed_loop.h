@@ -36,7 +36,7 @@ Result<ClosedLoopParts> MakeClosedLoopParts(const std::filesystem::path& world, 
 // `controller` with the camera's mounting and the robot's radius from the simulator's options.
 ActiveControllerOptions MountedController(ActiveControllerOptions controller, const SimOptions& sim);
 
-// The controller's behaviour counts as metrics: recoveries, reorientations, stuck_turns,
+// The controller's behaviour counts as metrics: recoveries, reorientations, stuck_turns, confined_turns,
 // look_around_loops, look_around_abandoned.
 void AddControllerCounts(const ActiveController& controller, nlohmann::json* metrics);
 

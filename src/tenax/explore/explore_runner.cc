@@ -179,6 +179,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     }
     if (c.reorient_started) events.Write(f.t, "reorient_start", {{"x", p.x()}, {"y", p.y()}});
     if (c.stuck_turn_started) events.Write(f.t, "stuck_turn_start", {{"x", p.x()}, {"y", p.y()}});
+    if (c.confined_turn_started) events.Write(f.t, "confined_turn_start", {{"x", p.x()}, {"y", p.y()}});
     WriteLookAroundEvents(events, f.t, c, p);
     coverage.AddView(truth.ground_mask, truth.depth_m, camera, truth.T_W_C, o.coverage_range_m);
     coverage.AddVisit(p.head<2>(), sim_options.robot.body_radius_m);
@@ -300,6 +301,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
                                                         {"relocalized", "VLM: relocalised"},
                                                         {"recovery_start", "A-C: no ground, recovery rotation"},
                                                         {"stuck_turn_start", "A-C: stuck, turn"},
+                                                        {"confined_turn_start", "A-C: confined, turn"},
                                                         {"collision", "A-C: collision"},
                                                         {"frame_dropped", "frame dropped"},
                                                         {"fault_start", "injected fault"},

@@ -1,0 +1,36 @@
+#include "tenax/control/confinement_detector.h"
+
+#include <cmath>
+
+namespace tenax {
+
+bool ConfinementDetector::Update(double v, double omega, double dt) {
+  if (window_s_ <= 0.0 || dt <= 0.0) return false;
+  // Midpoint heading over the step: exact for a constant-curvature arc's chord direction.
+  const double mid = heading_ + 0.5 * omega * dt;
+  p_ += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+  heading_ += omega * dt;
+  samples_.push_back({p_, dt});
+  sum_ += p_;
+  time_ += dt;
+  while (samples_.size() > 1 && time_ - samples_.front().dt >= window_s_) {
+    time_ -= samples_.front().dt;
+    sum_ -= samples_.front().p;
+    samples_.pop_front();
+  }
+  if (time_ + 1e-9 < window_s_) return false;
+  const Eigen::Vector2d mean = sum_ / static_cast<double>(samples_.size());
+  for (const Sample& s : samples_) {
+    if ((s.p - mean).norm() >= radius_m_) return false;
+  }
+  Reset();
+  return true;
+}
+
+void ConfinementDetector::Reset() {
+  samples_.clear();
+  time_ = 0.0;
+  sum_.setZero();
+}
+
+}  // namespace tenax
