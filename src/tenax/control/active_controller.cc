@@ -224,7 +224,17 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
     while (v >= 0 && !obstacle.at<uint8_t>(v, u)) --v;
     if (v < 0 || row_t_[v] <= 0) continue;  // ground up to the horizon: no obstacle in this column
     Eigen::Vector2d p;
-    if (FloorPoint(obstacle, u, v, &p) && p.x() < 2.5) feet.push_back(p);
+    if (!FloorPoint(obstacle, u, v, &p) || p.x() >= 2.5) continue;
+    feet.push_back(p);
+    // An obstacle in the bottom row goes on below the view: its foot is somewhere in the blind
+    // zone between the body and that row's floor point (a crate approached from the side and then
+    // faced from 0.33 m, when the bottom row sees the floor at 0.43 m, was remembered 10 cm too
+    // far and then hit while driving past its corner). Remember the whole stretch of the bearing.
+    if (v == obstacle.rows - 1) {
+      const double clearance = o_.robot_radius_m + o_.memory_margin_m;
+      for (double d = p.norm() - 0.05; d > clearance; d -= 0.05) feet.push_back(p * (d / p.norm()));
+      if (p.norm() > clearance) feet.push_back(p * (clearance / p.norm()));
+    }
   }
   return feet;
 }

@@ -75,6 +75,22 @@ TEST(ActiveController, NoForwardMotionWhenTheWayAheadIsShort) {
   EXPECT_GE(std::abs(cmd.omega), 0.5);
 }
 
+TEST(ActiveController, AnObstacleBelowTheViewIsRememberedDownToTheBody) {
+  ActiveControllerOptions o;
+  ActiveController bottom(Camera(), o), above(Camera(), o);
+  // A crate ahead: in one view its front goes on below the bottom row, in the other it stands on
+  // the floor the camera sees.
+  cv::Mat below = Floor(30), seen = Floor(30);
+  below(cv::Rect(60, 30, 40, kH - 30)).setTo(0);
+  seen(cv::Rect(60, 30, 40, 60)).setTo(0);
+  const ControlCommand b = bottom.Step(below, {}, kDt);
+  const ControlCommand a = above.Step(seen, {}, kDt);
+  // The bottom row sees the floor about 0.43 m from the base centre; the foot may be anywhere
+  // nearer, down to the body's clearance.
+  EXPECT_NEAR(b.memory_nearest, o.robot_radius_m + o.memory_margin_m, 0.01);
+  EXPECT_GT(a.memory_nearest, 0.43);
+}
+
 TEST(ActiveController, AFlatBlobInTheFloorDoesNotBlockTheWay) {
   ActiveController c(Camera(), {});
   cv::Mat m = Floor(30);
