@@ -251,6 +251,11 @@ void ActiveController::StartTurn(TurnKind kind) {
   escape_left_m_ = 0.0;
 }
 
+double ActiveController::CorridorSpeedFactor(double free_ahead) const {
+  return std::clamp((free_ahead - o_.min_free_ahead_m) / std::max(o_.slow_free_ahead_m - o_.min_free_ahead_m, 1e-6),
+                    0.25, 1.0);
+}
+
 ControlCommand ActiveController::Scripted(ControlCommand c, ControlCommand::Mode mode, double v, double omega) {
   c.mode = mode;
   c.v = v;
@@ -296,7 +301,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     ++stuck_turns_;
     c.stuck_turn_started = true;
   }
-  // Confined (see the options): driving in a limit cycle in one spot; a whole turn breaks it.
+  // Confined (see the options): driving in a limit cycle in one spot; an escape turn breaks it.
   if (confined && !stuck && recovery_left_ <= 0.0) {
     StartTurn(TurnKind::kEscape);
     ++confined_turns_;
@@ -393,8 +398,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   const double goal_distance = (c.plan.goal - c.plan.origin).norm() / mask.rows;
   double v = o_.v_max * std::min(1.0, goal_distance / o_.goal_full_speed) * std::max(0.0, std::cos(error));
   // Never faster than the free corridor allows.
-  v *= std::clamp((c.free_ahead - o_.min_free_ahead_m) / std::max(o_.slow_free_ahead_m - o_.min_free_ahead_m, 1e-6),
-                  0.25, 1.0);
+  v *= CorridorSpeedFactor(c.free_ahead);
   if (c.free_ahead < o_.min_free_ahead_m) {
     // Too little free ground ahead: no forward motion, turn towards the goal.
     c.mode = ControlCommand::Mode::kBlocked;
@@ -415,9 +419,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     } else {
       c.escaping = true;
       omega = 0.0;
-      v = o_.v_max *
-          std::clamp((c.free_ahead - o_.min_free_ahead_m) / std::max(o_.slow_free_ahead_m - o_.min_free_ahead_m, 1e-6),
-                     0.25, 1.0);
+      v = o_.v_max * CorridorSpeedFactor(c.free_ahead);
     }
   }
   if (c.mode != ControlCommand::Mode::kBlocked && c.weak_tracking) {

@@ -106,9 +106,9 @@ struct ActiveControllerOptions {
   // again, seen for minutes in corners). It then escapes: a turn to a random side, up to a whole
   // circle, that stops at the first heading at least a quarter turn from the start with
   // escape_free_ahead_m of corridor free ahead; then it holds that heading for escape_drive_m (or
-  // until the way closes) instead of steering back to the goal that led into the spot. The window is long enough that
-  // the slowest driving (arc_speed 0.06 m/s) leaves the disc in 9 s and a look-around loop's
-  // circle (radius 0.35 m) is wider. confined_window_s 0 disables.
+  // until the way closes) instead of steering back to the goal that led into the spot. The
+  // window is long enough that the slowest driving (arc_speed 0.06 m/s) leaves the disc in 9 s
+  // and a look-around loop's circle (radius 0.35 m) is wider. confined_window_s 0 disables.
   double confined_window_s = 20.0;
   double confined_radius_m = 0.25;
   double escape_free_ahead_m = 1.2;
@@ -181,6 +181,8 @@ class ActiveController {
   // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
   void PrepareRows(int width, int height) const;
   double FreeAheadOf(const cv::Mat& obstacles) const;
+  // The share of v_max the free corridor allows: 1 beyond slow_free_ahead_m, down to 0.25.
+  double CorridorSpeedFactor(double free_ahead) const;
   // What a turn is for: how it may end early (see Step).
   enum class TurnKind { kRecovery, kWhole, kEscape };
   // Starts a rotation by a seeded random angle (recovery_min_deg..max, random side).
