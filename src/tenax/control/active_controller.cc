@@ -232,8 +232,9 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
     // far and then hit while driving past its corner). Remember the whole stretch of the bearing.
     if (v == obstacle.rows - 1) {
       const double clearance = o_.robot_radius_m + o_.memory_margin_m;
-      for (double d = p.norm() - 0.05; d > clearance; d -= 0.05) feet.push_back(p * (d / p.norm()));
-      if (p.norm() > clearance) feet.push_back(p * (clearance / p.norm()));
+      const double range = p.norm();
+      for (double d = range - 0.05; d > clearance; d -= 0.05) feet.push_back(p * (d / range));
+      if (range > clearance) feet.push_back(p * (clearance / range));
     }
   }
   return feet;
@@ -247,7 +248,6 @@ void ActiveController::StartTurn(TurnKind kind) {
   // An escape turns up to a whole circle, to stop at the first long corridor (see Step).
   if (kind == TurnKind::kEscape) recovery_left_ = 2.0 * M_PI;
   turn_kind_ = kind;
-  turned_ = 0.0;
   escape_left_m_ = 0.0;
 }
 
@@ -302,7 +302,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     c.stuck_turn_started = true;
   }
   // Confined (see the options): driving in a limit cycle in one spot; an escape turn breaks it.
-  if (confined && !stuck && recovery_left_ <= 0.0) {
+  if (confined && recovery_left_ <= 0.0) {
     StartTurn(TurnKind::kEscape);
     ++confined_turns_;
     c.confined_turn_started = true;
@@ -372,12 +372,12 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     if (turn_kind_ == TurnKind::kRecovery) {
       done = plenty && c.plan.has_goal && c.free_ahead >= o_.min_free_ahead_m && recovery_left_ <= M_PI;
     } else if (turn_kind_ == TurnKind::kEscape) {
-      done = turned_ >= M_PI / 2 && c.plan.has_goal && c.free_ahead >= o_.escape_free_ahead_m;
+      // It began with a whole circle to turn, so a quarter is behind it below 3/2 pi left.
+      done = recovery_left_ <= 1.5 * M_PI && c.plan.has_goal && c.free_ahead >= o_.escape_free_ahead_m;
     }
     if (!done) {
       const double rate = c.weak_tracking ? std::min(o_.recovery_rate, omega_cap) : o_.recovery_rate;
       recovery_left_ -= rate * dt;
-      turned_ += rate * dt;
       return Scripted(c, ControlCommand::Mode::kRecovery, 0.0, recovery_sign_ * rate);
     }
     recovery_left_ = 0.0;

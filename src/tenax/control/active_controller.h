@@ -212,7 +212,6 @@ class ActiveController {
   double goal_time_ = 0.0;       // seconds driven towards goals since the last turn
   double reorient_after_ = -1.0; // the current random interval (< 0: not drawn yet)
   TurnKind turn_kind_ = TurnKind::kRecovery;  // of the turn under way
-  double turned_ = 0.0;                       // radians turned so far in it
   double escape_left_m_ = 0.0;                // metres still to hold the escape's heading
   int stuck_turns_ = 0;
   int confined_turns_ = 0;
