@@ -28,6 +28,7 @@ void AddVocabularyCommand(CLI::App& app, Action* action);
 void AddRelocalizeCommand(CLI::App& app, Action* action);
 void AddExploreCommand(CLI::App& app, Action* action);
 void AddExperimentCommand(CLI::App& app, Action* action);
+void AddMapCommand(CLI::App& app, Action* action);
 // `tenax segment render` (training data), added by AddSegmentCommand.
 void AddSegmentRenderCommand(CLI::App& segment, Action* action);
 

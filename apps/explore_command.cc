@@ -6,6 +6,7 @@
 
 #include "closed_loop_args.h"
 #include "commands.h"
+#include "completeness_args.h"
 #include "tenax/explore/explore_runner.h"
 #include "tenax/sim/simulator.h"
 
@@ -18,6 +19,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0;
     bool realtime = false;
+    CompletenessFlags completeness;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("explore", "Explore a world autonomously, map it, stop when the map is complete");
@@ -41,6 +43,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
   cmd->add_option("--queries", a->queries, "query images rendered after the run to measure relocalisation (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  AddCompletenessFlags(cmd, &a->completeness);
   cmd->add_option("--width", a->width, "camera width (default 640)");
   cmd->add_option("--height", a->height, "camera height (default 480)");
   cmd->add_option("--config", a->config,
@@ -56,6 +59,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.realtime = a->realtime;
       o.queries = a->queries;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
+      ApplyCompletenessFlags(a->completeness, &o.slam.completeness);
       if (auto error = ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options)) {
         return Fail(*error);
       }

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   tenax::app::AddRelocalizeCommand(app, &action);
   tenax::app::AddExploreCommand(app, &action);
   tenax::app::AddExperimentCommand(app, &action);
+  tenax::app::AddMapCommand(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "completeness_args.h"
 #include "tenax/explore/slam_runner.h"
 #include "tenax/io/frame_source.h"
 
@@ -12,8 +13,8 @@ namespace tenax::app {
 void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
-    std::string submaps = "on", loops = "switchable", save_map, heading = "linear", eq4 = "lower_side";
-    double cell_size = 1.0;
+    std::string submaps = "on", loops = "switchable", save_map;
+    CompletenessFlags completeness;
     double camera_height = -1.0, false_loops = 0.0;
     int max_features = 0, threads = 0;
     uint64_t seed = 1;
@@ -48,17 +49,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       ->check(CLI::Range(0.0, 0.9));
   cmd->add_option("--seed", a->seed, "seed of the planted false loops")->capture_default_str();
   cmd->add_option("--save-map", a->save_map, "save the final map there (map.tnx format)");
-  cmd->add_option("--cell-size", a->cell_size, "completeness grid cell, metres (map units if not metric)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--heading-statistic", a->heading,
-                  "completeness heading statistics: linear (the paper's) or circular")
-      ->check(CLI::IsMember({"linear", "circular"}))
-      ->capture_default_str();
-  cmd->add_option("--eq4-rule", a->eq4,
-                  "completeness Eq. 4: lower_side (no cell lags, default) or two_sided (the paper's, 1 sigma)")
-      ->check(CLI::IsMember({"lower_side", "two_sided"}))
-      ->capture_default_str();
+  AddCompletenessFlags(cmd, &a->completeness);
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
     *action = [=]() -> int {
@@ -75,13 +66,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.false_loop_seed = a->seed;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
       o.save_map = a->save_map;
-      DistributionOptions& d = o.completeness.distribution;
-      d.cell_size = a->cell_size;
-      d.statistic = a->heading == "circular" ? HeadingStatistic::kCircular : HeadingStatistic::kLinear;
-      if (a->eq4 == "two_sided") {
-        d.rule = Eq4Rule::kTwoSided;
-        d.band_sigmas = 1.0;
-      }
+      ApplyCompletenessFlags(a->completeness, &o.completeness);
       if (a->camera_height >= 0) {
         o.front_end.camera_height_m = a->camera_height;
       } else if (auto h = RecordedCameraHeight(DatasetLocation(a->dataset))) {

@@ -282,6 +282,17 @@ TEST(Cli, ExploreRunsEveryModuleAndIsDeterministic) {
     EXPECT_NE(events.find(type), std::string::npos) << type;
   }
   EXPECT_NE(ReadText(dir / "a" / "report.html").find("data:image/png;base64,"), std::string::npos);
+  // The saved map graded again by the termination condition, replayed.
+  ASSERT_EQ(RunTenax("map grade --map " + (dir / "a" / "map.tnx").string() + " --out " + (dir / "grade").string()), 0);
+  const std::string g = ReadText(dir / "grade" / "metrics.json");
+  EXPECT_GE(MetricOf(g, "keyframes"), 10) << g;
+  EXPECT_LE(MetricOf(g, "graded_keyframes"), MetricOf(g, "keyframes")) << g;
+  EXPECT_GE(MetricOf(g, "completeness_cells_scored"), 1) << g;
+  EXPECT_TRUE(fs::exists(dir / "grade" / "plots" / "completeness_grid.png"));
+  EXPECT_EQ(RunTenax("map grade --map " + (dir / "none.tnx").string() + " --out " + (dir / "grade2").string()), 1);
+  EXPECT_EQ(RunTenax("map grade --map " + (dir / "a" / "map.tnx").string() + " --heading-samples some --out " +
+                     (dir / "grade2").string()),
+            2);
   ASSERT_EQ(RunTenax(args + (dir / "b").string()), 0);
   EXPECT_EQ(ReadText(dir / "b" / "trajectory.txt"), ReadText(dir / "a" / "trajectory.txt"));
   EXPECT_EQ(ReadText(dir / "b" / "trajectory_true.txt"), ReadText(dir / "a" / "trajectory_true.txt"));

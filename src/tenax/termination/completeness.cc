@@ -58,21 +58,26 @@ nlohmann::json CompletenessEvaluator::Metrics() const {
       density_.satisfied() ? nlohmann::json(density_.satisfied_at()) : nlohmann::json(nullptr);
   m["completeness_density_windows"] = static_cast<int>(density_.windows().size());
   m["completeness_evaluations"] = static_cast<int>(samples_.size());
-  m["completeness_n_grid"] = last_.n_grid;
-  m["completeness_sigma_grid"] = last_.sigma_grid;
-  m["completeness_cells_scored"] = last_.cells_scored;
-  m["completeness_cells_sparse"] = last_.cells_sparse;
-  m["completeness_cells_empty"] = last_.cells_empty;
-  m["completeness_cells_out_of_band"] = last_.cells_out_of_band;
-  m["completeness_reason"] = last_.reason;
+  m.update(GridMetrics(last_));
   m["completeness_rule"] = Eq4RuleName(o_.distribution.rule);
   m["completeness_heading_statistic"] = HeadingStatisticName(o_.distribution.statistic);
+  m["completeness_heading_samples"] = HeadingSamplesName(o_.distribution.samples);
   m["completeness_cell_size"] = o_.distribution.cell_size;
   m["completeness_interval_deg"] = o_.distribution.interval_deg;
   m["completeness_N_edge"] = o_.density.edges_per_window;
   m["completeness_N_keyframe"] = o_.density.dense_keyframes;
   m["completeness_D_dense"] = o_.density.dense_windows;
   return m;
+}
+
+nlohmann::json GridMetrics(const DistributionResult& grid) {
+  return {{"completeness_n_grid", grid.n_grid},
+          {"completeness_sigma_grid", grid.sigma_grid},
+          {"completeness_cells_scored", grid.cells_scored},
+          {"completeness_cells_sparse", grid.cells_sparse},
+          {"completeness_cells_empty", grid.cells_empty},
+          {"completeness_cells_out_of_band", grid.cells_out_of_band},
+          {"completeness_reason", grid.reason}};
 }
 
 bool IncompletePlace::Incomplete(double t, const CompletenessEvaluator& completeness) {

@@ -76,6 +76,10 @@ class CompletenessEvaluator {
   std::vector<PlanarKeyframe> last_keyframes_;
 };
 
+// A grid's metrics.json keys: completeness_n_grid, _sigma_grid, _cells_scored, _cells_sparse,
+// _cells_empty, _cells_out_of_band, _reason.
+nlohmann::json GridMetrics(const DistributionResult& grid);
+
 // Beyond the paper: whether the place being mapped now is incomplete — the explorer's reason for
 // a look-around loop there (control/active_controller.h). True when the cell of the graded map's
 // newest keyframe is sparse or scored outside Eq. 4's band (below min_cell_score, or the band's

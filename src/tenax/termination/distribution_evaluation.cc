@@ -11,6 +11,8 @@ bool DistributionOptions::Check(std::string* why) const {
   if (!(cell_size > 0.0)) return *why = "distribution.cell_size must be > 0", false;
   if (!(interval_deg >= 0.0 && interval_deg < 360.0))
     return *why = "distribution.interval_deg must be in [0, 360)", false;
+  if (samples == HeadingSamples::kDirections && !(interval_deg > 0.0))
+    return *why = "distribution.samples directions needs distribution.interval_deg > 0", false;
   if (min_cell_keyframes < 1) return *why = "distribution.min_cell_keyframes must be >= 1", false;
   if (min_cells < 1) return *why = "distribution.min_cells must be >= 1", false;
   if (!(band_sigmas >= 0.0)) return *why = "distribution.band_sigmas must be >= 0", false;
@@ -24,6 +26,9 @@ bool DistributionOptions::Check(std::string* why) const {
 
 const char* Eq4RuleName(Eq4Rule rule) { return rule == Eq4Rule::kLowerSide ? "lower_side" : "two_sided"; }
 const char* HeadingStatisticName(HeadingStatistic s) { return s == HeadingStatistic::kLinear ? "linear" : "circular"; }
+const char* HeadingSamplesName(HeadingSamples s) {
+  return s == HeadingSamples::kKeyframes ? "keyframes" : "directions";
+}
 
 double CellScore(const HeadingStats& cell, const HeadingStats& ideal, double max_score) {
   const double d = std::hypot(cell.stddev - ideal.stddev, cell.mean - ideal.mean);
@@ -33,7 +38,8 @@ double CellScore(const HeadingStats& cell, const HeadingStats& ideal, double max
 DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyframes, const DistributionOptions& o) {
   DistributionResult r;
   r.cell_size = o.cell_size;
-  r.ideal = IdealHeadingStats(o.statistic, o.interval_deg * std::numbers::pi / 180.0);
+  const double interval_rad = o.interval_deg * std::numbers::pi / 180.0;
+  r.ideal = IdealHeadingStats(o.statistic, interval_rad);
   if (keyframes.empty()) {
     r.reason = "no keyframes";
     return r;
@@ -65,7 +71,9 @@ DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyfr
         ++r.cells_empty;
         continue;
       }
-      c.stats = ComputeHeadingStats(o.statistic, headings[i]);
+      c.stats = ComputeHeadingStats(o.statistic, o.samples == HeadingSamples::kDirections
+                                                     ? DistinctDirections(headings[i], interval_rad)
+                                                     : headings[i]);
       if (c.keyframes < o.min_cell_keyframes) {
         ++r.cells_sparse;
         continue;

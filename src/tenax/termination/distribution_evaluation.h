@@ -6,8 +6,9 @@
 //
 // The explored space is cut into square cells (cell_size, metres when the map is metric, else map
 // units) on a grid anchored at multiples of the cell size, so a cell keeps its place as the map
-// grows. Per cell, the headings of the keyframes in it give a mean m_i and standard deviation v_i
-// (linear or circular, heading_statistics.h); Eq. 3 scores the cell against the sampled uniform
+// grows. Per cell, the headings of the keyframes in it — by default the distinct directions
+// among them at the interval — give a mean m_i and standard deviation v_i (linear or circular,
+// heading_statistics.h); Eq. 3 scores the cell against the sampled uniform
 // distribution of Table 2 at `interval_deg`:  s_i = 1 / sqrt((v_i − v_ideal)² + (m_i − m_ideal)²)
 // (capped at max_score, reached by a cell that matches the ideal). The scores' mean n_grid and
 // sample standard deviation σ_grid give Eq. 4.
@@ -50,10 +51,19 @@ struct PlanarKeyframe {
 
 enum class Eq4Rule { kLowerSide, kTwoSided };
 
+// What a cell's heading statistics are computed over: every keyframe's heading (the paper's
+// literal reading), or the distinct directions among them at the interval (DistinctDirections,
+// heading_statistics.h; the default). With keyframes, a cell turned in evenly but also crossed
+// once in one direction (a pass lays down several keyframes of one heading) has its mean pulled
+// to that heading and its spread narrowed: more driving makes a complete cell score worse.
+enum class HeadingSamples { kKeyframes, kDirections };
+
 struct DistributionOptions {
   double cell_size = 1.0;      // metres (map units when the map is not metric)
   double interval_deg = 20.0;  // Table 2's sampling interval of the reference distribution
   HeadingStatistic statistic = HeadingStatistic::kLinear;
+  // What the statistics count (needs interval_deg > 0 for directions).
+  HeadingSamples samples = HeadingSamples::kDirections;
   int min_cell_keyframes = 2;  // fewer: the cell is sparse and not scored
   int min_cells = 4;           // fewer scored cells: the test does not hold (too little to judge)
   // s_i cap: a cell whose heading mean and spread are within 1/3 rad of the ideal's is fully
@@ -104,5 +114,6 @@ DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyfr
 
 const char* Eq4RuleName(Eq4Rule rule);
 const char* HeadingStatisticName(HeadingStatistic statistic);
+const char* HeadingSamplesName(HeadingSamples samples);
 
 }  // namespace tenax

@@ -131,11 +131,39 @@ TEST(DistributionEvaluation, GridIsAnchored) {
   EXPECT_EQ(r.cells[2].keyframes, 1);
 }
 
+// A cell turned in evenly and also crossed along one heading (a pass lays down several keyframes):
+// counted per keyframe, the crossing pulls its mean and narrows its spread, and it lags the cells
+// that were only turned in (its score falls from the cap to about 1); counted per direction, it is
+// as complete as they are.
+TEST(DistributionEvaluation, DirectionsNotKeyframesAreCounted) {
+  std::vector<PlanarKeyframe> k;
+  for (int ix = 0; ix < 4; ++ix) AddIdealCell(&k, ix, 0);
+  AddIdealCell(&k, 4, 0);
+  AddCell(&k, 4, 0, 30, 90 * kDeg, 0.3 * kDeg);  // the crossing
+  DistributionOptions o;
+  o.samples = HeadingSamples::kKeyframes;
+  const DistributionResult per_keyframe = EvaluateDistribution(k, o);
+  EXPECT_LT(per_keyframe.cells[4].score, 0.4 * o.max_score);
+  EXPECT_LT(per_keyframe.n_grid, o.max_score);
+  o.samples = HeadingSamples::kDirections;
+  const DistributionResult per_direction = EvaluateDistribution(k, o);
+  EXPECT_TRUE(per_direction.satisfied) << per_direction.reason;
+  EXPECT_DOUBLE_EQ(per_direction.cells[4].score, o.max_score);
+  EXPECT_EQ(per_direction.cells[4].stats.count, 18);  // 19 headings, −180° and 180° one direction
+  EXPECT_EQ(per_direction.cells[4].keyframes, 49);
+  // Without an interval there are no directions to count.
+  o.interval_deg = 0.0;
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("interval_deg"), std::string::npos);
+}
+
 TEST(DistributionEvaluation, CircularOptionSeesHeadingsAcrossTheCut) {
   // Every cell looks at nearly the same direction, just either side of ±180°.
   std::vector<PlanarKeyframe> k;
   for (int ix = 0; ix < 4; ++ix) AddCell(&k, ix, 0, 6, 175 * kDeg, 2 * kDeg);
   DistributionOptions o;
+  o.samples = HeadingSamples::kKeyframes;  // (as distinct directions they are one: 180°)
   const DistributionResult linear = EvaluateDistribution(k, o);
   o.statistic = HeadingStatistic::kCircular;
   const DistributionResult circular = EvaluateDistribution(k, o);

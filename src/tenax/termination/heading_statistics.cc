@@ -47,6 +47,22 @@ double SampledUniformCircularStdDev(double interval_rad) {
   return CircularHeadingStats(h).stddev;
 }
 
+std::vector<double> DistinctDirections(const std::vector<double>& headings, double interval_rad) {
+  const int n = std::max(1, static_cast<int>(std::round(2.0 * std::numbers::pi / interval_rad)));
+  const double width = 2.0 * std::numbers::pi / n;
+  std::vector<bool> seen(static_cast<size_t>(n), false);
+  for (double h : headings) {
+    const int k = static_cast<int>(std::lround((WrapAngle(h) + std::numbers::pi) / width)) % n;
+    seen[static_cast<size_t>(k)] = true;
+  }
+  std::vector<double> directions;
+  for (int k = 0; k < n; ++k) {
+    if (seen[static_cast<size_t>(k)]) directions.push_back(WrapAngle(-std::numbers::pi + k * width));
+  }
+  std::sort(directions.begin(), directions.end());
+  return directions;
+}
+
 HeadingStats IdealHeadingStats(HeadingStatistic statistic, double interval_rad) {
   HeadingStats s;
   s.mean = 0.0;

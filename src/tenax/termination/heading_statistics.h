@@ -43,6 +43,13 @@ HeadingStats LinearHeadingStats(const std::vector<double>& headings);
 HeadingStats CircularHeadingStats(const std::vector<double>& headings);
 HeadingStats ComputeHeadingStats(HeadingStatistic statistic, const std::vector<double>& headings);
 
+// The distinct directions among `headings` at the interval (> 0): the circle is cut into
+// round(2π / interval) equal bins centred at −π + k·interval, the reference samples of Table 2,
+// and every bin some heading falls in gives its centre once (sorted). Why: one keyframe "covers a
+// certain range" (paper Sec. 5.2), so what a cell has is the set of directions it was seen from;
+// ten keyframes of one pass in one direction are still one direction.
+std::vector<double> DistinctDirections(const std::vector<double>& headings, double interval_rad);
+
 // Wraps an angle into (−π, π].
 double WrapAngle(double a);
 

@@ -25,6 +25,22 @@ TEST(HeadingStatistics, ReproducesTable2) {
   EXPECT_NEAR(s.stddev, 1.964, 5e-4);
 }
 
+TEST(HeadingStatistics, DistinctDirectionsAtTheInterval) {
+  // Bins of 20° centred at Table 2's samples: 9.9° is still 0°'s, 10.1° is 20°'s; −180° and 180°
+  // are one direction (given as 180°).
+  const std::vector<double> d =
+      DistinctDirections({0.0, 0.02, 9.9 * kDeg, 10.1 * kDeg, -179 * kDeg, 179.5 * kDeg, 0.0}, 20 * kDeg);
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_NEAR(d[0], 0.0, 1e-12);
+  EXPECT_NEAR(d[1], 20 * kDeg, 1e-12);
+  EXPECT_NEAR(d[2], std::numbers::pi, 1e-12);
+  // Every direction once, however many keyframes face it.
+  std::vector<double> many;
+  for (int k = 0; k < 36 * 5; ++k) many.push_back(k * 10 * kDeg + 0.01 * (k % 3));
+  EXPECT_EQ(DistinctDirections(many, 20 * kDeg).size(), 18u);
+  EXPECT_TRUE(DistinctDirections({}, 20 * kDeg).empty());
+}
+
 TEST(HeadingStatistics, SingleAndEmpty) {
   EXPECT_EQ(LinearHeadingStats({}).count, 0);
   const HeadingStats one = LinearHeadingStats({0.5});

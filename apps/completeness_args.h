@@ -1,0 +1,21 @@
+#pragma once
+// The completeness flags that tenax slam and tenax map grade share (docs/TERMINATION.md).
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "tenax/termination/completeness.h"
+
+namespace tenax::app {
+
+struct CompletenessFlags {
+  double cell_size = 1.0;
+  std::string statistic = "linear", samples = "directions", eq4 = "lower_side";
+};
+
+void AddCompletenessFlags(CLI::App* cmd, CompletenessFlags* flags);
+// The flags over `options` (the literal Eq. 4 also sets its one-sigma band).
+void ApplyCompletenessFlags(const CompletenessFlags& flags, CompletenessOptions* options);
+
+}  // namespace tenax::app
