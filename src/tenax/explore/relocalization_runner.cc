@@ -242,6 +242,15 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
         }
       }
     }
+    if (!r.ambiguous_S_M_C.empty() && f.T_W_C && !f.gt_position_only) {
+      nlohmann::json errors = nlohmann::json::array();  // winner's, rival's
+      for (const Sim3& S_M_C : r.ambiguous_S_M_C) {
+        const auto S_local = place_locally(r.submap, S_M_C.translation());
+        errors.push_back(S_local ? nlohmann::json(((*S_local * S_M_C).translation() - q.truth).norm())
+                                : nlohmann::json(nullptr));
+      }
+      j["ambiguous_errors_m"] = errors;
+    }
     if (r.localized) {
       j["submap"] = r.submap;
       j["keyframe"] = r.keyframe;

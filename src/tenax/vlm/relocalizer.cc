@@ -268,6 +268,8 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
     const double translation = (S_M_best.translation() - S_M_other.translation()).norm();
     if (rotation_deg > o_.ambiguity_rotation_deg || translation > o_.ambiguity_translation * depth_M) {
       out.candidates = static_cast<int>(hits.size());
+      out.submap = map_.keyframes[best_view].submap;
+      out.ambiguous_S_M_C = {S_M_best, S_M_other};
       return done(cv::format("ambiguous: keyframes %d (%d inliers) and %d (%d inliers) verify poses %.0f deg apart",
                              map_.keyframes[best_view].id, best.inliers, k.id, c.inliers, rotation_deg));
     }

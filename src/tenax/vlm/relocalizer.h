@@ -85,6 +85,9 @@ struct RelocalizationResult {
   };
   std::vector<Tried> tried;  // each candidate, in place recognition's order
   Sim3 S_M_C;                // the query camera → its submap's frame (the submap's units)
+  // Refused as ambiguous: the winner's pose and the rival's that disagreed with it (both in
+  // `submap`), for diagnosis — was the refusal needed, or was one of them right?
+  std::vector<Sim3> ambiguous_S_M_C;
   double ms = 0.0;
 };
 
