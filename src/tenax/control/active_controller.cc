@@ -216,6 +216,29 @@ bool ActiveController::FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vect
   return true;
 }
 
+bool ActiveController::SeenFree(const cv::Mat& obstacles, const Eigen::Vector2d& p_B) const {
+  PrepareRows(obstacles.cols, obstacles.rows);
+  // Rows below the horizon see the floor ever nearer: find the row whose distance is nearest.
+  int first = 0;
+  while (first < obstacles.rows && row_t_[first] <= 0) ++first;
+  const int last = obstacles.rows - 1;
+  if (first > last || p_B.x() > row_distance_[first] || p_B.x() < row_distance_[last]) return false;
+  int lo = first, hi = last;  // row_distance_ falls from lo to hi
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    (row_distance_[mid] >= p_B.x() ? lo : hi) = mid;
+  }
+  const int v = row_distance_[lo] - p_B.x() < p_B.x() - row_distance_[hi] ? lo : hi;
+  const double sx = camera_.width > 0 ? static_cast<double>(camera_.width) / obstacles.cols : 1.0;
+  const double xn = -p_B.y() / row_t_[v];
+  const int u = static_cast<int>(std::lround((xn * camera_.fx + camera_.cx + 0.5) / sx - 0.5));
+  if (u < 0 || u >= obstacles.cols || v - 2 < first) return false;
+  for (int r = v - 2; r <= v; ++r) {
+    if (obstacles.at<uint8_t>(r, u)) return false;
+  }
+  return true;
+}
+
 std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obstacle) const {
   std::vector<Eigen::Vector2d> feet;
   PrepareRows(obstacle.cols, obstacle.rows);
@@ -277,6 +300,8 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   const cv::Mat obstacles = StandingObstacles(mask);
   if (o_.use_memory) {
     memory_.Move(last_v_, last_omega_, dt);
+    // What the camera sees is known now; the memory is for what it does not see.
+    memory_.ForgetIf([&](const Eigen::Vector2d& p) { return SeenFree(obstacles, p); });
     memory_.Add(ObstacleFeet(obstacles));
   }
   // The motion commanded over the last period enters the stuck window.
@@ -434,7 +459,13 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     v = 0.0;
     c.memory_stop = true;
     escape_left_m_ = 0.0;
-    if (std::abs(omega) < 0.3) omega = (error >= 0 ? 1.0 : -1.0) * std::min(o_.blocked_turn_rate, omega_cap);
+    // The side is chosen once and kept while the memory refuses the arc, as when blocked: the
+    // goal's bearing flips sides as the robot turns, and following it the robot dithered in place
+    // for 7 s at a time (generated world 500, session 10).
+    if (memory_sign_ == 0.0) memory_sign_ = (std::abs(omega) >= 0.3 ? omega : error) >= 0 ? 1.0 : -1.0;
+    omega = memory_sign_ * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
+  } else if (v != 0.0) {
+    memory_sign_ = 0.0;
   }
   if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt;
   if (escape_left_m_ > 0.0) escape_left_m_ = std::max(0.0, escape_left_m_ - std::abs(v) * dt);

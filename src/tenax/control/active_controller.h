@@ -190,6 +190,10 @@ class ActiveController {
   // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
   // obstacle pixel.
   std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles) const;
+  // Whether floor point p_B is in view and seen free: its pixel and the two beyond it (farther
+  // along its column) hold no standing obstacle. A point in the blind zone, beyond the horizon or
+  // outside the image is not seen.
+  bool SeenFree(const cv::Mat& obstacles, const Eigen::Vector2d& p_B) const;
   // The floor point under a mask pixel (base frame), if the pixel's row is below the horizon.
   bool FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const;
   ObstacleMemory memory_;
@@ -205,6 +209,7 @@ class ActiveController {
   double last_error_ = 0.0;
   bool have_last_error_ = false;
   double blocked_sign_ = 0.0;   // turn direction kept while blocked (0: not blocked)
+  double memory_sign_ = 0.0;    // turn direction kept while the memory refuses the arc (0: it does not)
   double recovery_left_ = 0.0;  // radians still to turn
   double recovery_sign_ = 1.0;
   int recoveries_ = 0;

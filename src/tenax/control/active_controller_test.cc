@@ -91,6 +91,49 @@ TEST(ActiveController, AnObstacleBelowTheViewIsRememberedDownToTheBody) {
   EXPECT_GT(a.memory_nearest, 0.43);
 }
 
+// The memory is for what the camera does not see: a remembered obstacle whose place is in view
+// and free is forgotten (it moved, or dead reckoning put it there); one below the view is kept.
+TEST(ActiveController, WhatTheCameraSeesFreeIsForgotten) {
+  ActiveControllerOptions o;
+  ActiveController c(Camera(), o);
+  cv::Mat seen = Floor(30), below = Floor(30);
+  seen(cv::Rect(60, 30, 40, 60)).setTo(0);
+  below(cv::Rect(60, 30, 40, kH - 30)).setTo(0);
+  EXPECT_TRUE(std::isfinite(c.Step(seen, {}, kDt).memory_nearest));
+  EXPECT_TRUE(std::isinf(c.Step(Floor(30), {}, kDt).memory_nearest));
+  c.Step(below, {}, kDt);
+  const ControlCommand after = c.Step(Floor(30), {}, kDt);
+  EXPECT_NEAR(after.memory_nearest, o.robot_radius_m + o.memory_margin_m, 0.02);
+}
+
+// Refused by the memory, the robot turns on the spot to one side and keeps to it, even when the
+// goal's bearing flips sides from frame to frame (it dithered in place otherwise).
+TEST(ActiveController, AMemoryStopKeepsItsSide) {
+  ActiveControllerOptions o;
+  o.loop_max_s = 0.0;
+  o.reorient_max_s = 0.0;
+  ActiveController c(Camera(), o);
+  cv::Mat below = Floor(30);
+  below(cv::Rect(70, 30, 20, kH - 30)).setTo(0);  // a post just ahead, going on below the view
+  c.Step(below, {}, kDt);
+  // Open floor whose farthest part lies left of the centre in one frame and right in the next.
+  cv::Mat left = Floor(50), right = Floor(50);
+  left(cv::Rect(40, 20, 30, 30)).setTo(255);
+  right(cv::Rect(90, 20, 30, 30)).setTo(255);
+  int stops = 0, sign_changes = 0;
+  double last_sign = 0.0;
+  for (int i = 0; i < 10; ++i) {
+    const ControlCommand cmd = c.Step(i % 2 ? left : right, {}, kDt);
+    if (!cmd.memory_stop) continue;
+    ++stops;
+    const double sign = cmd.omega > 0 ? 1.0 : -1.0;
+    sign_changes += last_sign != 0.0 && sign != last_sign;
+    last_sign = sign;
+  }
+  EXPECT_GE(stops, 5);
+  EXPECT_EQ(sign_changes, 0);
+}
+
 TEST(ActiveController, AFlatBlobInTheFloorDoesNotBlockTheWay) {
   ActiveController c(Camera(), {});
   cv::Mat m = Floor(30);

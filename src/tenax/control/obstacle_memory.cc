@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <unordered_set>
 
 namespace tenax {
 
@@ -35,13 +37,36 @@ void ObstacleMemory::Move(double v, double omega, double dt) {
 }
 
 void ObstacleMemory::Add(const std::vector<Eigen::Vector2d>& points_B) {
+  // One point per merge_distance_m square of the base frame: a new point replaces what its
+  // square held, and the first new point in a square stands for the others.
+  const double cell = o_.merge_distance_m;
+  auto key = [cell](const Eigen::Vector2d& p) {
+    return (static_cast<std::int64_t>(std::floor(p.x() / cell)) << 32) ^
+           static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(p.y() / cell)));
+  };
+  std::unordered_set<std::int64_t> fresh_squares;
+  std::vector<Point> fresh;
   for (const auto& p : points_B) {
-    if (p.norm() <= o_.max_range_m) points_.push_back({p});
+    if (p.norm() > o_.max_range_m) continue;
+    if (cell > 0.0 && !fresh_squares.insert(key(p)).second) continue;
+    fresh.push_back({p});
   }
+  if (fresh.empty()) return;
+  if (cell > 0.0) {
+    points_.erase(std::remove_if(points_.begin(), points_.end(),
+                                 [&](const Point& q) { return fresh_squares.count(key(q.p)) > 0; }),
+                  points_.end());
+  }
+  points_.insert(points_.end(), fresh.begin(), fresh.end());
   if (points_.size() > o_.max_points) {
     // Keep the newest.
     points_.erase(points_.begin(), points_.begin() + static_cast<long>(points_.size() - o_.max_points));
   }
+}
+
+void ObstacleMemory::ForgetIf(const std::function<bool(const Eigen::Vector2d&)>& seen_free) {
+  points_.erase(std::remove_if(points_.begin(), points_.end(), [&](const Point& q) { return seen_free(q.p); }),
+                points_.end());
 }
 
 bool ObstacleMemory::ArcIsFree(double v, double omega, double horizon_s, double clearance) const {

@@ -10,6 +10,7 @@
 //   if (!memory.ArcIsFree(v, omega, 1.2, 0.28)) v = 0;   // turn on the spot instead
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,7 +25,15 @@ struct ObstacleMemoryOptions {
   double max_turn_rad = 4.0 * M_PI;  // two full turns
   double max_age_s = 60.0;
   double max_range_m = 3.0;    // ... or when this far from the robot
-  size_t max_points = 4000;
+  // One point per square of this side in the base frame: a new point replaces the stored one in
+  // its square (the same obstacle seen again: age, travel and turn start afresh). Without it the
+  // store fills with copies of whatever is in view. 0: no merging.
+  double merge_distance_m = 0.02;
+  // A bound on the store, far above what merging leaves (about one point per 2 cm of obstacle
+  // edge within max_range_m); beyond it the oldest go. It once was 4000 without merging, and a
+  // robot facing a wall filled it in 3 s: the memory then forgot a cylinder beside the body in
+  // the middle of a look-around loop and drove into it.
+  size_t max_points = 20000;
 };
 
 class ObstacleMemory {
@@ -34,8 +43,12 @@ class ObstacleMemory {
   // Moves the stored points by the robot's motion: forward speed v (m/s), yaw rate omega (rad/s)
   // held for dt seconds. Also ages them (time, travel, turn) and prunes them.
   void Move(double v, double omega, double dt);
-  // Adds obstacle points (x forward, y left, metres, base frame) seen now.
+  // Adds obstacle points (x forward, y left, metres, base frame) seen now; each replaces the
+  // stored point in its merge_distance_m square.
   void Add(const std::vector<Eigen::Vector2d>& points_B);
+  // Forgets the stored points for which seen_free(point) is true (points the camera now sees as
+  // free floor: the obstacle moved, or dead reckoning put it where there is none).
+  void ForgetIf(const std::function<bool(const Eigen::Vector2d&)>& seen_free);
   // True when no stored point comes within `clearance` of the base centre while it follows the arc
   // (v, omega) for `horizon_s` seconds (sampled every 5 cm of travel and 0.1 rad of turn).
   bool ArcIsFree(double v, double omega, double horizon_s, double clearance) const;

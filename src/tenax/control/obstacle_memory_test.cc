@@ -42,6 +42,34 @@ TEST(ObstacleMemory, PointsAreForgottenByMotionNotByStandingStill) {
   EXPECT_EQ(d.size(), 0u);
 }
 
+TEST(ObstacleMemory, AWallInViewDoesNotCrowdOutWhatIsBesideTheBody) {
+  // Session 9's bug: a store capped at 4000 points, the newest kept, filled with copies of a wall
+  // in view within seconds, and the obstacle beside the body was forgotten.
+  ObstacleMemory m;
+  m.Add({{0.0, 0.35}});  // beside the body, out of view
+  std::vector<Eigen::Vector2d> wall;
+  for (int i = 0; i < 80; ++i) wall.push_back({1.0, -0.8 + 0.02 * i});
+  for (int frame = 0; frame < 15 * 30; ++frame) {  // half a minute at 15 fps, facing the wall
+    m.Move(0.0, 0.0, 1.0 / 15);
+    m.Add(wall);
+  }
+  EXPECT_NEAR(m.NearestDistance(), 0.35, 1e-12);
+  EXPECT_LE(m.size(), 1u + wall.size());  // the wall seen again replaces itself
+}
+
+TEST(ObstacleMemory, ANewSightingRenewsThePointItReplaces) {
+  ObstacleMemoryOptions o;
+  o.max_travel_m = 1.0;
+  ObstacleMemory m(o);
+  m.Add({{2.0, 0.0}});
+  m.Move(0.5, 0.0, 1.6);  // 0.8 m driven: the point is at 1.2 m
+  m.Add({{1.2, 0.005}});  // seen again, in the same 2-cm square
+  EXPECT_EQ(m.size(), 1u);
+  m.Move(0.5, 0.0, 1.0);  // 1.3 m since the first sighting, 0.5 m since the second
+  EXPECT_EQ(m.size(), 1u);
+  EXPECT_NEAR(m.NearestDistance(), std::hypot(0.7, 0.005), 1e-12);
+}
+
 TEST(ObstacleMemory, ArcMotionIsExact) {
   // A full circle of radius 1 m (10 s) brings a point back where it was.
   ObstacleMemoryOptions o;

@@ -247,7 +247,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
       for (const Sim3& S_M_C : r.ambiguous_S_M_C) {
         const auto S_local = place_locally(r.submap, S_M_C.translation());
         errors.push_back(S_local ? nlohmann::json(((*S_local * S_M_C).translation() - q.truth).norm())
-                                : nlohmann::json(nullptr));
+                                 : nlohmann::json(nullptr));
       }
       j["ambiguous_errors_m"] = errors;
     }
