@@ -6,6 +6,10 @@ void AddCompletenessFlags(CLI::App* cmd, CompletenessFlags* f) {
   cmd->add_option("--cell-size", f->cell_size, "completeness grid cell, metres (map units if not metric)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--completeness-stable-s", f->stable_s,
+                  "complete only once no completeness cell has gained its first keyframe for this long (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--heading-statistic", f->statistic,
                   "completeness heading statistics: linear (the paper's) or circular")
       ->check(CLI::IsMember({"linear", "circular"}))
@@ -22,6 +26,7 @@ void AddCompletenessFlags(CLI::App* cmd, CompletenessFlags* f) {
 }
 
 void ApplyCompletenessFlags(const CompletenessFlags& f, CompletenessOptions* o) {
+  o->min_stable_s = f.stable_s;
   DistributionOptions& d = o->distribution;
   d.cell_size = f.cell_size;
   d.statistic = f.statistic == "circular" ? HeadingStatistic::kCircular : HeadingStatistic::kLinear;

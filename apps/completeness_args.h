@@ -11,6 +11,7 @@ namespace tenax::app {
 
 struct CompletenessFlags {
   double cell_size = 1.0;
+  double stable_s = 60.0;
   std::string statistic = "linear", samples = "directions", eq4 = "lower_side";
 };
 

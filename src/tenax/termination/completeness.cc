@@ -11,6 +11,7 @@ bool CompletenessOptions::Check(std::string* why) const {
   if (min_keyframes < 1) return *why = "min_keyframes must be >= 1", false;
   if (evaluate_every < 1) return *why = "evaluate_every must be >= 1", false;
   if (!(min_turn_deg > 0.0)) return *why = "min_turn_deg must be > 0", false;
+  if (!(min_stable_s >= 0.0)) return *why = "min_stable_s must be >= 0", false;
   return true;
 }
 
@@ -42,8 +43,11 @@ const DistributionResult& CompletenessEvaluator::Evaluate(double t, const std::v
   s.cells_scored = last_.cells_scored;
   s.cells_out_of_band = last_.cells_out_of_band;
   s.fine = last_.satisfied;
+  const int cells = static_cast<int>(last_.cells.size()) - last_.cells_empty;
+  if (cells > most_cells_) most_cells_ = cells, grew_at_ = t;
+  s.stable_s = t - grew_at_;
   samples_.push_back(s);
-  if (!complete_ && s.coarse && s.fine && s.keyframes >= o_.min_keyframes) {
+  if (!complete_ && s.coarse && s.fine && s.keyframes >= o_.min_keyframes && s.stable_s >= o_.min_stable_s) {
     complete_ = true;
     complete_at_ = t;
   }
@@ -67,6 +71,8 @@ nlohmann::json CompletenessEvaluator::Metrics() const {
   m["completeness_N_edge"] = o_.density.edges_per_window;
   m["completeness_N_keyframe"] = o_.density.dense_keyframes;
   m["completeness_D_dense"] = o_.density.dense_windows;
+  m["completeness_min_stable_s"] = o_.min_stable_s;
+  m["completeness_stable_s"] = samples_.empty() ? 0.0 : samples_.back().stable_s;
   return m;
 }
 

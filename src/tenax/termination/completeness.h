@@ -9,7 +9,8 @@
 //
 // The fine test is evaluated every `evaluate_every` keyframes from the start (so that n_grid can
 // be followed before and after the coarse test holds, as in Fig. 17), but it can only end the
-// exploration once the coarse test holds and the map has `min_keyframes` keyframes. The keyframes
+// exploration once the coarse test holds, the map has `min_keyframes` keyframes and its grid has
+// not grown for `min_stable_s`. The keyframes
 // given to Evaluate are one map's (one frame); a caller with several submaps passes its largest.
 
 #include <string>
@@ -30,6 +31,11 @@ struct CompletenessOptions {
   int min_keyframes = 30;    // "the number of vertexes is large enough" for the fine test
   int evaluate_every = 5;    // keyframes between two fine evaluations
   double min_turn_deg = 10;  // floor normal from turns larger than this (floor_projection.h)
+  // Beyond the paper: the explored space must have stopped growing — no cell of the grid gained
+  // its first keyframe for this long (simulated seconds) — before the map counts as complete.
+  // Eq. 4 grades the space explored so far, so a small map seen from all sides passes it while
+  // the robot has most of the room still ahead (docs/TERMINATION.md). 0: off (the paper).
+  double min_stable_s = 60.0;
   bool Check(std::string* why) const;
 };
 
@@ -41,6 +47,7 @@ struct CompletenessSample {
   double n_grid = 0.0, sigma_grid = 0.0;
   int cells_scored = 0, cells_out_of_band = 0;
   bool fine = false;  // the distribution test held
+  double stable_s = 0.0;  // since a grid cell last gained its first keyframe
 };
 
 class CompletenessEvaluator {
@@ -71,6 +78,8 @@ class CompletenessEvaluator {
   int keyframes_ = 0, since_evaluation_ = 0;
   bool complete_ = false;
   double complete_at_ = -1.0;
+  int most_cells_ = 0;    // the most cells holding keyframes in any grid so far
+  double grew_at_ = 0.0;  // when that number last grew
   std::vector<CompletenessSample> samples_;
   DistributionResult last_;
   std::vector<PlanarKeyframe> last_keyframes_;

@@ -85,6 +85,23 @@ TEST(Completeness, ALocallyDenseMapWithANeglectedCellIsNotComplete) {
   EXPECT_FALSE(g.cells[2 * g.nx + 2].in_band);
 }
 
+// A map seen from all sides while it still grows (each new cell is turned in as it is reached) is
+// not complete until its explored space has stopped growing for min_stable_s.
+TEST(Completeness, AMapStillGrowingIsNotCompleteYet) {
+  Exploration run;
+  for (int ix = 0; ix < 8; ++ix) run.TurnInCell(ix, 0);  // a new cell every 18 s, each complete
+  run.evaluator.Evaluate(run.t, run.ids, run.poses);
+  EXPECT_TRUE(run.evaluator.density().satisfied());
+  EXPECT_TRUE(run.evaluator.last_grid().satisfied) << run.evaluator.last_grid().reason;
+  EXPECT_FALSE(run.evaluator.complete());
+  const double last_growth = run.t - 17.0;  // the last cell's first keyframe
+  for (int k = 0; k < 4 && !run.evaluator.complete(); ++k) run.TurnInCell(7, 0);
+  ASSERT_TRUE(run.evaluator.complete());
+  EXPECT_GE(run.evaluator.complete_at(), last_growth + run.evaluator.options().min_stable_s);
+  // Growth is seen at the fine test, every 5 keyframes; so is completeness.
+  EXPECT_LE(run.evaluator.complete_at(), last_growth + run.evaluator.options().min_stable_s + 10.0);
+}
+
 // The explorer's wish for a look-around loop: the newest keyframe's cell, seen in one direction,
 // is incomplete; once turned in, it is not; and a map that stopped growing says nothing.
 TEST(IncompletePlace, FollowsTheNewestKeyframesCellWhileItsMapGrows) {
