@@ -6,12 +6,14 @@
 namespace tenax::app {
 
 std::optional<std::string> ReadClosedLoopConfig(const std::string& config, SimOptions* sim,
-                                                ActiveControllerOptions* controller, SegmenterOptions* segmenter) {
+                                                ActiveControllerOptions* controller, SegmenterOptions* segmenter,
+                                                CompletenessOptions* completeness) {
   if (config.empty()) return std::nullopt;
   return ReadConfigFile(config, [&](YamlFields& f) {
     ReadSimOptions(f.Child("sim"), sim);
     ReadActiveControllerOptions(f.Child("controller"), controller);
     ReadSegmenterOptions(f.Child("segmenter"), segmenter);
+    if (completeness) ReadCompletenessOptions(f.Child("completeness"), completeness);
   });
 }
 

@@ -10,12 +10,15 @@
 #include "tenax/control/active_controller.h"
 #include "tenax/control/ground_segmenter.h"
 #include "tenax/sim/sim_options.h"
+#include "tenax/termination/completeness.h"
 
 namespace tenax::app {
 
-// An empty path reads nothing.
+// An empty path reads nothing. With `completeness` (tenax explore) the file may also hold a
+// completeness section (docs/TERMINATION.md); without it such a section is an unknown key.
 std::optional<std::string> ReadClosedLoopConfig(const std::string& config, SimOptions* sim,
-                                                ActiveControllerOptions* controller, SegmenterOptions* segmenter);
+                                                ActiveControllerOptions* controller, SegmenterOptions* segmenter,
+                                                CompletenessOptions* completeness = nullptr);
 
 struct ClosedLoopFlags {
   std::string world, lighting, faults;  // faults: empty for none

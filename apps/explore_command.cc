@@ -46,8 +46,9 @@ void AddExploreCommand(CLI::App& app, Action* action) {
   AddCompletenessFlags(cmd, &a->completeness);
   cmd->add_option("--width", a->width, "camera width (default 640)");
   cmd->add_option("--height", a->height, "camera height (default 480)");
-  cmd->add_option("--config", a->config,
-                  "YAML with sections sim (as for simulate), controller and segmenter; unknown keys are an error");
+  cmd->add_option(
+      "--config", a->config,
+      "YAML with sections sim (as for simulate), controller, segmenter and completeness; unknown keys are an error");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
     *action = [=]() -> int {
@@ -59,9 +60,13 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.realtime = a->realtime;
       o.queries = a->queries;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
-      ApplyCompletenessFlags(a->completeness, &o.slam.completeness);
-      if (auto error = ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options)) {
+      if (auto error =
+              ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options, &o.slam.completeness)) {
         return Fail(*error);
+      }
+      ApplyCompletenessFlags(a->completeness, &o.slam.completeness);  // over the config file's
+      if (std::string why; !o.slam.completeness.Check(&why)) {
+        return Fail((a->config.empty() ? std::string("completeness flags") : a->config) + ": completeness." + why);
       }
       if (auto error = ApplyClosedLoopFlags({a->world, a->lighting, a->faults, a->width, a->height}, &o.sim, &o.faults,
                                             &o.world)) {

@@ -36,6 +36,15 @@ TEST(Cli, FailuresAreOne) {
   std::ofstream(dir / "typo.yaml") << "camera:\n  widht: 320\n";
   EXPECT_EQ(RunTenax("simulate --config " + (dir / "typo.yaml").string() + " --seconds 1 --out " + dir.string()), 1);
   EXPECT_EQ(RunTenax("dataset check --dataset tum:/nonexistent --out " + dir.string()), 1);
+  // tenax explore's config may set the termination condition; a bad value or key is refused
+  // before anything runs, and tenax drive (no termination) does not know the section.
+  std::ofstream(dir / "completeness.yaml") << "completeness:\n  distribution:\n    samples: frames\n";
+  std::ofstream(dir / "cell.yaml") << "completeness:\n  distribution:\n    cell_size: 0\n";
+  for (const char* bad : {"completeness.yaml", "cell.yaml"}) {
+    EXPECT_EQ(RunTenax("explore --config " + (dir / bad).string() + " --seconds 1 --out " + (dir / "x").string()), 1);
+  }
+  EXPECT_EQ(RunTenax("drive --config " + (dir / "cell.yaml").string() + " --seconds 1 --out " + (dir / "x").string()),
+            1);
 }
 
 TEST(Cli, ConfigFileSetsOptionsAndShortRunSucceeds) {

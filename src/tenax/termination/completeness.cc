@@ -15,6 +15,47 @@ bool CompletenessOptions::Check(std::string* why) const {
   return true;
 }
 
+void ReadCompletenessOptions(YamlFields& f, CompletenessOptions* o) {
+  f.Get("min_keyframes", &o->min_keyframes);
+  f.Get("evaluate_every", &o->evaluate_every);
+  f.Get("min_turn_deg", &o->min_turn_deg);
+  f.Get("min_stable_s", &o->min_stable_s);
+  YamlFields& density = f.Child("density");
+  density.Get("edges_per_window", &o->density.edges_per_window);
+  density.Get("dense_keyframes", &o->density.dense_keyframes);
+  density.Get("dense_windows", &o->density.dense_windows);
+  YamlFields& d = f.Child("distribution");
+  DistributionOptions& dist = o->distribution;
+  d.Get("cell_size", &dist.cell_size);
+  d.Get("interval_deg", &dist.interval_deg);
+  std::string statistic = HeadingStatisticName(dist.statistic), samples = HeadingSamplesName(dist.samples),
+              rule = Eq4RuleName(dist.rule);
+  d.Get("statistic", &statistic);
+  d.Get("samples", &samples);
+  d.Get("rule", &rule);
+  if (statistic == "linear" || statistic == "circular") {
+    dist.statistic = statistic == "linear" ? HeadingStatistic::kLinear : HeadingStatistic::kCircular;
+  } else {
+    d.Fail("statistic", "must be 'linear' or 'circular', got '" + statistic + "'");
+  }
+  if (samples == "directions" || samples == "keyframes") {
+    dist.samples = samples == "directions" ? HeadingSamples::kDirections : HeadingSamples::kKeyframes;
+  } else {
+    d.Fail("samples", "must be 'directions' or 'keyframes', got '" + samples + "'");
+  }
+  if (rule == "lower_side" || rule == "two_sided") {
+    dist.rule = rule == "lower_side" ? Eq4Rule::kLowerSide : Eq4Rule::kTwoSided;
+  } else {
+    d.Fail("rule", "must be 'lower_side' or 'two_sided', got '" + rule + "'");
+  }
+  d.Get("min_cell_keyframes", &dist.min_cell_keyframes);
+  d.Get("min_cells", &dist.min_cells);
+  d.Get("max_score", &dist.max_score);
+  d.Get("band_sigmas", &dist.band_sigmas);
+  d.Get("min_n_grid", &dist.min_n_grid);
+  d.Get("min_cell_score", &dist.min_cell_score);
+}
+
 CompletenessEvaluator::CompletenessEvaluator(CompletenessOptions options) : o_(options), density_(options.density) {
   std::string why;
   TENAX_CHECK(o_.Check(&why), why.c_str());

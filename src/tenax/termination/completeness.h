@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tenax/common/yaml_fields.h"
 #include "tenax/geometry/se3.h"
 #include "tenax/termination/density_evaluation.h"
 #include "tenax/termination/distribution_evaluation.h"
@@ -38,6 +39,13 @@ struct CompletenessOptions {
   double min_stable_s = 60.0;
   bool Check(std::string* why) const;
 };
+
+// Reads a `completeness:` YAML section: min_keyframes, evaluate_every, min_turn_deg, min_stable_s,
+// density: {edges_per_window, dense_keyframes, dense_windows}, distribution: {cell_size,
+// interval_deg, statistic (linear|circular), samples (directions|keyframes), min_cell_keyframes,
+// min_cells, max_score, rule (lower_side|two_sided), band_sigmas, min_n_grid, min_cell_score}.
+// Unknown keys and bad words are errors at fields.Finish(); ranges are the caller's Check().
+void ReadCompletenessOptions(YamlFields& fields, CompletenessOptions* options);
 
 // One fine evaluation, for Fig. 17 and the log.
 struct CompletenessSample {

@@ -102,6 +102,31 @@ TEST(Completeness, AMapStillGrowingIsNotCompleteYet) {
   EXPECT_LE(run.evaluator.complete_at(), last_growth + run.evaluator.options().min_stable_s + 10.0);
 }
 
+TEST(Completeness, OptionsAreReadFromYaml) {
+  const YAML::Node node = YAML::Load(
+      "min_stable_s: 30\ndensity: {dense_keyframes: 10}\n"
+      "distribution: {cell_size: 1.5, statistic: circular, samples: keyframes, rule: two_sided, band_sigmas: 1}\n");
+  YamlFields f(node, "explore.yaml");
+  CompletenessOptions o;
+  ReadCompletenessOptions(f, &o);
+  ASSERT_TRUE(f.Finish()) << f.Finish().error().message;
+  EXPECT_DOUBLE_EQ(o.min_stable_s, 30.0);
+  EXPECT_EQ(o.density.dense_keyframes, 10);
+  EXPECT_DOUBLE_EQ(o.distribution.cell_size, 1.5);
+  EXPECT_EQ(o.distribution.statistic, HeadingStatistic::kCircular);
+  EXPECT_EQ(o.distribution.samples, HeadingSamples::kKeyframes);
+  EXPECT_EQ(o.distribution.rule, Eq4Rule::kTwoSided);
+  EXPECT_DOUBLE_EQ(o.distribution.band_sigmas, 1.0);
+  // A misspelt key and a word that is not an option are errors naming the key.
+  YamlFields bad(YAML::Load("distribution: {samples: frames, cel_size: 2}\n"), "explore.yaml");
+  CompletenessOptions p;
+  ReadCompletenessOptions(bad, &p);
+  const Status s = bad.Finish();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("distribution.samples"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("cel_size"), std::string::npos) << s.error().message;
+}
+
 // The explorer's wish for a look-around loop: the newest keyframe's cell, seen in one direction,
 // is incomplete; once turned in, it is not; and a map that stopped growing says nothing.
 TEST(IncompletePlace, FollowsTheNewestKeyframesCellWhileItsMapGrows) {
