@@ -41,8 +41,10 @@ void ApplyCompletenessFlags(const CompletenessFlags& f, CompletenessOptions* o) 
   if (given(f.samples_flag)) {
     d.samples = f.samples == "keyframes" ? HeadingSamples::kKeyframes : HeadingSamples::kDirections;
   }
-  if (given(f.eq4_flag)) d.rule = f.eq4 == "two_sided" ? Eq4Rule::kTwoSided : Eq4Rule::kLowerSide;
-  if (given(f.eq4_flag) && d.rule == Eq4Rule::kTwoSided) d.band_sigmas = 1.0;  // the paper's band
+  if (given(f.eq4_flag)) {
+    d.rule = f.eq4 == "two_sided" ? Eq4Rule::kTwoSided : Eq4Rule::kLowerSide;
+    if (d.rule == Eq4Rule::kTwoSided) d.band_sigmas = 1.0;  // the paper's band
+  }
 }
 
 }  // namespace tenax::app

@@ -128,6 +128,7 @@ void ActiveController::PrepareRows(int w, int h) const {
   if (w == rows_w_ && h == rows_h_) return;
   rows_w_ = w;
   rows_h_ = h;
+  row_first_floor_ = h;
   row_distance_.assign(h, -1.0);
   row_t_.assign(h, -1.0);
   row_u0_.assign(h, 0);
@@ -144,6 +145,7 @@ void ActiveController::PrepareRows(int w, int h) const {
     if (down <= 1e-6) continue;  // at or above the horizon: no floor
     const double t = o_.camera_height_m / down;
     row_t_[v] = t;
+    row_first_floor_ = std::min(row_first_floor_, v);
     row_distance_[v] = t * (std::cos(pitch) - yn * std::sin(pitch)) + o_.camera_forward_m;
     // Lateral offset Y = -t x_n: the corridor |Y| <= half spans |x_n| <= half / t.
     const double du = camera_.fx * half / t / sx;
@@ -219,8 +221,7 @@ bool ActiveController::FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vect
 bool ActiveController::SeenFree(const cv::Mat& obstacles, const Eigen::Vector2d& p_B) const {
   PrepareRows(obstacles.cols, obstacles.rows);
   // Rows below the horizon see the floor ever nearer: find the row whose distance is nearest.
-  int first = 0;
-  while (first < obstacles.rows && row_t_[first] <= 0) ++first;
+  const int first = row_first_floor_;
   const int last = obstacles.rows - 1;
   if (first > last || p_B.x() > row_distance_[first] || p_B.x() < row_distance_[last]) return false;
   int lo = first, hi = last;  // row_distance_ falls from lo to hi
@@ -272,6 +273,11 @@ void ActiveController::StartTurn(TurnKind kind) {
   if (kind == TurnKind::kEscape) recovery_left_ = 2.0 * M_PI;
   turn_kind_ = kind;
   escape_left_m_ = 0.0;
+}
+
+double ActiveController::TurnOnTheSpot(double* side, double toward, double omega, double omega_cap) const {
+  if (*side == 0.0) *side = toward >= 0 ? 1.0 : -1.0;
+  return *side * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
 }
 
 double ActiveController::CorridorSpeedFactor(double free_ahead) const {
@@ -430,8 +436,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     v = 0.0;
     // The direction is chosen once, towards the goal, and kept until the way is free: a goal on the
     // edge of an obstacle would otherwise flip sides from frame to frame and the robot dither.
-    if (blocked_sign_ == 0.0) blocked_sign_ = error >= 0 ? 1.0 : -1.0;
-    omega = blocked_sign_ * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
+    omega = TurnOnTheSpot(&blocked_sign_, error, omega, omega_cap);
     if (c.weak_tracking) v = -0.5 * o_.arc_speed;  // back off along an arc rather than spin in place
   } else {
     blocked_sign_ = 0.0;
@@ -462,8 +467,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     // The side is chosen once and kept while the memory refuses the arc, as when blocked: the
     // goal's bearing flips sides as the robot turns, and following it the robot dithered in place
     // for 7 s at a time (generated world 500, session 10).
-    if (memory_sign_ == 0.0) memory_sign_ = (std::abs(omega) >= 0.3 ? omega : error) >= 0 ? 1.0 : -1.0;
-    omega = memory_sign_ * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
+    omega = TurnOnTheSpot(&memory_sign_, std::abs(omega) >= 0.3 ? omega : error, omega, omega_cap);
   } else if (v != 0.0) {
     memory_sign_ = 0.0;
   }

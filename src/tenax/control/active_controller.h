@@ -181,6 +181,10 @@ class ActiveController {
   // Per mask row: forward floor distance and the corridor's pixel span (cached per mask size).
   void PrepareRows(int width, int height) const;
   double FreeAheadOf(const cv::Mat& obstacles) const;
+  // A turn on the spot whose side is chosen once, towards `toward`'s sign, and kept in *side while
+  // the caller's reason lasts (a goal on an obstacle's edge flips sides from frame to frame);
+  // at least blocked_turn_rate, at most omega_cap.
+  double TurnOnTheSpot(double* side, double toward, double omega, double omega_cap) const;
   // The share of v_max the free corridor allows: 1 beyond slow_free_ahead_m, down to 0.25.
   double CorridorSpeedFactor(double free_ahead) const;
   // What a turn is for: how it may end early (see Step).
@@ -200,6 +204,7 @@ class ActiveController {
   double last_v_ = 0.0, last_omega_ = 0.0;
   PinholeCamera camera_;
   mutable int rows_w_ = 0, rows_h_ = 0;
+  mutable int row_first_floor_ = 0;  // the first row below the horizon (rows_h_: none)
   mutable std::vector<double> row_distance_, row_t_;
   mutable std::vector<int> row_u0_, row_u1_;
   ActiveControllerOptions o_;
