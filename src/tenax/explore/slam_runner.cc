@@ -597,6 +597,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["metric"] = fe.metric();
   m["camera_height_m"] = o.front_end.camera_height_m;
   m["rescales"] = st.rescales;
+  m["points_refound"] = st.points_refound;
   m["frames_with_truth"] = with_truth;
   m["frames_evaluated"] = ev.evaluated;
   m["segments_evaluated"] = ev_segments.segments_aligned;

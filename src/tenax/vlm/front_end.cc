@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 #include <thread>
+#include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -473,6 +474,146 @@ void FrontEnd::AttachTracksToFeatures(Keyframe* k, const cv::Mat& gray) {
   }
 }
 
+std::vector<int> FrontEnd::LocalMapKeyframes(const Keyframe& kf, int previous, double median_depth) const {
+  // The last keyframe's covisible ones (the map around the tracks) and the segment's keyframes
+  // near this one in place and viewing direction (a place met again), nearest first.
+  const SE3 T_W_C = kf.T_C_W.Inverse();
+  const Eigen::Vector3d centre = T_W_C.translation(), axis = (T_W_C.rotation() * Eigen::Vector3d::UnitZ());
+  const double radius = o_.local_map_radius * median_depth;
+  const double min_cos = std::cos(o_.local_map_angle_deg * M_PI / 180.0);
+  std::vector<std::pair<double, int>> near;
+  for (const auto& [id, other] : map_.keyframes()) {
+    if (id == kf.id) continue;
+    const SE3 T_W_O = other.T_C_W.Inverse();
+    const double d = (T_W_O.translation() - centre).norm();
+    if (d <= radius && (T_W_O.rotation() * Eigen::Vector3d::UnitZ()).dot(axis) >= min_cos) near.emplace_back(d, id);
+  }
+  std::sort(near.begin(), near.end());
+  std::vector<int> out;
+  std::set<int> taken;
+  auto take = [&](int id) {
+    if (static_cast<int>(out.size()) < o_.local_map_keyframes && taken.insert(id).second) out.push_back(id);
+  };
+  if (previous >= 0) {
+    take(previous);
+    for (int k : map_.Covisible(previous, o_.loop_min_shared_points)) {
+      if (static_cast<int>(out.size()) >= o_.local_map_keyframes / 2) break;
+      take(k);
+    }
+  }
+  for (const auto& [d, id] : near) take(id);
+  return out;
+}
+
+int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
+  // The points the keyframe already observes (its tracks) and their scene depth.
+  std::set<int> seen(k->points.begin(), k->points.end());
+  std::vector<double> depth;
+  for (int pid : k->points) {
+    if (const MapPoint* mp = map_.point(pid); mp && !mp->bad) {
+      const double z = (k->T_C_W * mp->p_W).z();
+      if (z > 0) depth.push_back(z);
+    }
+  }
+  if (depth.empty() || k->features.keypoints.empty()) return 0;
+  const double median_depth = MedianOf(depth);
+  // Every descriptor of each candidate point, from the local keyframes that see it.
+  std::unordered_map<int, std::vector<const uchar*>> descriptors;
+  for (int id : LocalMapKeyframes(*k, previous, median_depth)) {
+    const Keyframe* o = map_.keyframe(id);
+    for (size_t i = 0; i < o->point_of_feature.size(); ++i) {
+      const int pid = o->point_of_feature[i];
+      if (pid < 0 || seen.count(pid) || i >= static_cast<size_t>(o->features.descriptors.rows)) continue;
+      const MapPoint* mp = map_.point(pid);
+      if (!mp || mp->bad) continue;
+      descriptors[pid].push_back(o->features.descriptors.ptr<uchar>(static_cast<int>(i)));
+    }
+  }
+  if (descriptors.empty()) return 0;
+  // The keyframe's free keypoints in a grid of cells, for the radius search.
+  const double cell = 16.0;
+  const int gw = static_cast<int>(std::ceil(camera_.width / cell)) + 1,
+            gh = static_cast<int>(std::ceil(camera_.height / cell)) + 1;
+  std::vector<std::vector<int>> grid(static_cast<size_t>(gw) * gh);
+  for (size_t i = 0; i < k->features.keypoints.size(); ++i) {
+    if (k->point_of_feature[i] >= 0) continue;
+    const cv::Point2f& p = k->features.keypoints[i].pt;
+    const int x = std::clamp(static_cast<int>(p.x / cell), 0, gw - 1),
+              y = std::clamp(static_cast<int>(p.y / cell), 0, gh - 1);
+    grid[static_cast<size_t>(y) * gw + x].push_back(static_cast<int>(i));
+  }
+  const Eigen::Vector3d centre = k->T_C_W.Inverse().translation();
+  const double log_scale = std::log(static_cast<double>(o_.features.scale_factor));
+  const double px = o_.local_map_search_px * camera_.width / 640.0;
+  // Each keypoint takes the point that describes it best.
+  std::map<int, std::pair<int, int>> best_of_keypoint;  // keypoint -> (distance, point)
+  std::vector<int> order;
+  order.reserve(descriptors.size());
+  for (const auto& [pid, d] : descriptors) order.push_back(pid);
+  std::sort(order.begin(), order.end());  // deterministic
+  for (int pid : order) {
+    const MapPoint* mp = map_.point(pid);
+    const Eigen::Vector3d p_C = k->T_C_W * mp->p_W;
+    if (p_C.z() <= 0.05 * median_depth) continue;
+    const std::optional<Eigen::Vector2d> projected = camera_.Project(p_C);
+    if (!projected) continue;
+    const cv::Point2d uv(projected->x(), projected->y());
+    if (uv.x < 0 || uv.y < 0 || uv.x >= camera_.width || uv.y >= camera_.height) continue;
+    const double dist = (mp->p_W - centre).norm();
+    const double level =
+        mp->reference_distance > 0 ? mp->octave + std::log(mp->reference_distance / dist) / log_scale : mp->octave;
+    if (level < -1.0 || level > o_.features.levels) continue;  // seen at a scale ORB's pyramid cannot match
+    const int predicted = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
+    const double r = px * std::pow(static_cast<double>(o_.features.scale_factor), predicted);
+    int best = 256, second = 256, best_i = -1;
+    const int x0 = std::max(0, static_cast<int>((uv.x - r) / cell)),
+              x1 = std::min(gw - 1, static_cast<int>((uv.x + r) / cell));
+    const int y0 = std::max(0, static_cast<int>((uv.y - r) / cell)),
+              y1 = std::min(gh - 1, static_cast<int>((uv.y + r) / cell));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        for (int i : grid[static_cast<size_t>(y) * gw + x]) {
+          const cv::KeyPoint& kp = k->features.keypoints[i];
+          if (std::abs(kp.octave - predicted) > 1) continue;
+          if (std::hypot(kp.pt.x - uv.x, kp.pt.y - uv.y) > r) continue;
+          int d = 256;
+          for (const uchar* desc : descriptors.at(pid))
+            d = std::min(d, HammingDistance(desc, k->features.descriptors.ptr<uchar>(i)));
+          if (d < best) {
+            second = best;
+            best = d;
+            best_i = i;
+          } else if (d < second) {
+            second = d;
+          }
+        }
+      }
+    }
+    if (best_i < 0 || best > o_.local_map_max_distance || best > o_.local_map_ratio * second) continue;
+    auto it = best_of_keypoint.find(best_i);
+    if (it == best_of_keypoint.end() || best < it->second.first) best_of_keypoint[best_i] = {best, pid};
+  }
+  int found = 0;
+  for (const auto& [i, match] : best_of_keypoint) {
+    const int pid = match.second;
+    const cv::Point2f uv = k->features.keypoints[i].pt;
+    k->point_of_feature[i] = pid;
+    map_.AddObservation(pid, k->id, Normalized(uv));
+    if (MapPoint* p = map_.point(pid)) p->ground_votes += IsGround(mask, uv);
+    if (static_cast<int>(tracks_.size()) < o_.max_tracks) {
+      FeatureTrack tr;
+      tr.uv = uv;
+      tr.point = pid;
+      tr.origin_kf = k->id;
+      tr.origin_feature = i;
+      tr.x_origin = Normalized(uv);
+      tracks_.push_back(tr);
+    }
+    ++found;
+  }
+  return found;
+}
+
 void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
                             TrackResult* r) {
   // The previous keyframe's mapping job is applied first, then the scale, then this keyframe.
@@ -523,6 +664,7 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
     ++created;
   }
   AttachTracksToFeatures(k, feature_image_);
+  if (o_.search_local_map) stats_.points_refound += SearchLocalMap(k, last_kf, mask);
   stats_.points_created += created;
   AddNewTracks(*k);
   // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and

@@ -83,6 +83,24 @@ struct FrontEndOptions {
   // is already in the map); it then becomes the flow reference instead. Frames sent by the
   // tracked-ratio or weak-tracking tests are never turned away (tracking needs them).
   double layer2_max_similarity = 0.5;
+  // The local map searched at each keyframe (ORB-SLAM's search by projection): the map points
+  // that no track follows, of the keyframes covisible with the last one and of the segment's
+  // keyframes near this one (centre within local_map_radius x this keyframe's median scene
+  // depth, optical axis within local_map_angle_deg), at most local_map_keyframes of them nearest
+  // first, are projected into the keyframe and matched to its free keypoints at the pyramid level
+  // their distance predicts (+-1): within local_map_search_px (at 640 px width, x 1.2^level), the
+  // best of the point's descriptors at most local_map_max_distance bits and below `ratio` x the
+  // second-best keypoint's. A found point gets the keyframe's observation and a track. Without
+  // it a place met again is mapped again with new points: its keyframes share nothing with the
+  // old ones, their points carry the descriptors of one short track each, and the bundle
+  // adjustment never ties the new keyframes to the old map.
+  bool search_local_map = true;
+  int local_map_keyframes = 20;
+  double local_map_radius = 1.0;
+  double local_map_angle_deg = 60.0;
+  double local_map_search_px = 6.0;
+  int local_map_max_distance = 50;
+  double local_map_ratio = 0.8;
   int reference_keyframes = 3;         // K: loop candidates per keyframe from place recognition
   int loop_min_shared_points = 15;     // keyframes sharing this many map points are neighbours, not loops
   ConstraintOptions constraints;
@@ -148,6 +166,7 @@ struct FrontEndStats {
   double ba_ms_total = 0.0, constraints_ms_total = 0.0;
   int sequential = 0, sequential_verified = 0, loop_candidates = 0, loops_verified = 0;
   int points_created = 0, points_culled = 0;
+  int points_refound = 0;  // local-map points found again in a keyframe by projection
   int relocalizations = 0, relocalization_attempts = 0;
   int late_frames = 0;  // frames localised afterwards in a map that was initialising
   int rescales = 0;
@@ -226,6 +245,9 @@ class FrontEnd {
   void MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
                     TrackResult* r);
   void AttachTracksToFeatures(Keyframe* kf, const cv::Mat& gray);
+  // The local map's untracked points matched into the new keyframe (search_local_map); returns how many.
+  int SearchLocalMap(Keyframe* kf, int previous, const cv::Mat& mask);
+  std::vector<int> LocalMapKeyframes(const Keyframe& kf, int previous, double median_depth) const;
   void AddNewTracks(const Keyframe& kf);
   std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
   // A new keyframe's snapshot and place-recognition entry; returns the views its mapping job

@@ -1,6 +1,7 @@
 #include "tenax/vlm/front_end.h"
 
 #include <functional>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -27,23 +28,31 @@ bool TrackAll(SimulatorFrameSource& source, FrontEnd& fe,
   }
 }
 
-// A short drive in the default world (a forward arc), tracked frame by frame; the estimate is
-// compared with the truth after Sim(3) alignment, and the map's metric scale with 1.
-TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
+// The default world at 320 x 240, driven by `script` for `seconds`; null (and a test failure) if
+// the simulator cannot start.
+std::unique_ptr<SimulatorFrameSource> ScriptedDrive(std::vector<DriveSegment> script, double seconds) {
   SimOptions o;
   o.camera.width = 320;
   o.camera.height = 240;
   auto sim = Simulator::Create(*ResolveWorld("default"), o);
-  ASSERT_TRUE(sim) << sim.error().message;
-  SimulatorFrameSource source(std::move(*sim), std::make_unique<ScriptDriver>(std::vector<DriveSegment>{{0.25, -0.1, 10.0}}),
-                              FaultSchedule(), 10.0, nullptr);
+  EXPECT_TRUE(sim) << (sim ? "" : sim.error().message);
+  if (!sim) return nullptr;
+  return std::make_unique<SimulatorFrameSource>(std::move(*sim), std::make_unique<ScriptDriver>(std::move(script)),
+                                                FaultSchedule(), seconds, nullptr);
+}
+
+// A short drive in the default world (a forward arc), tracked frame by frame; the estimate is
+// compared with the truth after Sim(3) alignment, and the map's metric scale with 1.
+TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
+  auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
+  ASSERT_TRUE(source);
   FrontEndOptions fo;
-  fo.camera_height_m = o.camera.height_m;
-  FrontEnd fe(source.camera(), fo);
+  fo.camera_height_m = SimOptions().camera.height_m;
+  FrontEnd fe(source->camera(), fo);
   std::vector<Eigen::Vector3d> est, truth;
   int lost = 0, ok = 0;
   double path = 0.0;
-  ASSERT_TRUE(TrackAll(source, fe, [&](const Frame& f, const TrackResult& r) {
+  ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
     lost += r.state == TrackingState::kLost;
     ok += r.state == TrackingState::kOk;
     if (r.T_W_C && fe.metric()) {
@@ -64,19 +73,71 @@ TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
   EXPECT_NEAR(S->scale(), 1.0, 0.05);  // the map is metric from the floor
 }
 
+// A place met again: one lap and a bit of a circle. Without the local-map search no point seen
+// at the start is seen again after the lap (no track lives that long): the lap's end maps the
+// start's views again with new points. With it, the keyframes after the lap find some of the
+// start's points (the lap's drift moves the rest beyond the search window), and the lap is
+// tracked no worse.
+TEST(FrontEnd, ALapFindsTheMapPointsOfItsStartAgain) {
+  struct Lap {
+    FrontEndStats stats;
+    int shared_with_start = 0;  // map points seen in the lap's first seconds and again after it
+    double ate = 0.0, path = 0.0;
+  };
+  auto run = [](bool search, Lap* lap) {
+    auto source = ScriptedDrive({{0.3, 0.4, 18.0}}, 18.0);
+    ASSERT_TRUE(source);
+    FrontEndOptions fo;
+    fo.camera_height_m = SimOptions().camera.height_m;
+    fo.search_local_map = search;
+    FrontEnd fe(source->camera(), fo);
+    std::vector<Eigen::Vector3d> est, truth;
+    ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
+      if (r.T_W_C && fe.metric() && r.segment == 0) {
+        if (!truth.empty()) lap->path += (f.T_W_C->translation() - truth.back()).norm();
+        est.push_back(r.T_W_C->translation());
+        truth.push_back(f.T_W_C->translation());
+      }
+    }));
+    fe.Finish();
+    lap->stats = fe.stats();
+    const auto& kfs = fe.map().keyframes();
+    ASSERT_GT(kfs.size(), 20u);
+    // Points seen in the lap's first 4 s and again after the lap (15.7 s).
+    std::set<int> start_points, shared;
+    for (const auto& [id, kf] : kfs) {
+      if (kf.t < 4.0) start_points.insert(kf.points.begin(), kf.points.end());
+    }
+    for (const auto& [id, kf] : kfs) {
+      if (kf.t < 2.0 * M_PI / 0.4) continue;
+      for (int p : kf.points) {
+        const MapPoint* mp = fe.map().point(p);
+        if (mp && !mp->bad && start_points.count(p)) shared.insert(p);
+      }
+    }
+    lap->shared_with_start = static_cast<int>(shared.size());
+    auto S = AlignUmeyama(est, truth, true);
+    ASSERT_TRUE(S);
+    lap->ate = AlignedRmse(est, truth, *S);
+  };
+  Lap with, without;
+  run(true, &with);
+  run(false, &without);
+  EXPECT_EQ(without.stats.points_refound, 0);
+  EXPECT_EQ(without.shared_with_start, 0);  // tracks do not live a whole lap
+  EXPECT_GT(with.stats.points_refound, 40);
+  EXPECT_GE(with.shared_with_start, 6);
+  EXPECT_LT(with.ate, 0.02 * with.path);
+  EXPECT_LT(with.ate, 1.25 * without.ate) << "without the search: " << without.ate << " m";
+}
+
 // Keyframe layers: forward, then back over the same stretch with the same heading. The way back
 // repeats views that are keyframes already, so layer 2 (with the shipped vocabulary) turns some
 // of the frames that layer 1 sent away, and fewer keyframes are made than without it.
 TEST(FrontEnd, Layer2TurnsAwayFramesThatRepeatAKeyframesView) {
   auto run = [](bool with_vocabulary, FrontEndStats* stats) {
-    SimOptions o;
-    o.camera.width = 320;
-    o.camera.height = 240;
-    auto sim = Simulator::Create(*ResolveWorld("default"), o);
-    ASSERT_TRUE(sim) << sim.error().message;
-    SimulatorFrameSource source(std::move(*sim),
-                                std::make_unique<ScriptDriver>(std::vector<DriveSegment>{{0.25, 0.0, 4.0}, {-0.25, 0.0, 4.0}}),
-                                FaultSchedule(), 8.0, nullptr);
+    auto source = ScriptedDrive({{0.25, 0.0, 4.0}, {-0.25, 0.0, 4.0}}, 8.0);
+    ASSERT_TRUE(source);
     std::shared_ptr<const Vocabulary> vocabulary;
     if (with_vocabulary) {
       auto v = Vocabulary::Load(FindShippedFile("models/orb_vocabulary.tnxv"));
@@ -84,9 +145,9 @@ TEST(FrontEnd, Layer2TurnsAwayFramesThatRepeatAKeyframesView) {
       vocabulary = std::make_shared<const Vocabulary>(std::move(*v));
     }
     FrontEndOptions fo;
-    fo.camera_height_m = o.camera.height_m;
-    FrontEnd fe(source.camera(), fo, vocabulary);
-    ASSERT_TRUE(TrackAll(source, fe));
+    fo.camera_height_m = SimOptions().camera.height_m;
+    FrontEnd fe(source->camera(), fo, vocabulary);
+    ASSERT_TRUE(TrackAll(*source, fe));
     fe.Finish();
     *stats = fe.stats();
   };
