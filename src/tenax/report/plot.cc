@@ -75,21 +75,36 @@ cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, 
   cv::putText(img, x_label, cv::Point(area.x + area.width / 2 - 20, size.height - 10), cv::FONT_HERSHEY_SIMPLEX, 0.45,
               ink, 1, cv::LINE_AA);
   cv::putText(img, y_label, cv::Point(6, top - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
-  int ly = top + 16;
+  // The legend, in the plot's top-right corner on a light box as wide as its longest label.
+  struct Entry {
+    std::string label;
+    cv::Scalar colour;
+    int thickness;
+  };
+  std::vector<Entry> legend;
   for (const auto& s : series) {
-    if (s.label.empty()) continue;
-    cv::line(img, cv::Point(area.x + area.width - 150, ly - 4), cv::Point(area.x + area.width - 125, ly - 4), s.colour, 2);
-    cv::putText(img, s.label, cv::Point(area.x + area.width - 118, ly), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
-    ly += 18;
+    if (!s.label.empty()) legend.push_back({s.label, s.colour, 2});
   }
-  std::vector<std::string> shown;
   for (const auto& m : markers) {
-    if (m.label.empty() || std::find(shown.begin(), shown.end(), m.label) != shown.end()) continue;
-    shown.push_back(m.label);
-    cv::line(img, cv::Point(area.x + area.width - 150, ly - 4), cv::Point(area.x + area.width - 125, ly - 4), m.colour,
-             1);
-    cv::putText(img, m.label, cv::Point(area.x + area.width - 118, ly), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1,
-                cv::LINE_AA);
+    if (m.label.empty()) continue;
+    const bool shown = std::any_of(legend.begin(), legend.end(), [&](const Entry& e) { return e.label == m.label; });
+    if (!shown) legend.push_back({m.label, m.colour, 1});
+  }
+  if (legend.empty()) return img;
+  int text_width = 0;
+  for (const Entry& e : legend) {
+    int baseline = 0;
+    text_width = std::max(text_width, cv::getTextSize(e.label, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &baseline).width);
+  }
+  const int box_x = std::max(area.x, area.x + area.width - text_width - 44);
+  const cv::Rect box(box_x, top + 2, area.x + area.width - box_x - 2, 18 * static_cast<int>(legend.size()) + 4);
+  // Translucent, so that what the data draws under it still shows.
+  cv::Mat under = img(box & cv::Rect(0, 0, img.cols, img.rows));
+  cv::addWeighted(under, 0.35, cv::Mat(under.size(), under.type(), cv::Scalar(255, 255, 255)), 0.65, 0.0, under);
+  int ly = top + 16;
+  for (const Entry& e : legend) {
+    cv::line(img, cv::Point(box_x + 6, ly - 4), cv::Point(box_x + 31, ly - 4), e.colour, e.thickness);
+    cv::putText(img, e.label, cv::Point(box_x + 38, ly), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
     ly += 18;
   }
   return img;
