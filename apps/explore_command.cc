@@ -15,6 +15,7 @@ namespace tenax::app {
 void AddExploreCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config, mode = "pmc";
+    std::string local_map_search = "on";
     double seconds = 600.0;
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0;
@@ -40,6 +41,11 @@ void AddExploreCommand(CLI::App& app, Action* action) {
   cmd->add_option("--mode", a->mode, "VLM execution: serial, pfb or pmc")
       ->check(CLI::IsMember({"serial", "pfb", "pmc"}))
       ->capture_default_str();
+  cmd->add_option(
+         "--local-map-search", a->local_map_search,
+         "VLM: search the local map's untracked points by projection at each keyframe (on) or KLT tracks only (off)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--queries", a->queries, "query images rendered after the run to measure relocalisation (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -60,6 +66,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.realtime = a->realtime;
       o.queries = a->queries;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
+      o.slam.front_end.search_local_map = a->local_map_search == "on";
       if (auto error =
               ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options, &o.slam.completeness)) {
         return Fail(*error);

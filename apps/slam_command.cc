@@ -13,7 +13,7 @@ namespace tenax::app {
 void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
-    std::string submaps = "on", loops = "switchable", save_map;
+    std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on";
     CompletenessFlags completeness;
     double camera_height = -1.0, false_loops = 0.0;
     int max_features = 0, threads = 0;
@@ -41,6 +41,11 @@ void AddSlamCommand(CLI::App& app, Action* action) {
          "on: a new submap at each tracking loss, merged on recognised places; off: one map, relocalisation only")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  cmd->add_option("--local-map-search", a->local_map_search,
+                  "on: at each keyframe the local map's untracked points are searched by projection (found again); "
+                  "off: KLT tracks only")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--loop-robustness", a->loops, "loop edges in the pose graph: switchable, cauchy or none")
       ->check(CLI::IsMember({"switchable", "cauchy", "none"}))
       ->capture_default_str();
@@ -61,6 +66,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.front_end.mapping_threads = a->threads;
       o.dataset_name = a->dataset;
       o.submaps = a->submaps == "on";
+      o.front_end.search_local_map = a->local_map_search == "on";
       o.back_end.graph.loops = *ParseLoopRobustness(a->loops);
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;

@@ -111,6 +111,15 @@ TEST(Cli, SlamModesGiveTheSameTrajectoryAndWriteTheirOutputs) {
     if (first_constraints.empty()) first_constraints = constraints;
     EXPECT_EQ(constraints, first_constraints) << mode;
   }
+  // The local-map search can be turned off (the session-10 front-end: KLT tracks only).
+  EXPECT_NE(ReadText(dir / "serial" / "metrics.json").find("\"points_refound\""), std::string::npos);
+  ASSERT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --local-map-search off --out " +
+                     (dir / "no_search").string()),
+            0);
+  EXPECT_NE(ReadText(dir / "no_search" / "metrics.json").find("\"points_refound\": 0,"), std::string::npos);
+  EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --local-map-search maybe --out " +
+                     (dir / "x").string()),
+            2);
   EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --mode fast --out " + (dir / "x").string()), 2);
   EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --vocabulary /nonexistent.tnxv --out " +
                      (dir / "x").string()),
