@@ -89,11 +89,11 @@ struct FrontEndOptions {
   // depth, optical axis within local_map_angle_deg), at most local_map_keyframes of them nearest
   // first, are projected into the keyframe and matched to its free keypoints at the pyramid level
   // their distance predicts (+-1): within local_map_search_px (at 640 px width, x 1.2^level), the
-  // best of the point's descriptors at most local_map_max_distance bits and below `ratio` x the
-  // second-best keypoint's. A found point gets the keyframe's observation and a track. Without
-  // it a place met again is mapped again with new points: its keyframes share nothing with the
-  // old ones, their points carry the descriptors of one short track each, and the bundle
-  // adjustment never ties the new keyframes to the old map.
+  // best of the point's descriptors at most local_map_max_distance bits and below
+  // local_map_ratio x the second-best keypoint's. A found point gets the keyframe's observation
+  // and a track. Without it a place met again is mapped again with new points: its keyframes
+  // share nothing with the old ones, their points carry the descriptors of one short track each,
+  // and the bundle adjustment never ties the new keyframes to the old map.
   bool search_local_map = true;
   int local_map_keyframes = 20;
   double local_map_radius = 1.0;
@@ -247,6 +247,7 @@ class FrontEnd {
   void AttachTracksToFeatures(Keyframe* kf, const cv::Mat& gray);
   // The local map's untracked points matched into the new keyframe (search_local_map); returns how many.
   int SearchLocalMap(Keyframe* kf, int previous, const cv::Mat& mask);
+  // The keyframes whose points SearchLocalMap projects into `kf` (see search_local_map).
   std::vector<int> LocalMapKeyframes(const Keyframe& kf, int previous, double median_depth) const;
   void AddNewTracks(const Keyframe& kf);
   std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
