@@ -35,14 +35,11 @@ void ApplyCompletenessFlags(const CompletenessFlags& f, CompletenessOptions* o) 
   DistributionOptions& d = o->distribution;
   if (given(f.stable_s_flag)) o->min_stable_s = f.stable_s;
   if (given(f.cell_size_flag)) d.cell_size = f.cell_size;
-  if (given(f.statistic_flag)) {
-    d.statistic = f.statistic == "circular" ? HeadingStatistic::kCircular : HeadingStatistic::kLinear;
-  }
-  if (given(f.samples_flag)) {
-    d.samples = f.samples == "keyframes" ? HeadingSamples::kKeyframes : HeadingSamples::kDirections;
-  }
+  // CLI's IsMember checks have admitted only the words the parsers know.
+  if (given(f.statistic_flag)) d.statistic = *ParseHeadingStatistic(f.statistic);
+  if (given(f.samples_flag)) d.samples = *ParseHeadingSamples(f.samples);
   if (given(f.eq4_flag)) {
-    d.rule = f.eq4 == "two_sided" ? Eq4Rule::kTwoSided : Eq4Rule::kLowerSide;
+    d.rule = *ParseEq4Rule(f.eq4);
     if (d.rule == Eq4Rule::kTwoSided) d.band_sigmas = 1.0;  // the paper's band
   }
 }

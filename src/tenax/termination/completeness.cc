@@ -33,18 +33,18 @@ void ReadCompletenessOptions(YamlFields& f, CompletenessOptions* o) {
   d.Get("statistic", &statistic);
   d.Get("samples", &samples);
   d.Get("rule", &rule);
-  if (statistic == "linear" || statistic == "circular") {
-    dist.statistic = statistic == "linear" ? HeadingStatistic::kLinear : HeadingStatistic::kCircular;
+  if (auto parsed = ParseHeadingStatistic(statistic)) {
+    dist.statistic = *parsed;
   } else {
     d.Fail("statistic", "must be 'linear' or 'circular', got '" + statistic + "'");
   }
-  if (samples == "directions" || samples == "keyframes") {
-    dist.samples = samples == "directions" ? HeadingSamples::kDirections : HeadingSamples::kKeyframes;
+  if (auto parsed = ParseHeadingSamples(samples)) {
+    dist.samples = *parsed;
   } else {
     d.Fail("samples", "must be 'directions' or 'keyframes', got '" + samples + "'");
   }
-  if (rule == "lower_side" || rule == "two_sided") {
-    dist.rule = rule == "lower_side" ? Eq4Rule::kLowerSide : Eq4Rule::kTwoSided;
+  if (auto parsed = ParseEq4Rule(rule)) {
+    dist.rule = *parsed;
   } else {
     d.Fail("rule", "must be 'lower_side' or 'two_sided', got '" + rule + "'");
   }

@@ -30,6 +30,27 @@ const char* HeadingSamplesName(HeadingSamples s) {
   return s == HeadingSamples::kKeyframes ? "keyframes" : "directions";
 }
 
+std::optional<Eq4Rule> ParseEq4Rule(const std::string& name) {
+  for (Eq4Rule r : {Eq4Rule::kLowerSide, Eq4Rule::kTwoSided}) {
+    if (name == Eq4RuleName(r)) return r;
+  }
+  return std::nullopt;
+}
+
+std::optional<HeadingStatistic> ParseHeadingStatistic(const std::string& name) {
+  for (HeadingStatistic s : {HeadingStatistic::kLinear, HeadingStatistic::kCircular}) {
+    if (name == HeadingStatisticName(s)) return s;
+  }
+  return std::nullopt;
+}
+
+std::optional<HeadingSamples> ParseHeadingSamples(const std::string& name) {
+  for (HeadingSamples s : {HeadingSamples::kDirections, HeadingSamples::kKeyframes}) {
+    if (name == HeadingSamplesName(s)) return s;
+  }
+  return std::nullopt;
+}
+
 double CellScore(const HeadingStats& cell, const HeadingStats& ideal, double max_score) {
   const double d = std::hypot(cell.stddev - ideal.stddev, cell.mean - ideal.mean);
   return d * max_score <= 1.0 ? max_score : 1.0 / d;

@@ -35,6 +35,7 @@
 // them), so the mean score must reach min_n_grid and every cell min_cell_score as well.
 // The paper's literal test: rule two_sided, band_sigmas 1, min_n_grid 0, min_cell_score 0.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,5 +116,9 @@ DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyfr
 const char* Eq4RuleName(Eq4Rule rule);
 const char* HeadingStatisticName(HeadingStatistic statistic);
 const char* HeadingSamplesName(HeadingSamples samples);
+// The inverses of the names above; empty for any other word.
+std::optional<Eq4Rule> ParseEq4Rule(const std::string& name);
+std::optional<HeadingStatistic> ParseHeadingStatistic(const std::string& name);
+std::optional<HeadingSamples> ParseHeadingSamples(const std::string& name);
 
 }  // namespace tenax

@@ -6,7 +6,6 @@
 #include <limits>
 #include <set>
 #include <thread>
-#include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -431,18 +430,14 @@ void FrontEnd::AttachTracksToFeatures(Keyframe* k, const cv::Mat& gray) {
         static_cast<int>(i);
   }
   const Eigen::Vector3d centre = k->T_C_W.Inverse().translation();
-  const double log_scale = std::log(static_cast<double>(o_.features.scale_factor));
   std::vector<cv::Point2f> undescribed;
   std::vector<int> undescribed_point, undescribed_octave;
   for (const auto& tr : tracks_) {
     if (tr.point < 0) continue;
     const MapPoint* mp = map_.point(tr.point);
     if (!mp) continue;
-    const double d = (mp->p_W - centre).norm();
-    const int octave = d > 0 && mp->reference_distance > 0
-                           ? std::clamp(static_cast<int>(std::lround(mp->octave + std::log(mp->reference_distance / d) / log_scale)),
-                                        0, o_.features.levels - 1)
-                           : mp->octave;
+    const int octave = std::clamp(static_cast<int>(std::lround(PredictedLevel(*mp, (mp->p_W - centre).norm()))), 0,
+                                  o_.features.levels - 1);
     bool found = false;
     for (int dy = -2; dy <= 2 && !found; ++dy) {
       for (int dx = -2; dx <= 2 && !found; ++dx) {
@@ -472,6 +467,23 @@ void FrontEnd::AttachTracksToFeatures(Keyframe* k, const cv::Mat& gray) {
   } else {
     cv::vconcat(k->features.descriptors, extra.descriptors, k->features.descriptors);
   }
+}
+
+double FrontEnd::PredictedLevel(const MapPoint& p, double distance) const {
+  if (!(distance > 0) || !(p.reference_distance > 0)) return p.octave;
+  return p.octave + std::log(p.reference_distance / distance) / std::log(static_cast<double>(o_.features.scale_factor));
+}
+
+std::optional<double> FrontEnd::MedianDepth(const Keyframe& kf) const {
+  std::vector<double> depth;
+  for (int pid : kf.points) {
+    if (const MapPoint* mp = map_.point(pid); mp && !mp->bad) {
+      const double z = (kf.T_C_W * mp->p_W).z();
+      if (z > 0) depth.push_back(z);
+    }
+  }
+  if (depth.empty()) return std::nullopt;
+  return MedianOf(std::move(depth));
 }
 
 std::vector<int> FrontEnd::LocalMapKeyframes(const Keyframe& kf, int previous, double median_depth) const {
@@ -507,18 +519,13 @@ std::vector<int> FrontEnd::LocalMapKeyframes(const Keyframe& kf, int previous, d
 
 int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
   // The points the keyframe already observes (its tracks) and their scene depth.
-  std::set<int> seen(k->points.begin(), k->points.end());
-  std::vector<double> depth;
-  for (int pid : k->points) {
-    if (const MapPoint* mp = map_.point(pid); mp && !mp->bad) {
-      const double z = (k->T_C_W * mp->p_W).z();
-      if (z > 0) depth.push_back(z);
-    }
-  }
-  if (depth.empty() || k->features.keypoints.empty()) return 0;
-  const double median_depth = MedianOf(depth);
-  // Every descriptor of each candidate point, from the local keyframes that see it.
-  std::unordered_map<int, std::vector<const uchar*>> descriptors;
+  const std::set<int> seen(k->points.begin(), k->points.end());
+  const std::optional<double> depth = MedianDepth(*k);
+  if (!depth || k->features.keypoints.empty()) return 0;
+  const double median_depth = *depth;
+  // Every descriptor of each candidate point, from the local keyframes that see it (ordered by
+  // point id, so that ties between points go the same way in every run).
+  std::map<int, std::vector<const uchar*>> descriptors;
   for (int id : LocalMapKeyframes(*k, previous, median_depth)) {
     const Keyframe* o = map_.keyframe(id);
     for (size_t i = 0; i < o->point_of_feature.size(); ++i) {
@@ -543,15 +550,10 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
     grid[static_cast<size_t>(y) * gw + x].push_back(static_cast<int>(i));
   }
   const Eigen::Vector3d centre = k->T_C_W.Inverse().translation();
-  const double log_scale = std::log(static_cast<double>(o_.features.scale_factor));
   const double px = o_.local_map_search_px * camera_.width / 640.0;
   // Each keypoint takes the point that describes it best.
   std::map<int, std::pair<int, int>> best_of_keypoint;  // keypoint -> (distance, point)
-  std::vector<int> order;
-  order.reserve(descriptors.size());
-  for (const auto& [pid, d] : descriptors) order.push_back(pid);
-  std::sort(order.begin(), order.end());  // deterministic
-  for (int pid : order) {
+  for (const auto& [pid, point_descriptors] : descriptors) {
     const MapPoint* mp = map_.point(pid);
     const Eigen::Vector3d p_C = k->T_C_W * mp->p_W;
     if (p_C.z() <= 0.05 * median_depth) continue;
@@ -559,9 +561,7 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
     if (!projected) continue;
     const cv::Point2d uv(projected->x(), projected->y());
     if (uv.x < 0 || uv.y < 0 || uv.x >= camera_.width || uv.y >= camera_.height) continue;
-    const double dist = (mp->p_W - centre).norm();
-    const double level =
-        mp->reference_distance > 0 ? mp->octave + std::log(mp->reference_distance / dist) / log_scale : mp->octave;
+    const double level = PredictedLevel(*mp, (mp->p_W - centre).norm());
     if (level < -1.0 || level > o_.features.levels) continue;  // seen at a scale ORB's pyramid cannot match
     const int predicted = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
     const double r = px * std::pow(static_cast<double>(o_.features.scale_factor), predicted);
@@ -577,7 +577,7 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
           if (std::abs(kp.octave - predicted) > 1) continue;
           if (std::hypot(kp.pt.x - uv.x, kp.pt.y - uv.y) > r) continue;
           int d = 256;
-          for (const uchar* desc : descriptors.at(pid))
+          for (const uchar* desc : point_descriptors)
             d = std::min(d, HammingDistance(desc, k->features.descriptors.ptr<uchar>(i)));
           if (d < best) {
             second = best;
@@ -928,15 +928,11 @@ void FrontEnd::HandOver(bool all) {
       b.previous = previous;
       b.T_Cprev_W = prev->T_C_W;
     }
-    std::vector<double> depth;
     for (int p : kf.points) {
       const MapPoint* mp = map_.point(p);
-      if (!mp || mp->bad) continue;
-      const Eigen::Vector3d p_C = kf.T_C_W * mp->p_W;
-      if (p_C.z() > 0) depth.push_back(p_C.z());
-      b.points.emplace_back(p, p_C);
+      if (mp && !mp->bad) b.points.emplace_back(p, kf.T_C_W * mp->p_W);
     }
-    b.median_depth = depth.empty() ? 1.0 : MedianOf(depth);
+    b.median_depth = MedianDepth(kf).value_or(1.0);
     for (int other : map_.Covisible(id, o_.loop_min_shared_points)) b.covisible_older += other < id;
     b.keypoints = kf.features.keypoints;
     b.descriptors = kf.features.descriptors;

@@ -247,6 +247,11 @@ class FrontEnd {
   void AttachTracksToFeatures(Keyframe* kf, const cv::Mat& gray);
   // The local map's untracked points matched into the new keyframe (search_local_map); returns how many.
   int SearchLocalMap(Keyframe* kf, int previous, const cv::Mat& mask);
+  // The pyramid level at which a point `distance` away is seen (ORB-SLAM's PredictScale: the level
+  // it was made at + log(d_made / distance) / log(scale factor)); unclamped.
+  double PredictedLevel(const MapPoint& point, double distance) const;
+  // The median depth (in the camera) of the good points a keyframe observes; empty if none.
+  std::optional<double> MedianDepth(const Keyframe& kf) const;
   // The keyframes whose points SearchLocalMap projects into `kf` (see search_local_map).
   std::vector<int> LocalMapKeyframes(const Keyframe& kf, int previous, double median_depth) const;
   void AddNewTracks(const Keyframe& kf);
