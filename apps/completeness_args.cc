@@ -7,6 +7,12 @@ void AddCompletenessFlags(CLI::App* cmd, CompletenessFlags* f) {
       cmd->add_option("--cell-size", f->cell_size, "completeness grid cell, metres (map units if not metric)")
           ->check(CLI::PositiveNumber)
           ->capture_default_str();
+  f->cell_margin_flag =
+      cmd->add_option("--cell-margin", f->cell_margin,
+                      "a keyframe's heading also counts for the completeness cells within this distance of it (0: its "
+                      "own cell only, the paper)")
+          ->check(CLI::NonNegativeNumber)
+          ->capture_default_str();
   f->stable_s_flag =
       cmd->add_option("--completeness-stable-s", f->stable_s,
                       "complete only once no completeness cell has gained its first keyframe for this long (0: off)")
@@ -35,6 +41,7 @@ void ApplyCompletenessFlags(const CompletenessFlags& f, CompletenessOptions* o) 
   DistributionOptions& d = o->distribution;
   if (given(f.stable_s_flag)) o->min_stable_s = f.stable_s;
   if (given(f.cell_size_flag)) d.cell_size = f.cell_size;
+  if (given(f.cell_margin_flag)) d.cell_margin = f.cell_margin;
   // CLI's IsMember checks have admitted only the words the parsers know.
   if (given(f.statistic_flag)) d.statistic = *ParseHeadingStatistic(f.statistic);
   if (given(f.samples_flag)) d.samples = *ParseHeadingSamples(f.samples);

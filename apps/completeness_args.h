@@ -11,11 +11,12 @@ namespace tenax::app {
 
 struct CompletenessFlags {
   double cell_size = 1.0;
+  double cell_margin = DistributionOptions{}.cell_margin;
   double stable_s = 60.0;
   std::string statistic = "linear", samples = "directions", eq4 = "lower_side";
   // The flags as added: only those given on the command line override a config file's values.
-  CLI::Option *cell_size_flag = nullptr, *stable_s_flag = nullptr, *statistic_flag = nullptr, *samples_flag = nullptr,
-              *eq4_flag = nullptr;
+  CLI::Option *cell_size_flag = nullptr, *cell_margin_flag = nullptr, *stable_s_flag = nullptr,
+              *statistic_flag = nullptr, *samples_flag = nullptr, *eq4_flag = nullptr;
 };
 
 void AddCompletenessFlags(CLI::App* cmd, CompletenessFlags* flags);

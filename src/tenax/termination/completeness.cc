@@ -27,6 +27,7 @@ void ReadCompletenessOptions(YamlFields& f, CompletenessOptions* o) {
   YamlFields& d = f.Child("distribution");
   DistributionOptions& dist = o->distribution;
   d.Get("cell_size", &dist.cell_size);
+  d.Get("cell_margin", &dist.cell_margin);
   d.Get("interval_deg", &dist.interval_deg);
   std::string statistic = HeadingStatisticName(dist.statistic), samples = HeadingSamplesName(dist.samples),
               rule = Eq4RuleName(dist.rule);
@@ -108,6 +109,7 @@ nlohmann::json CompletenessEvaluator::Metrics() const {
   m["completeness_heading_statistic"] = HeadingStatisticName(o_.distribution.statistic);
   m["completeness_heading_samples"] = HeadingSamplesName(o_.distribution.samples);
   m["completeness_cell_size"] = o_.distribution.cell_size;
+  m["completeness_cell_margin"] = o_.distribution.cell_margin;
   m["completeness_interval_deg"] = o_.distribution.interval_deg;
   m["completeness_N_edge"] = o_.density.edges_per_window;
   m["completeness_N_keyframe"] = o_.density.dense_keyframes;

@@ -42,7 +42,7 @@ struct CompletenessOptions {
 
 // Reads a `completeness:` YAML section: min_keyframes, evaluate_every, min_turn_deg, min_stable_s,
 // density: {edges_per_window, dense_keyframes, dense_windows}, distribution: {cell_size,
-// interval_deg, statistic (linear|circular), samples (directions|keyframes), min_cell_keyframes,
+// cell_margin, interval_deg, statistic (linear|circular), samples (directions|keyframes), min_cell_keyframes,
 // min_cells, max_score, rule (lower_side|two_sided), band_sigmas, min_n_grid, min_cell_score}.
 // Unknown keys and bad words are errors at fields.Finish(); ranges are the caller's Check().
 void ReadCompletenessOptions(YamlFields& fields, CompletenessOptions* options);

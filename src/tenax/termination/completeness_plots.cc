@@ -73,8 +73,9 @@ cv::Mat DrawCompletenessGrid(const DistributionResult& grid, const std::vector<P
   }
   cv::putText(img, title, {margin, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
   const std::string caption = cv::format(
-      "cell %.2f  scored %d  sparse %d  empty %d  n_grid %.2f  sigma %.2f  outside band %d (red)", grid.cell_size,
-      grid.cells_scored, grid.cells_sparse, grid.cells_empty, grid.n_grid, grid.sigma_grid, grid.cells_out_of_band);
+      "cell %.2f (margin %.2f)  scored %d  sparse %d  empty %d  n_grid %.2f  sigma %.2f  outside band %d (red)",
+      grid.cell_size, grid.cell_margin, grid.cells_scored, grid.cells_sparse, grid.cells_empty, grid.n_grid,
+      grid.sigma_grid, grid.cells_out_of_band);
   cv::putText(img, caption, {margin / 2, h - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.42, {0, 0, 0}, 1, cv::LINE_AA);
   return img;
 }

@@ -13,6 +13,7 @@ bool DistributionOptions::Check(std::string* why) const {
     return *why = "distribution.interval_deg must be in [0, 360)", false;
   if (samples == HeadingSamples::kDirections && !(interval_deg > 0.0))
     return *why = "distribution.samples directions needs distribution.interval_deg > 0", false;
+  if (!(cell_margin >= 0.0)) return *why = "distribution.cell_margin must be >= 0", false;
   if (min_cell_keyframes < 1) return *why = "distribution.min_cell_keyframes must be >= 1", false;
   if (min_cells < 1) return *why = "distribution.min_cells must be >= 1", false;
   if (!(band_sigmas >= 0.0)) return *why = "distribution.band_sigmas must be >= 0", false;
@@ -59,6 +60,7 @@ double CellScore(const HeadingStats& cell, const HeadingStats& ideal, double max
 DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyframes, const DistributionOptions& o) {
   DistributionResult r;
   r.cell_size = o.cell_size;
+  r.cell_margin = o.cell_margin;
   const double interval_rad = o.interval_deg * std::numbers::pi / 180.0;
   r.ideal = IdealHeadingStats(o.statistic, interval_rad);
   if (keyframes.empty()) {
@@ -75,11 +77,28 @@ DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyfr
   r.nx = static_cast<int>(std::floor((max_x - r.x0) / o.cell_size)) + 1;
   r.ny = static_cast<int>(std::floor((max_y - r.y0) / o.cell_size)) + 1;
   r.cells.resize(static_cast<size_t>(r.nx) * r.ny);
+  std::vector<int> own(r.cells.size(), 0);
   std::vector<std::vector<double>> headings(r.cells.size());
+  const auto cell_index = [&](double v, double v0, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - v0) / o.cell_size)), 0, n - 1);
+  };
   for (const auto& k : keyframes) {
-    const int ix = std::clamp(static_cast<int>(std::floor((k.x - r.x0) / o.cell_size)), 0, r.nx - 1);
-    const int iy = std::clamp(static_cast<int>(std::floor((k.y - r.y0) / o.cell_size)), 0, r.ny - 1);
-    headings[static_cast<size_t>(iy) * r.nx + ix].push_back(k.heading);
+    const int kx = cell_index(k.x, r.x0, r.nx), ky = cell_index(k.y, r.y0, r.ny);
+    ++own[static_cast<size_t>(ky) * r.nx + kx];
+    // Its own cell, and every other cell whose square lies within cell_margin of it (Euclidean
+    // distance to the square).
+    const int ix0 = cell_index(k.x - o.cell_margin, r.x0, r.nx), ix1 = cell_index(k.x + o.cell_margin, r.x0, r.nx);
+    const int iy0 = cell_index(k.y - o.cell_margin, r.y0, r.ny), iy1 = cell_index(k.y + o.cell_margin, r.y0, r.ny);
+    for (int iy = std::min(iy0, ky); iy <= std::max(iy1, ky); ++iy) {
+      for (int ix = std::min(ix0, kx); ix <= std::max(ix1, kx); ++ix) {
+        const double cx0 = r.x0 + ix * o.cell_size, cy0 = r.y0 + iy * o.cell_size;
+        const double dx = std::max({cx0 - k.x, 0.0, k.x - (cx0 + o.cell_size)});
+        const double dy = std::max({cy0 - k.y, 0.0, k.y - (cy0 + o.cell_size)});
+        if ((ix == kx && iy == ky) || std::hypot(dx, dy) <= o.cell_margin) {
+          headings[static_cast<size_t>(iy) * r.nx + ix].push_back(k.heading);
+        }
+      }
+    }
   }
   std::vector<double> scores;
   for (int iy = 0; iy < r.ny; ++iy) {
@@ -87,7 +106,8 @@ DistributionResult EvaluateDistribution(const std::vector<PlanarKeyframe>& keyfr
       const size_t i = static_cast<size_t>(iy) * r.nx + ix;
       GridCell& c = r.cells[i];
       c.ix = ix, c.iy = iy;
-      c.keyframes = static_cast<int>(headings[i].size());
+      c.keyframes = own[i];
+      c.headings = static_cast<int>(headings[i].size());
       if (c.keyframes == 0) {
         ++r.cells_empty;
         continue;

@@ -66,6 +66,12 @@ struct DistributionOptions {
   // What the statistics count (needs interval_deg > 0 for directions).
   HeadingSamples samples = HeadingSamples::kDirections;
   int min_cell_keyframes = 2;  // fewer: the cell is sparse and not scored
+  // A keyframe's heading also counts for every cell within this distance of its position
+  // (metres, or map units): a cell's border is where the grid happens to be anchored, and a
+  // keyframe 10 cm beyond it sees what one 10 cm inside would ("one frame can cover a certain
+  // range", paper Sec. 5.2). Which cells exist, and which are sparse, still depends on the
+  // keyframes inside each cell alone. 0: only the cell's own keyframes (the paper).
+  double cell_margin = 0.0;
   int min_cells = 4;           // fewer scored cells: the test does not hold (too little to judge)
   // s_i cap: a cell whose heading mean and spread are within 1/3 rad of the ideal's is fully
   // covered (Table 2's rows differ by 0.07–0.22); higher scores would only let one such cell
@@ -86,7 +92,8 @@ struct DistributionOptions {
 
 struct GridCell {
   int ix = 0, iy = 0;  // cell (ix, iy) covers [x0 + ix·size, x0 + (ix+1)·size) × …
-  int keyframes = 0;
+  int keyframes = 0;   // keyframes inside the cell
+  int headings = 0;    // keyframes whose headings its statistics count: its own and those within cell_margin
   HeadingStats stats;
   bool scored = false;
   double score = 0.0;    // s_i (Eq. 3), when scored
@@ -94,7 +101,7 @@ struct GridCell {
 };
 
 struct DistributionResult {
-  double x0 = 0.0, y0 = 0.0, cell_size = 1.0;
+  double x0 = 0.0, y0 = 0.0, cell_size = 1.0, cell_margin = 0.0;
   int nx = 0, ny = 0;
   std::vector<GridCell> cells;  // row-major: cells[iy * nx + ix]
   int cells_scored = 0, cells_sparse = 0, cells_empty = 0, cells_out_of_band = 0;

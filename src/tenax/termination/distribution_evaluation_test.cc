@@ -172,5 +172,43 @@ TEST(DistributionEvaluation, CircularOptionSeesHeadingsAcrossTheCut) {
   EXPECT_LT(circular.cells[0].score, 0.4);
 }
 
+// A cell crossed along one heading beside a cell that was turned in near their shared border:
+// with cell_margin the border keyframes' headings count for both; a cell farther than the margin
+// from any turned keyframe still lags, and no cell without keyframes of its own is scored.
+TEST(DistributionEvaluation, TheCellMarginCountsKeyframesJustBeyondACellsBorder) {
+  std::vector<PlanarKeyframe> k;
+  auto add = [&k](double x, double y, double heading) { k.push_back({static_cast<int>(k.size()), x, y, heading}); };
+  for (int i = 0; i < 19; ++i) add(0.8 + 0.01 * i, 0.5, -180 * kDeg + 1e-9 + i * 20 * kDeg);  // cell 0, at x < 1
+  for (int i = 0; i < 6; ++i) add(1.2 + 0.1 * i, 0.5, 0.0);                                   // cell 1, one heading
+  AddIdealCell(&k, 2, 0);                                                                     // x 2.50–2.68
+  for (int i = 0; i < 6; ++i) add(3.2 + 0.1 * i, 0.5, 0.0);                                   // cell 3, one heading
+  AddIdealCell(&k, 4, 0);
+  add(3.1, 1.1, 0.0);  // row 1: cell (3, 1) holds it; (2, 1), 0.1 m from it, holds nothing
+  DistributionOptions o;
+  o.min_cell_keyframes = 1;
+  const DistributionResult without = EvaluateDistribution(k, o);
+  o.cell_margin = 0.25;
+  const DistributionResult with = EvaluateDistribution(k, o);
+  ASSERT_EQ(without.nx, 5);
+  ASSERT_EQ(with.ny, 2);
+  EXPECT_LT(without.cells[1].score, 0.6);
+  EXPECT_EQ(with.cells[1].keyframes, 6);
+  EXPECT_EQ(with.cells[1].headings, 6 + 19);
+  EXPECT_GE(with.cells[1].score, 0.6);
+  EXPECT_TRUE(with.cells[1].in_band);
+  EXPECT_LT(with.cells[3].score, 0.6);  // its neighbours' turned keyframes are 0.32 m and 0.5 m away
+  EXPECT_EQ(with.cells[3].headings, 6 + 1);
+  EXPECT_EQ(with.cells_empty, without.cells_empty);
+  const GridCell& empty = with.cells[1 * with.nx + 2];
+  EXPECT_EQ(empty.keyframes, 0);
+  EXPECT_EQ(empty.headings, 1);
+  EXPECT_FALSE(empty.scored);
+  EXPECT_FALSE(with.satisfied);
+  std::string why;
+  o.cell_margin = -0.1;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("cell_margin"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tenax
