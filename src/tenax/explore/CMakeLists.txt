@@ -1,5 +1,5 @@
 tenax_add_module(explore
-  SOURCES closed_loop.cc coverage.cc drive_runner.cc slam_runner.cc relocalization_runner.cc explore_runner.cc termination_experiment.cc map_grading.cc
+  SOURCES closed_loop.cc coverage.cc drive_runner.cc slam_runner.cc relocalization_runner.cc explore_runner.cc termination_experiment.cc map_grading.cc relocalization_by_cell.cc
   PUBLIC_DEPS tenax::control tenax::sim tenax::vlm tenax::termination tenax::report
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs)
 tenax_add_test(explore_test

@@ -6,6 +6,8 @@
 #include <unordered_map>
 
 #include "tenax/common/atomic_file.h"
+#include "tenax/explore/relocalization_by_cell.h"
+#include "tenax/geometry/alignment.h"
 #include "tenax/termination/completeness_plots.h"
 
 namespace tenax {
@@ -62,10 +64,11 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
 
   CompletenessEvaluator evaluator(o.completeness);
   std::map<int, std::pair<std::vector<int>, std::vector<Sim3>>> by_submap;
+  int largest_submap = -1;
   auto evaluate_largest = [&](double t) {
     const std::pair<std::vector<int>, std::vector<Sim3>>* largest = nullptr;
     for (const auto& [s, list] : by_submap) {
-      if (!largest || list.first.size() > largest->first.size()) largest = &list;
+      if (!largest || list.first.size() > largest->first.size()) largest = &list, largest_submap = s;
     }
     evaluator.Evaluate(t, largest->first, largest->second);
   };
@@ -91,6 +94,22 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
   m["graded_keyframes"] = static_cast<int>(evaluator.last_keyframes().size());
   m["metric"] = map.metric;
   m["map_seconds"] = t_end - t0;
+  if (!o.relocalization.empty()) {
+    auto queries = ReadRelocalizationOutcomes(o.relocalization / "relocalization.jsonl", o.success_m);
+    if (!queries) return queries.error();
+    std::vector<Eigen::Vector3d> estimated, truth;
+    for (const VisualMapKeyframe& kf : map.keyframes) {
+      if (kf.submap != largest_submap || !kf.T_W_C_truth) continue;
+      estimated.push_back(kf.S_M_K.translation());
+      truth.push_back(kf.T_W_C_truth->translation());
+    }
+    auto S_W_M = AlignUmeyama(estimated, truth, /*with_scale=*/true);
+    if (!S_W_M)
+      return Error{"the graded submap cannot be placed in the world by its true poses: " + S_W_M.error().message};
+    const FloorFrame floor = EstimateFloorFrame(by_submap.at(largest_submap).second, o.completeness.min_turn_deg);
+    m["reloc_by_cell"] = ToJson(CountByCell(final_grid, floor, *S_W_M, *queries));
+    m["reloc_by_cell"]["relocalization"] = o.relocalization.string();
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(out / "plots", ec);

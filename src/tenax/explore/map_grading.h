@@ -14,7 +14,8 @@
 // final ones (a run grades the graph as it stood), and culled points no longer count as shared.
 // Outputs: metrics.json (completeness_* as in tenax explore, plus completeness_would_stop_at_s
 // and the final grid's verdict), plots/completeness_grid.png (Fig. 8), density_windows.png
-// (Fig. 16), grid_score.png (Fig. 17).
+// (Fig. 16), grid_score.png (Fig. 17). With a relocalisation output, also reloc_by_cell: do the
+// queries in cells judged complete relocalise more often than those in cells judged low?
 
 #include <filesystem>
 #include <string>
@@ -31,6 +32,11 @@ struct MapGradingOptions {
   CompletenessOptions completeness;
   int min_shared_points = 15;  // covisibility, as the front-end counts it
   std::string name = "map";    // plot titles
+  // A `tenax relocalize` output folder of queries in this map (relocalization.jsonl with true
+  // positions): its queries' success counted by the completeness of the final grid's cell each
+  // stands in (relocalization_by_cell.h; metrics reloc_by_cell). Empty: not done.
+  std::filesystem::path relocalization;
+  double success_m = 0.5;  // a located query's success: position error below this
 };
 
 Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& options,

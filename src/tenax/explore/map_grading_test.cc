@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -86,6 +87,64 @@ TEST(MapGrading, AnEmptyMapOrBadOptionsAreErrors) {
   auto m = GradeMap(RoomMap(true), o, out);
   ASSERT_FALSE(m);
   EXPECT_NE(m.error().message.find("cell_size"), std::string::npos);
+}
+
+// Queries counted by the completeness of their cell: a room crossed row by row in one direction,
+// then turned in only in its first column. The map's frame is the world's turned by 90° and
+// shifted; a query's true position is taken back into it through the keyframes' true poses.
+TEST(MapGrading, QueriesAreCountedByTheirCellsCompleteness) {
+  VisualMap map = RoomMap(false);
+  for (int iy = 0; iy < 3; ++iy) {
+    for (int k = 0; k < 18; ++k) {
+      VisualMapKeyframe kf;
+      kf.id = static_cast<int>(map.keyframes.size());
+      kf.t = kf.id;
+      kf.S_M_K = LevelCamera(0.5, iy + 0.5, -std::numbers::pi + 1e-6 + k * 20.0 * std::numbers::pi / 180.0);
+      map.keyframes.push_back(std::move(kf));
+    }
+  }
+  const SE3 T_W_M(Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())),
+                  Eigen::Vector3d(4.0, -1.0, 0.0));
+  for (VisualMapKeyframe& kf : map.keyframes) kf.T_W_C_truth = T_W_M * kf.S_M_K.Rigid();
+  const auto out = std::filesystem::temp_directory_path() / "tenax_map_grading_reloc";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out / "reloc");
+  {
+    std::ofstream jsonl(out / "reloc" / "relocalization.jsonl");
+    auto query = [&](double x_M, double y_M, bool near, double error_m) {
+      const Eigen::Vector3d p = T_W_M * Eigen::Vector3d(x_M, y_M, 0.35);
+      nlohmann::json j = {{"t", 0.0}, {"localized", error_m >= 0}, {"near", near}, {"truth_W", {p.x(), p.y(), p.z()}}};
+      if (error_m >= 0) j["error_m"] = error_m;
+      jsonl << j.dump() << "\n";
+    };
+    query(0.4, 1.6, true, 0.1);   // turned-in cell, located
+    query(0.6, 2.2, true, 0.2);   // turned-in cell, located
+    query(0.5, 0.5, false, 0.9);  // turned-in cell, placed 0.9 m off: a failure
+    query(2.5, 0.5, true, -1);    // a cell crossed once, not located
+    query(1.5, 2.5, false, 0.3);  // a cell crossed once, located
+    query(7.0, 7.0, false, -1);   // outside the grid
+    jsonl << R"({"t": 1.0, "localized": false})"
+          << "\n";  // no ground truth: left out
+  }
+  MapGradingOptions o;
+  o.relocalization = out / "reloc";
+  auto m = GradeMap(map, o, out);
+  ASSERT_TRUE(m) << m.error().message;
+  const nlohmann::json& r = (*m)["reloc_by_cell"];
+  EXPECT_EQ(r["complete"]["queries"].get<int>(), 3);
+  EXPECT_NEAR(r["complete"]["success_rate"].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(r["complete"]["near_queries"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(r["complete"]["success_rate_near"].get<double>(), 1.0);
+  EXPECT_EQ(r["low"]["queries"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(r["low"]["success_rate"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(r["low"]["success_rate_near"].get<double>(), 0.0);
+  EXPECT_EQ(r["unscored"]["queries"].get<int>(), 1);
+  EXPECT_TRUE(r["unscored"]["success_rate_near"].is_null());
+
+  std::ofstream(out / "reloc" / "relocalization.jsonl", std::ios::app) << "{not json\n";
+  auto bad = GradeMap(map, o, out);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("relocalization.jsonl:8"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace

@@ -207,6 +207,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     j["tried"] = tried;  // [keyframe, place score, matches, inliers, why not verified]
     if (f.T_W_C && !f.gt_position_only) {
       q.truth = f.T_W_C->translation();
+      j["truth_W"] = {q.truth.x(), q.truth.y(), q.truth.z()};
       std::vector<std::pair<double, int>> near_keyframes;  // (distance in near units, id)
       for (const auto& [id, k] : keyframe_truth) {
         const double d = (k.translation() - q.truth).norm(), a = AngleDeg(k.rotation(), f.T_W_C->rotation());
