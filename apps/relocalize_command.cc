@@ -13,6 +13,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string map, dataset, camera, out, vocabulary = "models/orb_vocabulary.tnxv";
     int candidates = 10;
+    int max_features = RelocalizerOptions{}.features.max_features;
     bool diagnose = false;
     std::string ground_robot_prior = "auto";
   };
@@ -25,6 +26,9 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
   cmd->add_option("--camera", a->camera, "calibration file (default: found in the dataset folder)");
   cmd->add_option("--vocabulary", a->vocabulary, "the vocabulary the map was built with")->capture_default_str();
   cmd->add_option("--candidates", a->candidates, "keyframes place recognition proposes per query")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-features", a->max_features, "ORB features detected in each query (at 640 x 480)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--ground-robot-prior", a->ground_robot_prior,
@@ -43,6 +47,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
       o.map = a->map;
       o.vocabulary = a->vocabulary;
       o.relocalizer.candidates = a->candidates;
+      o.relocalizer.features.max_features = a->max_features;
       o.relocalizer.ground_robot_prior = a->ground_robot_prior == "auto";
       o.dataset_name = a->dataset;
       o.diagnose_near = a->diagnose;

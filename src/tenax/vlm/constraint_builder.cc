@@ -188,7 +188,8 @@ Constraint Finish(const PinholeCamera& camera, const KeyframeView& cur, const Ke
     c = ByProjection(camera, cur, ref, *seed, radius, o, &out.projected);
     out.matches = static_cast<int>(c.p_ref.size());
     if (out.matches < o.min_matches) {
-      return done(std::to_string(out.matches) + " matches by projection (< " + std::to_string(o.min_matches) + ")");
+      return done(std::to_string(out.matches) + " matches by projection (< " + std::to_string(o.min_matches) + ") of " +
+                  std::to_string(out.projected) + " points projected");
     }
     Normalise(camera, cur, &c);
     pnp = SolvePnpInFront(c.p_ref, c.x_cur, po);
