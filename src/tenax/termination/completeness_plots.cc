@@ -18,12 +18,12 @@ Status WritePng(const std::filesystem::path& path, const cv::Mat& image) {
   return WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 
-// Blue (0) → green → red (1).
+// Red (0: a neglected cell) → yellow → green (1: seen from all sides), pale enough for the
+// arrows drawn over it.
 cv::Scalar ScoreColour(double v) {
   v = std::clamp(v, 0.0, 1.0);
-  const double r = std::clamp(2.0 * v - 0.5, 0.0, 1.0), b = std::clamp(1.5 - 2.0 * v, 0.0, 1.0);
-  const double g = 1.0 - std::abs(2.0 * v - 1.0);
-  return cv::Scalar(80 + 175 * b, 80 + 175 * g, 80 + 175 * r);
+  const double r = std::clamp(2.0 - 2.0 * v, 0.0, 1.0), g = std::clamp(2.0 * v, 0.0, 1.0);
+  return cv::Scalar(110, 110 + 145 * g, 110 + 145 * r);  // BGR
 }
 
 }  // namespace
@@ -59,7 +59,7 @@ cv::Mat DrawCompletenessGrid(const DistributionResult& grid, const std::vector<P
       cv::rectangle(img, r, ScoreColour(max_score > 0 ? c.score / max_score : 0.0), cv::FILLED);
     }
     cv::rectangle(img, r, cv::Scalar(150, 150, 150), 1);
-    if (c.scored && !c.in_band) cv::rectangle(img, r, cv::Scalar(0, 0, 220), 2);
+    if (c.scored && !c.in_band) cv::rectangle(img, r, cv::Scalar(0, 0, 0), 3);
     if (c.scored && px_per_cell >= 34) {
       cv::putText(img, cv::format("%.2f", c.score), {r.x + 3, r.y + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1,
                   cv::LINE_AA);
@@ -73,7 +73,7 @@ cv::Mat DrawCompletenessGrid(const DistributionResult& grid, const std::vector<P
   }
   cv::putText(img, title, {margin, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
   const std::string caption = cv::format(
-      "cell %.2f (margin %.2f)  scored %d  sparse %d  empty %d  n_grid %.2f  sigma %.2f  outside band %d (red)",
+      "cell %.2f (margin %.2f)  scored %d  sparse %d  empty %d  n_grid %.2f  sigma %.2f  outside band %d (bold)",
       grid.cell_size, grid.cell_margin, grid.cells_scored, grid.cells_sparse, grid.cells_empty, grid.n_grid,
       grid.sigma_grid, grid.cells_out_of_band);
   cv::putText(img, caption, {margin / 2, h - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.42, {0, 0, 0}, 1, cv::LINE_AA);
