@@ -19,6 +19,7 @@
 #include "tenax/geometry/trajectory.h"
 #include "tenax/report/html_report.h"
 #include "tenax/report/plot.h"
+#include "tenax/report/png_file.h"
 #include "tenax/sim/floor_plan.h"
 #include "tenax/sim/free_space.h"
 #include "tenax/sim/query_renderer.h"
@@ -32,12 +33,6 @@ namespace {
 
 double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-Status WritePng(const fs::path& path, const cv::Mat& image) {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) return Error{path.string() + ": cannot encode the PNG"};
-  return WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 
 std::string Fixed(const nlohmann::json& m, const char* key, const char* format = "%.3f") {

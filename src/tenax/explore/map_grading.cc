@@ -8,6 +8,7 @@
 #include "tenax/common/atomic_file.h"
 #include "tenax/explore/relocalization_by_cell.h"
 #include "tenax/geometry/alignment.h"
+#include "tenax/report/png_file.h"
 #include "tenax/termination/completeness_plots.h"
 
 namespace tenax {
@@ -94,6 +95,7 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
   m["graded_keyframes"] = static_cast<int>(evaluator.last_keyframes().size());
   m["metric"] = map.metric;
   m["map_seconds"] = t_end - t0;
+  std::vector<GridMark> query_marks;
   if (!o.relocalization.empty()) {
     auto queries = ReadRelocalizationOutcomes(o.relocalization / "relocalization.jsonl", o.success_m);
     if (!queries) return queries.error();
@@ -107,14 +109,29 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
     if (!S_W_M)
       return Error{"the graded submap cannot be placed in the world by its true poses: " + S_W_M.error().message};
     const FloorFrame floor = EstimateFloorFrame(by_submap.at(largest_submap).second, o.completeness.min_turn_deg);
-    m["reloc_by_cell"] = ToJson(CountByCell(final_grid, floor, *S_W_M, *queries));
+    const RelocalizationByCell counts = CountByCell(final_grid, floor, *S_W_M, *queries);
+    m["reloc_by_cell"] = ToJson(counts);
     m["reloc_by_cell"]["relocalization"] = o.relocalization.string();
+    query_marks.reserve(counts.placed.size());
+    for (const auto& q : counts.placed) {
+      // Located within success_m: green; not, near the map: red; not, far from it: grey.
+      query_marks.push_back({q.x, q.y,
+                             q.success ? cv::Scalar(40, 150, 40)
+                             : q.near  ? cv::Scalar(40, 40, 220)
+                                       : cv::Scalar(150, 150, 150)});
+    }
   }
 
   std::error_code ec;
   std::filesystem::create_directories(out / "plots", ec);
   if (ec) return Error{"cannot create " + (out / "plots").string() + ": " + ec.message()};
   if (auto s = WriteCompletenessPlots(evaluator, t0, o.name, out / "plots"); !s) return s.error();
+  if (!query_marks.empty()) {
+    const cv::Mat picture = DrawCompletenessGrid(
+        final_grid, evaluator.last_keyframes(),
+        o.name + ": relocalisation queries (green: located; red: not, near the map; grey: not, far)", query_marks);
+    if (auto s = WritePng(out / "plots" / "queries_on_grid.png", picture); !s) return s.error();
+  }
   if (auto s = WriteFileAtomically(out / "metrics.json", m.dump(2) + "\n"); !s) return s.error();
   return m;
 }

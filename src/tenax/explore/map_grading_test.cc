@@ -140,6 +140,7 @@ TEST(MapGrading, QueriesAreCountedByTheirCellsCompleteness) {
   EXPECT_DOUBLE_EQ(r["low"]["success_rate_near"].get<double>(), 0.0);
   EXPECT_EQ(r["unscored"]["queries"].get<int>(), 1);
   EXPECT_TRUE(r["unscored"]["success_rate_near"].is_null());
+  EXPECT_TRUE(std::filesystem::exists(out / "plots" / "queries_on_grid.png"));
 
   std::ofstream(out / "reloc" / "relocalization.jsonl", std::ios::app) << "{not json\n";
   auto bad = GradeMap(map, o, out);

@@ -36,7 +36,9 @@ RelocalizationByCell CountByCell(const DistributionResult& grid, const FloorFram
   const Sim3 S_M_W = S_W_M.Inverse();
   for (const RelocalizationOutcome& q : queries) {
     const Eigen::Vector3d p_M = S_M_W * q.p_W;
-    const GridCell* cell = CellAt(grid, p_M.dot(floor.e1), p_M.dot(floor.e2));
+    const double x = p_M.dot(floor.e1), y = p_M.dot(floor.e2);
+    r.placed.push_back({x, y, q.near, q.success});
+    const GridCell* cell = CellAt(grid, x, y);
     QueryCount& c = !cell || !cell->scored ? r.unscored : cell->in_band ? r.complete : r.low;
     ++c.queries;
     c.successes += q.success;

@@ -42,6 +42,11 @@ struct QueryCount {
 
 struct RelocalizationByCell {
   QueryCount complete, low, unscored;
+  struct Placed {
+    double x = 0.0, y = 0.0;  // on the graded map's floor plane
+    bool near = false, success = false;
+  };
+  std::vector<Placed> placed;  // every query, in the order given
 };
 
 // Each query's true position taken into the graded map's frame (S_W_M: that map → world, e.g. an

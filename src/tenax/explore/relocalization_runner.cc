@@ -15,6 +15,7 @@
 #include "tenax/common/shipped_file.h"
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
+#include "tenax/report/png_file.h"
 #include "tenax/vlm/map_file.h"
 
 namespace tenax {
@@ -346,10 +347,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
   const cv::Mat plot = DrawQueries(saved, records, o.success_m,
                                    cv::format("%s: %d/%d within %.1f m (near the map: %d/%d)", o.dataset_name.c_str(),
                                               success, n, o.success_m, near_success, near));
-  std::vector<uchar> png;
-  cv::imencode(".png", plot, png);
-  if (auto s = WriteFileAtomically(out / "plots" / "queries.png", std::string(png.begin(), png.end())); !s)
-    return s.error();
+  if (auto s = WritePng(out / "plots" / "queries.png", plot); !s) return s.error();
   events.Write(n, "run_end", {{"queries", n}, {"localized", localized}});
   if (auto s = WriteJsonAtomically(out / "metrics.json", m); !s) return s.error();
   return m;

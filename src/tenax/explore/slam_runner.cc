@@ -20,6 +20,7 @@
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
 #include "tenax/report/plot.h"
+#include "tenax/report/png_file.h"
 #include "tenax/termination/completeness_plots.h"
 #include "tenax/vlm/map_file.h"
 
@@ -678,11 +679,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   const std::string title =
       cv::format("%s  ATE %.3f m over %.1f m, %d losses", o.dataset_name.c_str(), ev.ate_sim3, ev.path, st.losses);
   const cv::Mat top = DrawTopView(ev, title);
-  std::vector<uchar> png;
-  cv::imencode(".png", top, png);
-  if (auto s = WriteFileAtomically(out / "plots" / "top_view.png", std::string(png.begin(), png.end())); !s) {
-    return s.error();
-  }
+  if (auto s = WritePng(out / "plots" / "top_view.png", top); !s) return s.error();
   // Fig. 14 of the paper: the localisation error over time (each final submap aligned on its own)
   // with the tracking failures and loop closures marked.
   {
@@ -708,11 +705,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     }
     const cv::Mat fig = PlotSeries(curves, o.dataset_name + ": localisation error after merging", "time (s)",
                                    "error (m)", 0.0, std::max(1e-3, 1.1 * worst), {900, 360}, marks);
-    std::vector<uchar> buf;
-    cv::imencode(".png", fig, buf);
-    if (auto s = WriteFileAtomically(out / "plots" / "error_over_time.png", std::string(buf.begin(), buf.end())); !s) {
-      return s.error();
-    }
+    if (auto s = WritePng(out / "plots" / "error_over_time.png", fig); !s) return s.error();
   }
   if (auto s = WriteCompletenessPlots(completeness, first_t, o.dataset_name, out / "plots"); !s) return s.error();
   m.update(completeness.Metrics());

@@ -8,6 +8,7 @@
 #include "tenax/common/event_log.h"
 #include "tenax/common/progress.h"
 #include "tenax/report/plot.h"
+#include "tenax/report/png_file.h"
 
 namespace tenax {
 
@@ -73,10 +74,7 @@ Result<nlohmann::json> RunTerminationExperiment(const TerminationExperimentOptio
   }
   const cv::Mat fig = PlotSeries({complete, timed}, "relocalisation rate by how the exploration stopped (Fig. 15)",
                                  "run, by duration (" + durations + " s)", "success rate", 0.0, 1.0);
-  std::vector<uchar> png;
-  cv::imencode(".png", fig, png);
-  if (auto s = WriteFileAtomically(out / "plots" / "fig15.png", std::string(png.begin(), png.end())); !s)
-    return s.error();
+  if (auto s = WritePng(out / "plots" / "fig15.png", fig); !s) return s.error();
   nlohmann::json m = {{"command", "experiment termination"},
                       {"world", o.explore.world.string()},
                       {"runs", o.runs},

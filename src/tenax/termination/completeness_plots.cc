@@ -8,15 +8,10 @@
 
 #include "tenax/common/atomic_file.h"
 #include "tenax/report/plot.h"
+#include "tenax/report/png_file.h"
 
 namespace tenax {
 namespace {
-
-Status WritePng(const std::filesystem::path& path, const cv::Mat& image) {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) return Error{path.string() + ": cannot encode the PNG"};
-  return WriteFileAtomically(path, std::string(png.begin(), png.end()));
-}
 
 // Red (0: a neglected cell) → yellow → green (1: seen from all sides), pale enough for the
 // arrows drawn over it.
@@ -29,7 +24,7 @@ cv::Scalar ScoreColour(double v) {
 }  // namespace
 
 cv::Mat DrawCompletenessGrid(const DistributionResult& grid, const std::vector<PlanarKeyframe>& keyframes,
-                             const std::string& title) {
+                             const std::string& title, const std::vector<GridMark>& marks) {
   const int margin = 50, top = 40, legend = 40;
   const int max_px = 720;
   const int nx = std::max(1, grid.nx), ny = std::max(1, grid.ny);
@@ -70,6 +65,11 @@ cv::Mat DrawCompletenessGrid(const DistributionResult& grid, const std::vector<P
     const cv::Point2d p = to_px(k.x, k.y);
     const cv::Point2d q = p + cv::Point2d(std::cos(k.heading), -std::sin(k.heading)) * arrow;
     cv::arrowedLine(img, p, q, cv::Scalar(30, 30, 30), 1, cv::LINE_AA, 0, 0.3);
+  }
+  for (const GridMark& m : marks) {
+    const cv::Point2d p = to_px(m.x, m.y);
+    cv::circle(img, p, 5, m.colour, cv::FILLED, cv::LINE_AA);
+    cv::circle(img, p, 5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   }
   cv::putText(img, title, {margin, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
   const std::string caption = cv::format(

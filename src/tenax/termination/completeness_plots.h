@@ -13,10 +13,18 @@
 
 namespace tenax {
 
-// Fig. 8: each cell coloured by its score (blue low → red high; grey: sparse; hatched: empty),
-// cells outside Eq. 4's band outlined in red, the keyframes drawn as arrows along their heading.
+// A point drawn over Fig. 8's grid (floor-plane coordinates), e.g. a relocalisation query.
+struct GridMark {
+  double x = 0.0, y = 0.0;
+  cv::Scalar colour;  // BGR
+};
+
+// Fig. 8: each cell coloured by its score (red low → green high; grey: sparse; hatched: empty),
+// cells outside Eq. 4's band outlined in bold, the keyframes drawn as arrows along their heading,
+// then the marks as dots.
 cv::Mat DrawCompletenessGrid(const DistributionResult& grid, const std::vector<PlanarKeyframe>& keyframes,
-                             const std::string& title);
+                             const std::string& title, const std::vector<GridMark>& marks = {});
+
 // Fig. 16. t0 is subtracted from the times.
 cv::Mat PlotDensityWindows(const DensityEvaluation& density, double t0, const std::string& title);
 // Fig. 17.
