@@ -290,9 +290,10 @@ TEST(Cli, ExploreRunsEveryModuleAndIsDeterministic) {
   EXPECT_EQ(MetricOf(m, "collisions"), 0) << m;
   EXPECT_EQ(MetricOf(m, "reloc_queries"), 8) << m;
   EXPECT_GE(MetricOf(m, "mapping_availability"), 0.9) << m;
-  for (const char* f : {"map.tnx", "trajectory.txt", "trajectory_true.txt", "events.jsonl", "report.html",
-                        "plots/topdown.png", "plots/coverage.png", "plots/completeness_grid.png",
-                        "plots/error_over_time.png", "relocalization/metrics.json", "queries/groundtruth.txt"}) {
+  for (const char* f :
+       {"map.tnx", "trajectory.txt", "trajectory_true.txt", "events.jsonl", "report.html", "plots/topdown.png",
+        "plots/coverage.png", "plots/completeness_grid.png", "plots/error_over_time.png", "relocalization/metrics.json",
+        "queries/groundtruth.txt", "map_grade/plots/queries_on_grid.png"}) {
     EXPECT_TRUE(fs::exists(dir / "a" / f)) << f;
   }
   const std::string events = ReadText(dir / "a" / "events.jsonl");
@@ -307,6 +308,20 @@ TEST(Cli, ExploreRunsEveryModuleAndIsDeterministic) {
   EXPECT_LE(MetricOf(g, "graded_keyframes"), MetricOf(g, "keyframes")) << g;
   EXPECT_GE(MetricOf(g, "completeness_cells_scored"), 1) << g;
   EXPECT_TRUE(fs::exists(dir / "grade" / "plots" / "completeness_grid.png"));
+  // Its queries counted by the completeness of their cells: every one of the 8, once.
+  EXPECT_NE(m.find("\"reloc_by_cell\""), std::string::npos) << m;
+  ASSERT_EQ(RunTenax("map grade --map " + (dir / "a" / "map.tnx").string() + " --cell-margin 0.25 --relocalization " +
+                     (dir / "a" / "relocalization").string() + " --out " + (dir / "grade3").string()),
+            0);
+  const std::string g3 = ReadText(dir / "grade3" / "metrics.json");
+  EXPECT_DOUBLE_EQ(MetricOf(g3, "completeness_cell_margin"), 0.25) << g3;
+  int counted = 0;
+  for (const char* kind : {"complete", "low", "unscored"}) {
+    const size_t at = g3.find("\"" + std::string(kind) + "\"");
+    ASSERT_NE(at, std::string::npos) << kind;
+    counted += static_cast<int>(MetricOf(g3.substr(at), "queries"));
+  }
+  EXPECT_EQ(counted, 8) << g3;
   EXPECT_EQ(RunTenax("map grade --map " + (dir / "none.tnx").string() + " --out " + (dir / "grade2").string()), 1);
   EXPECT_EQ(RunTenax("map grade --map " + (dir / "a" / "map.tnx").string() + " --heading-samples some --out " +
                      (dir / "grade2").string()),

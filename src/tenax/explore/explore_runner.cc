@@ -14,6 +14,7 @@
 #include "tenax/explore/closed_loop.h"
 #include "tenax/explore/coverage.h"
 #include "tenax/explore/held_command_driver.h"
+#include "tenax/explore/map_grading.h"
 #include "tenax/explore/relocalization_runner.h"
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
@@ -41,6 +42,17 @@ std::string Fixed(const nlohmann::json& m, const char* key, const char* format =
   if (m[key].is_string()) return m[key].get<std::string>();
   if (m[key].is_number_integer()) return std::to_string(m[key].get<long long>());
   return cv::format(format, m[key].get<double>());
+}
+
+// "0.46 (189) / 0.06 (36) / 0.01 (75)": success rate (queries) in complete, low and unscored cells.
+std::string ByCell(const nlohmann::json& m) {
+  if (!m.contains("reloc_by_cell")) return "n/a";
+  std::string text;
+  for (const char* kind : {"complete", "low", "unscored"}) {
+    const nlohmann::json& c = m["reloc_by_cell"][kind];
+    text += (text.empty() ? "" : " / ") + Fixed(c, "success_rate", "%.2f") + " (" + Fixed(c, "queries") + ")";
+  }
+  return text;
 }
 
 // The map's keyframes, each submap placed in the world by its keyframes' ground truth, as one
@@ -245,6 +257,17 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
       m[std::string("reloc_") + k] = (*rm)[k];
     }
     m["reloc_queries"] = o.queries;
+    // Does the termination condition's grid predict where the map relocalises? The saved map
+    // graded again (its final poses), the queries counted by their cell (map_grading.h).
+    auto graded_map = LoadVisualMap(out / "map.tnx");
+    if (!graded_map) return graded_map.error();
+    MapGradingOptions go;
+    go.completeness = o.slam.completeness;
+    go.relocalization = out / "relocalization";
+    go.name = o.world_name;
+    auto grade = GradeMap(*graded_map, go, out / "map_grade");
+    if (!grade) return grade.error();
+    m["reloc_by_cell"] = (*grade)["reloc_by_cell"];
   }
 
   // Pictures: the true path with the map's keyframes per submap over the floor plan, coverage.
@@ -287,7 +310,8 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
                  {"completeness: n_grid", Fixed(m, "completeness_n_grid")},
                  {"completeness", Fixed(m, "completeness_reason")},
                  {"relocalisation success (all queries)", Fixed(m, "reloc_success_rate")},
-                 {"relocalisation success (near the map)", Fixed(m, "reloc_success_rate_near")}});
+                 {"relocalisation success (near the map)", Fixed(m, "reloc_success_rate_near")},
+                 {"relocalisation success in complete / low / unscored cells", ByCell(m)}});
   std::vector<std::pair<std::string, std::string>> counts;
   const std::pair<const char*, const char*> table1[] = {{"tracking_lost", "VLM: tracking lost"},
                                                         {"submap_created", "VLM: new submap"},
@@ -320,6 +344,8 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   report.AddImage("Coverage over time", "plots/coverage.png", "reachable floor seen and visited");
   report.AddImage("Relocalisation queries", "relocalization/plots/queries.png",
                   "independent images located in the map");
+  report.AddImage("Relocalisation by completeness", "map_grade/plots/queries_on_grid.png",
+                  "the queries over the final map's completeness grid (green: located within 0.5 m)");
   if (auto st = WriteFileAtomically(out / "report.html", report.Html(out)); !st) return st.error();
   if (o.progress) {
     progress.Finish(cv::format("done: %s after %.0f sim s (%.0f wall s), coverage %.2f, %d collisions, reloc %s",
