@@ -258,16 +258,19 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     }
     m["reloc_queries"] = o.queries;
     // Does the termination condition's grid predict where the map relocalises? The saved map
-    // graded again (its final poses), the queries counted by their cell (map_grading.h).
+    // graded again (its final poses), the queries counted by their cell (map_grading.h). An
+    // analysis after the run: when it cannot be done, the metrics say why and the rest is written.
     auto graded_map = LoadVisualMap(out / "map.tnx");
     if (!graded_map) return graded_map.error();
     MapGradingOptions go;
     go.completeness = o.slam.completeness;
     go.relocalization = out / "relocalization";
     go.name = o.world_name;
-    auto grade = GradeMap(*graded_map, go, out / "map_grade");
-    if (!grade) return grade.error();
-    m["reloc_by_cell"] = (*grade)["reloc_by_cell"];
+    if (auto grade = GradeMap(*graded_map, go, out / "map_grade")) {
+      m["reloc_by_cell"] = (*grade)["reloc_by_cell"];
+    } else {
+      m["reloc_by_cell_error"] = grade.error().message;
+    }
   }
 
   // Pictures: the true path with the map's keyframes per submap over the floor plan, coverage.
