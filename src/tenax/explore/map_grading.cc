@@ -110,7 +110,7 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
       return Error{"the graded submap cannot be placed in the world by its true poses: " + S_W_M.error().message};
     const FloorFrame floor = EstimateFloorFrame(by_submap.at(largest_submap).second, o.completeness.min_turn_deg);
     const RelocalizationByCell counts = CountByCell(final_grid, floor, *S_W_M, *queries);
-    m["reloc_by_cell"] = ToJson(counts);
+    m["reloc_by_cell"] = RelocalizationByCellJson(counts);
     m["reloc_by_cell"]["relocalization"] = o.relocalization.string();
     query_marks.reserve(counts.placed.size());
     for (const auto& q : counts.placed) {

@@ -23,7 +23,7 @@ Result<std::vector<RelocalizationOutcome>> ReadRelocalizationOutcomes(const std:
     }
     RelocalizationOutcome q;
     q.p_W = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
-    q.near = j.value("near", false);
+    q.near = j.contains("near") && j["near"].is_boolean() && j["near"].get<bool>();
     q.success = j.contains("error_m") && j["error_m"].is_number() && j["error_m"].get<double>() < success_m;
     out.push_back(q);
   }
@@ -48,7 +48,7 @@ RelocalizationByCell CountByCell(const DistributionResult& grid, const FloorFram
   return r;
 }
 
-nlohmann::json ToJson(const RelocalizationByCell& counts) {
+nlohmann::json RelocalizationByCellJson(const RelocalizationByCell& counts) {
   auto rate = [](int a, int b) { return b > 0 ? nlohmann::json(static_cast<double>(a) / b) : nlohmann::json(nullptr); };
   auto one = [&](const QueryCount& c) {
     return nlohmann::json{{"queries", c.queries},

@@ -55,6 +55,6 @@ RelocalizationByCell CountByCell(const DistributionResult& grid, const FloorFram
                                  const std::vector<RelocalizationOutcome>& queries);
 
 // metrics.json's form: {complete|low|unscored: {queries, success_rate, near_queries, success_rate_near}}.
-nlohmann::json ToJson(const RelocalizationByCell& counts);
+nlohmann::json RelocalizationByCellJson(const RelocalizationByCell& counts);
 
 }  // namespace tenax
