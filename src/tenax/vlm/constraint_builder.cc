@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "tenax/vlm/bundle_adjustment.h"
+#include "tenax/vlm/features.h"
 #include "tenax/vlm/pnp.h"
 
 namespace tenax {
@@ -77,21 +78,7 @@ Correspondences ByDescriptor(const KeyframeView& cur, const KeyframeView& ref, c
 Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
                              const SE3& T_cur_ref, double radius, const ConstraintOptions& o, int* projected) {
   *projected = 0;
-  // Keypoints bucketed on a grid of radius-sized cells.
-  const double cell = std::max(1.0, radius);
-  const int gw = static_cast<int>(std::ceil(std::max(1, camera.width) / cell)) + 1;
-  const int gh = static_cast<int>(std::ceil(std::max(1, camera.height) / cell)) + 1;
-  std::vector<std::vector<int>> grid(static_cast<size_t>(gw) * gh);
-  auto cell_of = [&](double u, double v, int* cx, int* cy) {
-    *cx = static_cast<int>(std::floor(u / cell));
-    *cy = static_cast<int>(std::floor(v / cell));
-  };
-  for (size_t i = 0; i < cur.keypoints.size(); ++i) {
-    int cx, cy;
-    cell_of(cur.keypoints[i].pt.x, cur.keypoints[i].pt.y, &cx, &cy);
-    if (cx >= 0 && cy >= 0 && cx < gw && cy < gh)
-      grid[static_cast<size_t>(cy) * gw + cx].push_back(static_cast<int>(i));
-  }
+  const KeypointGrid grid(cur.keypoints, camera.width, camera.height, std::max(1.0, radius));
   struct Best {
     int ref_feature = -1;
     int distance = 1 << 30;
@@ -104,21 +91,12 @@ Correspondences ByProjection(const PinholeCamera& camera, const KeyframeView& cu
     const auto uv = camera.Project(p);
     if (!uv || !camera.InImage(*uv)) continue;
     ++*projected;
-    int cx, cy;
-    cell_of(uv->x(), uv->y(), &cx, &cy);
     int best = -1, best_d = o.max_descriptor_distance + 1;
-    for (int y = cy - 1; y <= cy + 1; ++y) {
-      for (int x = cx - 1; x <= cx + 1; ++x) {
-        if (x < 0 || y < 0 || x >= gw || y >= gh) continue;
-        for (int i : grid[static_cast<size_t>(y) * gw + x]) {
-          const cv::Point2f& k = cur.keypoints[i].pt;
-          if (std::hypot(k.x - uv->x(), k.y - uv->y()) > radius) continue;
-          const int d = static_cast<int>(
-              cv::norm(cur.descriptors.row(i), ref.descriptors.row(static_cast<int>(r)), cv::NORM_HAMMING));
-          if (d < best_d) best_d = d, best = i;
-        }
-      }
-    }
+    grid.ForEachWithin(uv->x(), uv->y(), radius, [&](int i) {
+      const int d = static_cast<int>(
+          cv::norm(cur.descriptors.row(i), ref.descriptors.row(static_cast<int>(r)), cv::NORM_HAMMING));
+      if (d < best_d) best_d = d, best = i;
+    });
     if (best < 0) continue;
     Best& b = best_for_cur[best];
     if (best_d < b.distance) b = {static_cast<int>(r), best_d};

@@ -90,4 +90,19 @@ cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_
   return out;
 }
 
+KeypointGrid::KeypointGrid(const std::vector<cv::KeyPoint>& keypoints, int width, int height, double cell,
+                           const std::function<bool(int)>& include)
+    : keypoints_(&keypoints),
+      cell_(cell),
+      gw_(static_cast<int>(std::ceil(std::max(1, width) / cell)) + 1),
+      gh_(static_cast<int>(std::ceil(std::max(1, height) / cell)) + 1),
+      cells_(static_cast<size_t>(gw_) * gh_) {
+  for (size_t i = 0; i < keypoints.size(); ++i) {
+    if (include && !include(static_cast<int>(i))) continue;
+    const cv::Point2f& p = keypoints[i].pt;
+    cells_[static_cast<size_t>(Clamp(std::floor(p.y / cell_), gh_)) * gw_ + Clamp(std::floor(p.x / cell_), gw_)]
+        .push_back(static_cast<int>(i));
+  }
+}
+
 }  // namespace tenax

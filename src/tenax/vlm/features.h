@@ -6,6 +6,9 @@
 //   Features f = DetectGridOrb(gray, FeatureOptions{});
 //   // f.keypoints[i] has descriptor row f.descriptors.row(i) (32 bytes)
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -46,5 +49,37 @@ Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& options, const
 // `octaves` (same size, or empty for level 0) chooses each point's pyramid level.
 Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points, const FeatureOptions& options,
                     const std::vector<int>& octaves = {});
+
+// Keypoints of one image bucketed on a grid of square cells, for the searches by projection
+// (loops, the front-end's local map): which keypoints lie within a radius of a pixel.
+//
+//   KeypointGrid grid(keypoints, width, height, 16.0, [&](int i) { return free[i]; });
+//   grid.ForEachWithin(u, v, 6.0, [&](int i) { ... });   // row-major cells, index order inside
+class KeypointGrid {
+ public:
+  // Keypoint i is left out when `include` says so; keypoints outside the image go to its border cells.
+  KeypointGrid(const std::vector<cv::KeyPoint>& keypoints, int width, int height, double cell,
+               const std::function<bool(int)>& include = {});
+  template <class Visit>
+  void ForEachWithin(double u, double v, double radius, Visit visit) const {
+    const int x0 = Clamp(std::floor((u - radius) / cell_), gw_), x1 = Clamp(std::floor((u + radius) / cell_), gw_);
+    const int y0 = Clamp(std::floor((v - radius) / cell_), gh_), y1 = Clamp(std::floor((v + radius) / cell_), gh_);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        for (int i : cells_[static_cast<size_t>(y) * gw_ + x]) {
+          const cv::Point2f& p = (*keypoints_)[i].pt;
+          if (std::hypot(p.x - u, p.y - v) <= radius) visit(i);
+        }
+      }
+    }
+  }
+
+ private:
+  static int Clamp(double cell, int n) { return static_cast<int>(std::clamp(cell, 0.0, n - 1.0)); }
+  const std::vector<cv::KeyPoint>* keypoints_;
+  double cell_;
+  int gw_, gh_;
+  std::vector<std::vector<int>> cells_;
+};
 
 }  // namespace tenax

@@ -385,6 +385,16 @@ bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
   return true;
 }
 
+FrontEnd::FeatureTrack FrontEnd::TrackFrom(const Keyframe& kf, int feature, int point) const {
+  FeatureTrack tr;
+  tr.uv = kf.features.keypoints[feature].pt;
+  tr.point = point;
+  tr.origin_kf = kf.id;
+  tr.origin_feature = feature;
+  tr.x_origin = Normalized(tr.uv);
+  return tr;
+}
+
 void FrontEnd::AddNewTracks(const Keyframe& kf) {
   // An occupancy grid of the existing tracks keeps new ones apart.
   const double s = o_.min_track_spacing_px;
@@ -408,12 +418,7 @@ void FrontEnd::AddNewTracks(const Keyframe& kf) {
     const cv::Point2f p = kf.features.keypoints[i].pt;
     if (used[cell(p)]) continue;
     used[cell(p)] = 1;
-    FeatureTrack tr;
-    tr.uv = p;
-    tr.origin_kf = kf.id;
-    tr.origin_feature = i;
-    tr.x_origin = Normalized(p);
-    tracks_.push_back(tr);
+    tracks_.push_back(TrackFrom(kf, i, -1));
   }
 }
 
@@ -537,18 +542,9 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
     }
   }
   if (descriptors.empty()) return 0;
-  // The keyframe's free keypoints in a grid of cells, for the radius search.
-  const double cell = 16.0;
-  const int gw = static_cast<int>(std::ceil(camera_.width / cell)) + 1,
-            gh = static_cast<int>(std::ceil(camera_.height / cell)) + 1;
-  std::vector<std::vector<int>> grid(static_cast<size_t>(gw) * gh);
-  for (size_t i = 0; i < k->features.keypoints.size(); ++i) {
-    if (k->point_of_feature[i] >= 0) continue;
-    const cv::Point2f& p = k->features.keypoints[i].pt;
-    const int x = std::clamp(static_cast<int>(p.x / cell), 0, gw - 1),
-              y = std::clamp(static_cast<int>(p.y / cell), 0, gh - 1);
-    grid[static_cast<size_t>(y) * gw + x].push_back(static_cast<int>(i));
-  }
+  // The keyframe's free keypoints, for the radius search.
+  const KeypointGrid grid(k->features.keypoints, camera_.width, camera_.height, 16.0,
+                          [&](int i) { return k->point_of_feature[i] < 0; });
   const Eigen::Vector3d centre = k->T_C_W.Inverse().translation();
   const double px = o_.local_map_search_px * camera_.width / 640.0;
   // Each keypoint takes the point that describes it best.
@@ -566,29 +562,19 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
     const int predicted = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
     const double r = px * std::pow(static_cast<double>(o_.features.scale_factor), predicted);
     int best = 256, second = 256, best_i = -1;
-    const int x0 = std::max(0, static_cast<int>((uv.x - r) / cell)),
-              x1 = std::min(gw - 1, static_cast<int>((uv.x + r) / cell));
-    const int y0 = std::max(0, static_cast<int>((uv.y - r) / cell)),
-              y1 = std::min(gh - 1, static_cast<int>((uv.y + r) / cell));
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
-        for (int i : grid[static_cast<size_t>(y) * gw + x]) {
-          const cv::KeyPoint& kp = k->features.keypoints[i];
-          if (std::abs(kp.octave - predicted) > 1) continue;
-          if (std::hypot(kp.pt.x - uv.x, kp.pt.y - uv.y) > r) continue;
-          int d = 256;
-          for (const uchar* desc : point_descriptors)
-            d = std::min(d, HammingDistance(desc, k->features.descriptors.ptr<uchar>(i)));
-          if (d < best) {
-            second = best;
-            best = d;
-            best_i = i;
-          } else if (d < second) {
-            second = d;
-          }
-        }
+    grid.ForEachWithin(uv.x, uv.y, r, [&](int i) {
+      if (std::abs(k->features.keypoints[i].octave - predicted) > 1) return;
+      int d = 256;
+      for (const uchar* desc : point_descriptors)
+        d = std::min(d, HammingDistance(desc, k->features.descriptors.ptr<uchar>(i)));
+      if (d < best) {
+        second = best;
+        best = d;
+        best_i = i;
+      } else if (d < second) {
+        second = d;
       }
-    }
+    });
     if (best_i < 0 || best > o_.local_map_max_distance || best > o_.local_map_ratio * second) continue;
     auto it = best_of_keypoint.find(best_i);
     if (it == best_of_keypoint.end() || best < it->second.first) best_of_keypoint[best_i] = {best, pid};
@@ -600,15 +586,7 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
     k->point_of_feature[i] = pid;
     map_.AddObservation(pid, k->id, Normalized(uv));
     if (MapPoint* p = map_.point(pid)) p->ground_votes += IsGround(mask, uv);
-    if (static_cast<int>(tracks_.size()) < o_.max_tracks) {
-      FeatureTrack tr;
-      tr.uv = uv;
-      tr.point = pid;
-      tr.origin_kf = k->id;
-      tr.origin_feature = i;
-      tr.x_origin = Normalized(uv);
-      tracks_.push_back(tr);
-    }
+    if (static_cast<int>(tracks_.size()) < o_.max_tracks) tracks_.push_back(TrackFrom(*k, i, pid));
     ++found;
   }
   return found;

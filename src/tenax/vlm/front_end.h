@@ -254,6 +254,8 @@ class FrontEnd {
   std::optional<double> MedianDepth(const Keyframe& kf) const;
   // The keyframes whose points SearchLocalMap projects into `kf` (see search_local_map).
   std::vector<int> LocalMapKeyframes(const Keyframe& kf, int previous, double median_depth) const;
+  // A track starting at a keyframe's feature (following map point `point`, or -1 for none yet).
+  FeatureTrack TrackFrom(const Keyframe& kf, int feature, int point) const;
   void AddNewTracks(const Keyframe& kf);
   std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
   // A new keyframe's snapshot and place-recognition entry; returns the views its mapping job
