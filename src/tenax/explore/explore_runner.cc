@@ -233,6 +233,9 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   m["coverage_visited"] = coverage.visited_fraction();
   m["frames_dropped_sim"] = source.frames_dropped();
 
+  // The saved map, for the grading by cell below and the pictures.
+  auto saved = LoadVisualMap(out / "map.tnx");
+  if (!saved) return saved.error();
   // Relocalisation in the map left behind, on independent images.
   if (o.queries > 0) {
     QueryOptions q;
@@ -260,13 +263,11 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     // Does the termination condition's grid predict where the map relocalises? The saved map
     // graded again (its final poses), the queries counted by their cell (map_grading.h). An
     // analysis after the run: when it cannot be done, the metrics say why and the rest is written.
-    auto graded_map = LoadVisualMap(out / "map.tnx");
-    if (!graded_map) return graded_map.error();
     MapGradingOptions go;
     go.completeness = o.slam.completeness;
     go.relocalization = out / "relocalization";
     go.name = o.world_name;
-    if (auto grade = GradeMap(*graded_map, go, out / "map_grade")) {
+    if (auto grade = GradeMap(*saved, go, out / "map_grade")) {
       m["reloc_by_cell"] = (*grade)["reloc_by_cell"];
     } else {
       m["reloc_by_cell_error"] = grade.error().message;
@@ -274,8 +275,6 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   }
 
   // Pictures: the true path with the map's keyframes per submap over the floor plan, coverage.
-  auto saved = LoadVisualMap(out / "map.tnx");
-  if (!saved) return saved.error();
   std::vector<PlanCells> layers = {{coverage.cell(), coverage.Centres(0), cv::Scalar(245, 245, 245)},
                                    {coverage.cell(), coverage.Centres(1), cv::Scalar(200, 235, 200)}};
   for (PlanCells& l : KeyframeLayers(*saved)) layers.push_back(std::move(l));
