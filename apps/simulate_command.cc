@@ -98,6 +98,7 @@ void AddSimulateCommand(CLI::App& app, Action* action) {
         q.count = args->queries;
         q.seed = o.seed;
         q.write_masks = false;  // relocalisation needs none
+        q.write_depth = !args->no_depth;
         q.sim = o.sim;
         auto metrics = RenderQueries(q, args->out);
         if (!metrics) return Fail(metrics.error().message);

@@ -14,12 +14,12 @@ namespace tenax {
 Result<nlohmann::json> RenderQueries(const QueryOptions& o, const std::filesystem::path& out) {
   if (o.count < 1) return Error{"--queries must be at least 1"};
   SimOptions so = o.sim;
-  so.camera.render_depth = false;
+  so.camera.render_depth = o.write_depth;
   so.camera.render_mask = o.write_masks;
   auto sim = Simulator::Create(o.world, so);
   if (!sim) return sim.error();
   if (auto s = EnsureDirectory(out); !s) return s.error();
-  auto writer = TumDatasetWriter::Create(out, (*sim)->camera(), o.write_masks, false);
+  auto writer = TumDatasetWriter::Create(out, (*sim)->camera(), o.write_masks, o.write_depth);
   if (!writer) return writer.error();
   if (auto s = WriteFileAtomically(out / "options.yaml", SimOptionsToYaml(so)); !s) return s.error();
   std::mt19937_64 rng(o.seed);
@@ -29,7 +29,8 @@ Result<nlohmann::json> RenderQueries(const QueryOptions& o, const std::filesyste
     if (!pose) return Error{o.world.string() + ": no free pose found for query " + std::to_string(i)};
     (*sim)->Teleport(pose->x, pose->y, pose->yaw);
     const SimFrame f = (*sim)->Render();
-    if (auto s = writer->Add(i + 1.0, f.bgr, o.write_masks ? f.ground_mask : cv::Mat(), cv::Mat(), (*sim)->T_W_C());
+    if (auto s = writer->Add(i + 1.0, f.bgr, o.write_masks ? f.ground_mask : cv::Mat(),
+                             o.write_depth ? f.depth_m : cv::Mat(), (*sim)->T_W_C());
         !s) {
       return s.error();
     }

@@ -1,0 +1,112 @@
+// How accurate is a saved map's local structure? For each keyframe of a map made from a
+// simulator recording with depth (tenax simulate writes depth/ by default), each of its features
+// that carries a map point: the point's depth in the keyframe's camera against the rendered true
+// depth at the feature's pixel. The ratio true / estimated, divided by the keyframe's median ratio
+// (the map's local scale, which the scale error measures elsewhere), is the point's relative depth
+// error: the noise of the structure the relocaliser and the loop closures match against.
+//
+//   build/tenax simulate --world lab --seconds 180 --seed 7 --out out/walk
+//   build/tenax slam --dataset tum:out/walk --save-map out/walk_map.tnx --out out/slam
+//   build/bench/map_point_accuracy_bench --map out/walk_map.tnx --dataset out/walk
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "tenax/io/frame_source.h"
+#include "tenax/vlm/map_file.h"
+
+namespace {
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"relative depth error of a saved map's points against the simulator's rendered depth"};
+  std::string map_path, dataset;
+  int min_points = 20;
+  app.add_option("--map", map_path, "map.tnx made from the dataset")->required();
+  app.add_option("--dataset", dataset, "the simulator recording (TUM layout with depth/)")->required();
+  app.add_option("--min-points", min_points, "keyframes with fewer points of known depth are skipped")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  auto map = tenax::LoadVisualMap(map_path);
+  if (!map) {
+    std::fprintf(stderr, "%s\n", map.error().message.c_str());
+    return 1;
+  }
+  std::map<long, const tenax::VisualMapKeyframe*> keyframe_at;  // by time in ms
+  for (const auto& k : map->keyframes) keyframe_at[std::lround(k.t * 1000.0)] = &k;
+  std::unordered_map<int, const tenax::VisualMapPoint*> points;
+  for (const auto& p : map->points) points[p.id] = &p;
+
+  tenax::DatasetOptions options;
+  options.read_depth = true;
+  options.read_masks = false;
+  auto source = tenax::OpenDataset("tum:" + dataset, std::nullopt, options);
+  if (!source) {
+    std::fprintf(stderr, "%s\n", source.error().message.c_str());
+    return 1;
+  }
+  std::vector<double> errors, scales, points_per_keyframe;
+  int keyframes = 0;
+  while (true) {
+    auto next = (*source)->Next();
+    if (!next) {
+      std::fprintf(stderr, "%s\n", next.error().message.c_str());
+      return 1;
+    }
+    if (!*next) break;
+    const tenax::Frame& f = **next;
+    auto it = keyframe_at.find(std::lround(f.t * 1000.0));
+    if (it == keyframe_at.end() || f.depth_m.empty()) continue;
+    const tenax::VisualMapKeyframe& k = *it->second;
+    const tenax::Sim3 S_K_M = k.S_M_K.Inverse();
+    std::vector<double> ratios;
+    for (size_t i = 0; i < k.keypoints.size(); ++i) {
+      auto p = k.point_of_feature[i] >= 0 ? points.find(k.point_of_feature[i]) : points.end();
+      if (p == points.end() || p->second->submap != k.submap) continue;
+      const double z = (S_K_M * p->second->p_M).z();
+      const int u = static_cast<int>(std::lround(k.keypoints[i].pt.x));
+      const int v = static_cast<int>(std::lround(k.keypoints[i].pt.y));
+      if (z <= 0 || u < 0 || v < 0 || u >= f.depth_m.cols || v >= f.depth_m.rows) continue;
+      const float truth = f.depth_m.at<float>(v, u);
+      if (truth > 0.05f) ratios.push_back(truth / z);
+    }
+    if (static_cast<int>(ratios.size()) < min_points) continue;
+    ++keyframes;
+    const double scale = Quantile(ratios, 0.5);
+    scales.push_back(scale);
+    points_per_keyframe.push_back(static_cast<double>(ratios.size()));
+    for (double r : ratios) errors.push_back(std::abs(r / scale - 1.0));
+  }
+  if (errors.empty()) {
+    std::fprintf(stderr, "no keyframe of %s matched a frame with depth in %s\n", map_path.c_str(), dataset.c_str());
+    return 1;
+  }
+  auto share_above = [&](double t) {
+    return static_cast<double>(std::count_if(errors.begin(), errors.end(), [&](double e) { return e > t; })) /
+           static_cast<double>(errors.size());
+  };
+  std::printf(
+      "| keyframes | points / keyframe (median) | median error | p75 | p90 | > 10 %% | > 20 %% | local scale p10–p90 "
+      "|\n");
+  std::printf("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n");
+  std::printf("| %d | %.0f | %.3f | %.3f | %.3f | %.2f | %.2f | %.3f–%.3f |\n", keyframes,
+              Quantile(points_per_keyframe, 0.5), Quantile(errors, 0.5), Quantile(errors, 0.75), Quantile(errors, 0.9),
+              share_above(0.1), share_above(0.2), Quantile(scales, 0.1), Quantile(scales, 0.9));
+  return 0;
+}
