@@ -19,8 +19,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tenax/geometry/alignment.h"
 #include "tenax/io/frame_source.h"
 #include "tenax/vlm/map_file.h"
+#include "tenax/vlm/map_refinement.h"
+#include "tenax/vlm/point_support.h"
 
 namespace {
 
@@ -41,6 +44,17 @@ int main(int argc, char** argv) {
   app.add_option("--dataset", dataset, "the simulator recording (TUM layout with depth/)")->required();
   app.add_option("--min-points", min_points, "keyframes with fewer points of known depth are skipped")
       ->capture_default_str();
+  double min_parallax_deg = 0.0, max_reprojection_px = 0.0;
+  app.add_option("--min-parallax-deg", min_parallax_deg,
+                 "only points whose observing keyframes' rays span at least this angle")
+      ->capture_default_str();
+  app.add_option("--max-reprojection-px", max_reprojection_px,
+                 "only points that reproject within this in every observing keyframe (0: all)")
+      ->capture_default_str();
+  int refine_iterations = 0;
+  app.add_option("--refine", refine_iterations,
+                 "first adjust the whole map (map_refinement.h) with this many iterations (0: as saved)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   auto map = tenax::LoadVisualMap(map_path);
@@ -48,10 +62,49 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", map.error().message.c_str());
     return 1;
   }
+  // The keyframes' trajectory error (largest submap, Sim(3)-aligned to the truth), before and after.
+  auto keyframe_ate = [&]() {
+    std::map<int, int> count;
+    for (const auto& k : map->keyframes) ++count[k.submap];
+    int largest = -1;
+    for (const auto& [s, n] : count) {
+      if (largest < 0 || n > count[largest]) largest = s;
+    }
+    std::vector<Eigen::Vector3d> est, truth;
+    for (const auto& k : map->keyframes) {
+      if (k.submap != largest || !k.T_W_C_truth) continue;
+      est.push_back(k.S_M_K.translation());
+      truth.push_back(k.T_W_C_truth->translation());
+    }
+    auto S = tenax::AlignUmeyama(est, truth, true);
+    return S ? tenax::AlignedRmse(est, truth, *S) : NAN;
+  };
+  std::printf("keyframe ATE (largest submap) as saved: %.4f m\n", keyframe_ate());
+  if (refine_iterations > 0) {
+    tenax::MapRefinementOptions ro;
+    ro.ba.max_iterations = refine_iterations;
+    ro.ba.threads = 2;
+    const tenax::MapRefinementStats st = tenax::RefineVisualMap(&*map, ro);
+    std::printf("refined: %d observations (%d left out), median %.2f -> %.2f px, within 3 px %.3f -> %.3f, %.1f s\n",
+                st.observations, st.outliers, st.initial_median_px, st.final_median_px, st.initial_within_3px,
+                st.final_within_3px, st.seconds);
+    std::printf("keyframe ATE (largest submap) refined: %.4f m\n", keyframe_ate());
+  }
   std::map<long, const tenax::VisualMapKeyframe*> keyframe_at;  // by time in ms
   for (const auto& k : map->keyframes) keyframe_at[std::lround(k.t * 1000.0)] = &k;
   std::unordered_map<int, const tenax::VisualMapPoint*> points;
   for (const auto& p : map->points) points[p.id] = &p;
+  const std::unordered_map<int, tenax::PointSupport> support = tenax::MeasurePointSupport(*map);
+  long candidates = 0, passed = 0;
+  auto passes = [&](int id) {
+    auto it = support.find(id);
+    ++candidates;
+    if (it == support.end()) return false;
+    if (it->second.parallax_deg < min_parallax_deg) return false;
+    if (max_reprojection_px > 0 && it->second.max_reprojection_px > max_reprojection_px) return false;
+    ++passed;
+    return true;
+  };
 
   tenax::DatasetOptions options;
   options.read_depth = true;
@@ -78,7 +131,7 @@ int main(int argc, char** argv) {
     std::vector<double> ratios;
     for (size_t i = 0; i < k.keypoints.size(); ++i) {
       auto p = k.point_of_feature[i] >= 0 ? points.find(k.point_of_feature[i]) : points.end();
-      if (p == points.end() || p->second->submap != k.submap) continue;
+      if (p == points.end() || p->second->submap != k.submap || !passes(p->first)) continue;
       const double z = (S_K_M * p->second->p_M).z();
       const int u = static_cast<int>(std::lround(k.keypoints[i].pt.x));
       const int v = static_cast<int>(std::lround(k.keypoints[i].pt.y));
