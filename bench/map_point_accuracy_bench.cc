@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-reprojection-px", max_reprojection_px,
                  "only points that reproject within this in every observing keyframe (0: all)")
       ->capture_default_str();
+  std::string true_depth_map;
+  app.add_option("--true-depth-map", true_depth_map,
+                 "also save the map with every point moved to the rendered depth along its first observation "
+                 "(in the keyframe's local scale): what relocalisation would do with exact structure");
   int refine_iterations = 0;
   app.add_option("--refine", refine_iterations,
                  "first adjust the whole map (map_refinement.h) with this many iterations (0: as saved)")
@@ -116,6 +120,7 @@ int main(int argc, char** argv) {
   }
   std::vector<double> errors, scales, points_per_keyframe;
   int keyframes = 0;
+  std::unordered_map<int, Eigen::Vector3d> moved;  // --true-depth-map: point id -> p_M
   while (true) {
     auto next = (*source)->Next();
     if (!next) {
@@ -145,6 +150,29 @@ int main(int argc, char** argv) {
     scales.push_back(scale);
     points_per_keyframe.push_back(static_cast<double>(ratios.size()));
     for (double r : ratios) errors.push_back(std::abs(r / scale - 1.0));
+    if (true_depth_map.empty()) continue;
+    for (size_t i = 0; i < k.keypoints.size(); ++i) {
+      auto p = k.point_of_feature[i] >= 0 ? points.find(k.point_of_feature[i]) : points.end();
+      if (p == points.end() || p->second->submap != k.submap || moved.count(p->first)) continue;
+      const int u = static_cast<int>(std::lround(k.keypoints[i].pt.x));
+      const int v = static_cast<int>(std::lround(k.keypoints[i].pt.y));
+      if (u < 0 || v < 0 || u >= f.depth_m.cols || v >= f.depth_m.rows) continue;
+      const float truth = f.depth_m.at<float>(v, u);
+      if (!(truth > 0.05f)) continue;
+      const Eigen::Vector3d ray = map->camera.Unproject({k.keypoints[i].pt.x, k.keypoints[i].pt.y});
+      moved[p->first] = k.S_M_K * (ray * (truth / scale));
+    }
+  }
+  if (!true_depth_map.empty()) {
+    for (auto& p : map->points) {
+      if (auto it = moved.find(p.id); it != moved.end()) p.p_M = it->second;
+    }
+    if (auto st = tenax::SaveVisualMap(*map, true_depth_map); !st) {
+      std::fprintf(stderr, "%s\n", st.error().message.c_str());
+      return 1;
+    }
+    std::printf("saved %s: %zu of %zu points moved to the rendered depth\n", true_depth_map.c_str(), moved.size(),
+                map->points.size());
   }
   if (errors.empty()) {
     std::fprintf(stderr, "no keyframe of %s matched a frame with depth in %s\n", map_path.c_str(), dataset.c_str());
