@@ -18,7 +18,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
     std::string local_map_search = "on";
     double seconds = 600.0;
     uint64_t seed = 0;
-    int queries = 100, width = 0, height = 0;
+    int queries = 100, width = 0, height = 0, max_features = 0;
     bool realtime = false;
     CompletenessFlags completeness;
   };
@@ -50,6 +50,8 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   AddCompletenessFlags(cmd, &a->completeness);
+  cmd->add_option("--max-features", a->max_features, "ORB features per frame and keyframe at 640x480 (default 1000)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--width", a->width, "camera width (default 640)");
   cmd->add_option("--height", a->height, "camera height (default 480)");
   cmd->add_option(
@@ -67,6 +69,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.queries = a->queries;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
       o.slam.front_end.search_local_map = a->local_map_search == "on";
+      if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (auto error =
               ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options, &o.slam.completeness)) {
         return Fail(*error);
