@@ -171,6 +171,13 @@ int main(int argc, char** argv) {
     if (e == std::string::npos) e = kinds_arg.size();
     if (e > s) kinds.push_back(kinds_arg.substr(s, e - s));
   }
+  for (const std::string& kind : kinds) {
+    if (kind != "orb" && kind != "sift" && kind != "rootsift" && kind != "brisk" && ScalesOf(kind).empty()) {
+      std::fprintf(stderr, "--descriptors: unknown '%s' (orb, sift, rootsift, brisk, orb-h, orb-h5, orb-hv)\n",
+                   kind.c_str());
+      return 1;
+    }
+  }
 
   tenax::DatasetOptions dopt;
   dopt.read_depth = true;

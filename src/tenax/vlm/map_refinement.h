@@ -4,6 +4,9 @@
 // closures and merges and the local BA refines only the newest keyframes, so by the end of a long
 // run points and keyframes disagree by pixels; relocalisation and any later use match against
 // that structure. Each submap's first two keyframes stay fixed (the gauge: frame and scale).
+// Measured (docs/BENCHMARKS.md, session 13): on a 600-s exploration map the median reprojection
+// error falls from 1.9 to 0.9 px, but relocalisation gains nothing and the keyframes' ATE does
+// not fall, so no run uses it; map_point_accuracy_bench --refine does.
 //
 //   MapRefinementStats s = RefineVisualMap(&map, {.ba = {.max_iterations = 15, .threads = 2}});
 
