@@ -36,7 +36,16 @@ struct View {
   Frame frame;
   cv::Mat gray;
   tenax::Features orb;
+  std::vector<float> depth;  // per ORB keypoint: the rendered depth at its pixel (0: none)
 };
+
+// The rendered depth at a pixel (nearest, clamped to the image), or 0 where there is none.
+float DepthAt(const cv::Mat& depth_m, const cv::Point2f& px) {
+  const int u = std::clamp(static_cast<int>(std::lround(px.x)), 0, depth_m.cols - 1);
+  const int v = std::clamp(static_cast<int>(std::lround(px.y)), 0, depth_m.rows - 1);
+  const float z = depth_m.at<float>(v, u);
+  return z > 0.05f ? z : 0.0f;
+}
 
 struct Tally {
   int pairs = 0;
@@ -49,23 +58,21 @@ std::vector<std::vector<int>> TrueMatches(const View& a, const View& b, const st
                                           const tenax::PinholeCamera& cam) {
   std::vector<std::vector<int>> truth(a.orb.keypoints.size());
   const SE3 T_B_A = b.frame.T_W_C->Inverse() * *a.frame.T_W_C;
+  const tenax::KeypointGrid grid(b_keypoints, cam.width, cam.height, 16.0);
   for (size_t k = 0; k < a.orb.keypoints.size(); ++k) {
     const cv::Point2f& px = a.orb.keypoints[k].pt;
-    const int u = std::clamp(static_cast<int>(std::lround(px.x)), 0, a.frame.depth_m.cols - 1);
-    const int v = std::clamp(static_cast<int>(std::lround(px.y)), 0, a.frame.depth_m.rows - 1);
-    const float z = a.frame.depth_m.at<float>(v, u);
-    if (!(z > 0.05f)) continue;
-    const Eigen::Vector3d p_B = T_B_A * (cam.Unproject(Eigen::Vector2d(px.x, px.y)) * z);
+    if (a.depth[k] <= 0) continue;
+    const Eigen::Vector3d p_B = T_B_A * (cam.Unproject(Eigen::Vector2d(px.x, px.y)) * a.depth[k]);
     const auto q = cam.Project(p_B);
     if (!q || p_B.z() < 0.05) continue;
     const int qu = static_cast<int>(std::lround(q->x())), qv = static_cast<int>(std::lround(q->y()));
     if (qu < 0 || qv < 0 || qu >= b.frame.depth_m.cols || qv >= b.frame.depth_m.rows) continue;
     const float zb = b.frame.depth_m.at<float>(qv, qu);
     if (!(zb > 0.05f) || std::abs(zb - p_B.z()) > 0.03 * p_B.z() + 0.02) continue;  // occluded
-    for (size_t j = 0; j < b_keypoints.size(); ++j) {
+    grid.ForEachWithin(q->x(), q->y(), 3.0, [&](int j) {
       const cv::Point2f& d = b_keypoints[j].pt;
-      if (std::hypot(d.x - q->x(), d.y - q->y()) < 3.0) truth[k].push_back(static_cast<int>(j));
-    }
+      if (std::hypot(d.x - q->x(), d.y - q->y()) < 3.0) truth[k].push_back(j);
+    });
   }
   return truth;
 }
@@ -114,6 +121,75 @@ Described Describe(const std::string& kind, const cv::Mat& gray, const tenax::Fe
   return out;
 }
 
+// The given rows of a descriptor matrix, in that order.
+cv::Mat RowsOf(const cv::Mat& rows, const std::vector<int>& which) {
+  cv::Mat out(static_cast<int>(which.size()), rows.cols, rows.type());
+  for (size_t r = 0; r < which.size(); ++r) rows.row(which[r]).copyTo(out.row(static_cast<int>(r)));
+  return out;
+}
+
+// Options of the seed-stage emulation: how A's perfect points are spoilt.
+struct SeedOptions {
+  int map_points = 0;         // A's points limited to this many (random; 0: all)
+  double depth_noise = 0.0;   // relative Gaussian noise on A's depths
+  double up_error_deg = 0.0;  // the up direction tilted about the optical axis
+};
+
+// The relocaliser's seed stage (relocalizer.cc, VerifyPlanar) with perfect map points: A's
+// keypoints lifted with A's depth, each B keypoint's 2 nearest A descriptors (ORB: at most 64
+// bits), two-point planar RANSAC. True when the seed is within 0.1 m and 2 degrees of the truth.
+bool SeedIsRight(const View& a, const View& b, const Described& da, const Described& db,
+                 const std::vector<cv::KeyPoint>& b_keypoints, const tenax::PinholeCamera& cam, int norm,
+                 const SeedOptions& o, std::mt19937* rng, std::normal_distribution<double>* gauss) {
+  std::vector<int> a_rows;
+  std::vector<Eigen::Vector3d> a_points;
+  for (size_t k = 0; k < a.orb.keypoints.size(); ++k) {
+    if (!da.kept[k] || a.depth[k] <= 0) continue;
+    const cv::Point2f& px = a.orb.keypoints[k].pt;
+    a_rows.push_back(static_cast<int>(k));
+    a_points.push_back(cam.Unproject(Eigen::Vector2d(px.x, px.y)) *
+                       (a.depth[k] * (1.0 + o.depth_noise * (*gauss)(*rng))));
+  }
+  if (o.map_points > 0 && static_cast<int>(a_rows.size()) > o.map_points) {
+    std::vector<size_t> order(a_rows.size());
+    for (size_t r = 0; r < order.size(); ++r) order[r] = r;
+    std::shuffle(order.begin(), order.end(), *rng);
+    order.resize(o.map_points);
+    std::sort(order.begin(), order.end());
+    std::vector<int> rows;
+    std::vector<Eigen::Vector3d> pts;
+    for (size_t r : order) rows.push_back(a_rows[r]), pts.push_back(a_points[r]);
+    a_rows = rows;
+    a_points = pts;
+  }
+  std::vector<int> b_rows;
+  for (size_t r = 0; r < db.kept.size(); ++r) {
+    if (db.kept[r]) b_rows.push_back(static_cast<int>(r));
+  }
+  const cv::Mat a_train = RowsOf(da.rows, a_rows), b_query = RowsOf(db.rows, b_rows);
+  std::vector<std::vector<cv::DMatch>> nn2;
+  if (a_train.rows >= 2) cv::BFMatcher(norm).knnMatch(b_query, a_train, nn2, 2);
+  std::vector<Eigen::Vector3d> p_K;
+  std::vector<Eigen::Vector2d> x_Q;
+  for (const auto& m : nn2) {
+    for (const cv::DMatch& d : m) {
+      if (norm == cv::NORM_HAMMING && d.distance > 64) break;
+      p_K.push_back(a_points[d.trainIdx]);
+      const cv::Point2f& q = b_keypoints[b_rows[d.queryIdx]].pt;
+      x_Q.push_back(cam.Unproject(Eigen::Vector2d(q.x, q.y)).head<2>());
+    }
+  }
+  tenax::PlanarPoseOptions po;
+  po.focal_px = std::max(cam.fx, cam.fy);
+  const Eigen::Vector3d up_A = Eigen::AngleAxisd(o.up_error_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+                               (a.frame.T_W_C->rotation().inverse() * Eigen::Vector3d::UnitZ());
+  const tenax::PlanarPose seed = tenax::SolvePlanarPoseRansac(p_K, x_Q, up_A, po);
+  if (!seed.ok) return false;
+  const SE3 err = seed.T_Q_K * (b.frame.T_W_C->Inverse() * *a.frame.T_W_C).Inverse();
+  const double rot = Eigen::AngleAxisd(err.rotation()).angle() * 180.0 / M_PI;
+  return err.translation().norm() < 0.1 && rot < 2.0;
+}
+
 // ORB over affinely warped copies of the image (ASIFT's view simulation, here only stretching
 // along x and/or y), keypoints mapped back to the image: a patch foreshortened by a change of
 // viewpoint may be described as the other view saw it in one of the copies.
@@ -150,12 +226,11 @@ int main(int argc, char** argv) {
   int pairs_per_bucket = 40;
   unsigned seed = 1;
   double size_factor = 0.2;
-  int map_points = 0;
-  double depth_noise = 0.0;
-  app.add_option("--map-points", map_points, "seed stage: A's points limited to this many (random; 0: all)");
-  app.add_option("--depth-noise", depth_noise, "seed stage: relative Gaussian noise on A's depths");
-  double up_error_deg = 0.0;
-  app.add_option("--up-error", up_error_deg,
+  SeedOptions seed_options;
+  app.add_option("--map-points", seed_options.map_points,
+                 "seed stage: A's points limited to this many (random; 0: all)");
+  app.add_option("--depth-noise", seed_options.depth_noise, "seed stage: relative Gaussian noise on A's depths");
+  app.add_option("--up-error", seed_options.up_error_deg,
                  "seed stage: the up direction tilted by this (degrees, about the optical axis)");
   std::string kinds_arg = "orb,sift,rootsift,brisk";
   app.add_option("--dataset", dataset, "a tenax simulate --queries output (TUM layout with depth)")->required();
@@ -204,6 +279,7 @@ int main(int argc, char** argv) {
       v.gray = v.frame.image;
     }
     v.orb = tenax::DetectGridOrb(v.gray, tenax::FeatureOptions{});
+    for (const cv::KeyPoint& k : v.orb.keypoints) v.depth.push_back(DepthAt(v.frame.depth_m, k.pt));
     views.push_back(std::move(v));
   }
   std::printf("%zu views with depth and pose\n", views.size());
@@ -250,67 +326,11 @@ int main(int argc, char** argv) {
         for (size_t r = 0; r < db.kept.size(); ++r) {
           if (db.kept[r]) b_rows.push_back(static_cast<int>(r));
         }
-        cv::Mat train(static_cast<int>(b_rows.size()), db.rows.cols, db.rows.type());
-        for (size_t r = 0; r < b_rows.size(); ++r) db.rows.row(b_rows[r]).copyTo(train.row(static_cast<int>(r)));
+        const cv::Mat train = RowsOf(db.rows, b_rows);
         if (train.rows < 2 || da.rows.empty() || da.rows.cols != train.cols || da.rows.type() != train.type()) continue;
         std::vector<std::vector<cv::DMatch>> knn;
         cv::BFMatcher(norm).knnMatch(da.rows, train, knn, 2);
-        {
-          // The relocaliser's seed stage (relocalizer.cc, VerifyPlanar) with perfect map points: A's
-          // keypoints lifted with A's depth, each B keypoint's 2 nearest A descriptors (ORB: at most
-          // 64 bits), two-point planar RANSAC.
-          std::vector<int> a_rows;
-          std::vector<Eigen::Vector3d> a_points;
-          for (size_t k = 0; k < a.orb.keypoints.size(); ++k) {
-            const cv::Point2f& px = a.orb.keypoints[k].pt;
-            const int u = std::clamp(static_cast<int>(std::lround(px.x)), 0, a.frame.depth_m.cols - 1);
-            const int v = std::clamp(static_cast<int>(std::lround(px.y)), 0, a.frame.depth_m.rows - 1);
-            const float z = a.frame.depth_m.at<float>(v, u);
-            if (!da.kept[k] || !(z > 0.05f)) continue;
-            a_rows.push_back(static_cast<int>(k));
-            a_points.push_back(cam.Unproject(Eigen::Vector2d(px.x, px.y)) *
-                               (z * (1.0 + depth_noise * gauss(noise_rng))));
-          }
-          if (map_points > 0 && static_cast<int>(a_rows.size()) > map_points) {
-            std::vector<size_t> order(a_rows.size());
-            for (size_t r = 0; r < order.size(); ++r) order[r] = r;
-            std::shuffle(order.begin(), order.end(), noise_rng);
-            order.resize(map_points);
-            std::sort(order.begin(), order.end());
-            std::vector<int> rows;
-            std::vector<Eigen::Vector3d> pts;
-            for (size_t r : order) rows.push_back(a_rows[r]), pts.push_back(a_points[r]);
-            a_rows = rows;
-            a_points = pts;
-          }
-          cv::Mat a_train(static_cast<int>(a_rows.size()), da.rows.cols, da.rows.type());
-          for (size_t r = 0; r < a_rows.size(); ++r) da.rows.row(a_rows[r]).copyTo(a_train.row(static_cast<int>(r)));
-          cv::Mat b_query(static_cast<int>(b_rows.size()), db.rows.cols, db.rows.type());
-          for (size_t r = 0; r < b_rows.size(); ++r) db.rows.row(b_rows[r]).copyTo(b_query.row(static_cast<int>(r)));
-          std::vector<std::vector<cv::DMatch>> nn2;
-          if (a_train.rows >= 2) cv::BFMatcher(norm).knnMatch(b_query, a_train, nn2, 2);
-          std::vector<Eigen::Vector3d> p_K;
-          std::vector<Eigen::Vector2d> x_Q;
-          for (const auto& m : nn2) {
-            for (const cv::DMatch& d : m) {
-              if (norm == cv::NORM_HAMMING && d.distance > 64) break;
-              p_K.push_back(a_points[d.trainIdx]);
-              const cv::Point2f& q = b_features.keypoints[b_rows[d.queryIdx]].pt;
-              x_Q.push_back(cam.Unproject(Eigen::Vector2d(q.x, q.y)).head<2>());
-            }
-          }
-          tenax::PlanarPoseOptions po;
-          po.focal_px = std::max(cam.fx, cam.fy);
-          const Eigen::Vector3d up_A = Eigen::AngleAxisd(up_error_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
-                                       (a.frame.T_W_C->rotation().inverse() * Eigen::Vector3d::UnitZ());
-          const tenax::PlanarPose seed = tenax::SolvePlanarPoseRansac(p_K, x_Q, up_A, po);
-          const SE3 T_B_A = bv.frame.T_W_C->Inverse() * *a.frame.T_W_C;
-          if (seed.ok) {
-            const SE3 err = seed.T_Q_K * T_B_A.Inverse();
-            const double rot = Eigen::AngleAxisd(err.rotation()).angle() * 180.0 / M_PI;
-            if (err.translation().norm() < 0.1 && rot < 2.0) ++t.seeds_right;
-          }
-        }
+        t.seeds_right += SeedIsRight(a, bv, da, db, b_features.keypoints, cam, norm, seed_options, &noise_rng, &gauss);
         for (size_t k = 0; k < knn.size(); ++k) {
           if (!da.kept[k] || knn[k].size() < 2) continue;
           const int nn = b_rows[knn[k][0].trainIdx];

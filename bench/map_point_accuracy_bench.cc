@@ -34,6 +34,14 @@ double Quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
+// The rendered depth at a feature's pixel (nearest), or 0 outside the image or where there is none.
+float TrueDepthAt(const cv::Mat& depth_m, const cv::Point2f& px) {
+  const int u = static_cast<int>(std::lround(px.x)), v = static_cast<int>(std::lround(px.y));
+  if (u < 0 || v < 0 || u >= depth_m.cols || v >= depth_m.rows) return 0.0f;
+  const float z = depth_m.at<float>(v, u);
+  return z > 0.05f ? z : 0.0f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -138,11 +146,8 @@ int main(int argc, char** argv) {
       auto p = k.point_of_feature[i] >= 0 ? points.find(k.point_of_feature[i]) : points.end();
       if (p == points.end() || p->second->submap != k.submap || !passes(p->first)) continue;
       const double z = (S_K_M * p->second->p_M).z();
-      const int u = static_cast<int>(std::lround(k.keypoints[i].pt.x));
-      const int v = static_cast<int>(std::lround(k.keypoints[i].pt.y));
-      if (z <= 0 || u < 0 || v < 0 || u >= f.depth_m.cols || v >= f.depth_m.rows) continue;
-      const float truth = f.depth_m.at<float>(v, u);
-      if (truth > 0.05f) ratios.push_back(truth / z);
+      const float truth = TrueDepthAt(f.depth_m, k.keypoints[i].pt);
+      if (z > 0 && truth > 0) ratios.push_back(truth / z);
     }
     if (static_cast<int>(ratios.size()) < min_points) continue;
     ++keyframes;
@@ -154,11 +159,8 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < k.keypoints.size(); ++i) {
       auto p = k.point_of_feature[i] >= 0 ? points.find(k.point_of_feature[i]) : points.end();
       if (p == points.end() || p->second->submap != k.submap || moved.count(p->first)) continue;
-      const int u = static_cast<int>(std::lround(k.keypoints[i].pt.x));
-      const int v = static_cast<int>(std::lround(k.keypoints[i].pt.y));
-      if (u < 0 || v < 0 || u >= f.depth_m.cols || v >= f.depth_m.rows) continue;
-      const float truth = f.depth_m.at<float>(v, u);
-      if (!(truth > 0.05f)) continue;
+      const float truth = TrueDepthAt(f.depth_m, k.keypoints[i].pt);
+      if (truth <= 0) continue;
       const Eigen::Vector3d ray = map->camera.Unproject({k.keypoints[i].pt.x, k.keypoints[i].pt.y});
       moved[p->first] = k.S_M_K * (ray * (truth / scale));
     }
