@@ -18,7 +18,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
     std::string local_map_search = "on";
     double seconds = 600.0;
     uint64_t seed = 0;
-    int queries = 100, width = 0, height = 0, max_features = 0;
+    int queries = 100, width = 0, height = 0, max_features = 0, triangulation_neighbours = -1;
     bool realtime = false;
     CompletenessFlags completeness;
   };
@@ -52,6 +52,9 @@ void AddExploreCommand(CLI::App& app, Action* action) {
   AddCompletenessFlags(cmd, &a->completeness);
   cmd->add_option("--max-features", a->max_features, "ORB features per frame and keyframe at 640x480 (default 1000)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--triangulation-neighbours", a->triangulation_neighbours,
+                  "VLM: covisible keyframes each keyframe triangulates new points with (default 5, 0: KLT tracks only)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--width", a->width, "camera width (default 640)");
   cmd->add_option("--height", a->height, "camera height (default 480)");
   cmd->add_option(
@@ -70,6 +73,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
       o.slam.front_end.search_local_map = a->local_map_search == "on";
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
+      if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
       if (auto error =
               ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options, &o.slam.completeness)) {
         return Fail(*error);

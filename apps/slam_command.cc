@@ -16,7 +16,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on";
     CompletenessFlags completeness;
     double camera_height = -1.0, false_loops = 0.0;
-    int max_features = 0, threads = 0;
+    int max_features = 0, threads = 0, triangulation_neighbours = -1;
     uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
@@ -36,6 +36,10 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--threads", a->threads,
                   "pmc: threads for the parallel constraints and BA (default: the machine's cores - 1)");
   cmd->add_option("--max-features", a->max_features, "ORB features per keyframe at 640x480 (default 1000)");
+  cmd->add_option("--triangulation-neighbours", a->triangulation_neighbours,
+                  "covisible keyframes each keyframe triangulates new points with (epipolar search; default 5, 0: "
+                  "KLT tracks only)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option(
          "--submaps", a->submaps,
          "on: a new submap at each tracking loss, merged on recognised places; off: one map, relocalisation only")
@@ -71,6 +75,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
+      if (a->triangulation_neighbours >= 0) o.front_end.triangulation_neighbours = a->triangulation_neighbours;
       o.save_map = a->save_map;
       ApplyCompletenessFlags(a->completeness, &o.completeness);
       if (a->camera_height >= 0) {

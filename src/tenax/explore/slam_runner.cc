@@ -599,6 +599,11 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["camera_height_m"] = o.front_end.camera_height_m;
   m["rescales"] = st.rescales;
   m["points_refound"] = st.points_refound;
+  m["points_from_neighbours"] = st.points_from_neighbours;
+  m["scale_checks_without_translation"] = st.scale_checks_without_translation;
+  m["scale_checks_implausible"] = st.scale_checks_implausible;
+  m["neighbour_triangulation_ms_per_keyframe"] =
+      st.keyframes > 0 ? st.neighbour_triangulation_ms_total / st.keyframes : 0.0;
   m["frames_with_truth"] = with_truth;
   m["frames_evaluated"] = ev.evaluated;
   m["segments_evaluated"] = ev_segments.segments_aligned;

@@ -50,6 +50,25 @@ Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& options, const
 Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points, const FeatureOptions& options,
                     const std::vector<int>& octaves = {});
 
+// The nearest and second-nearest descriptor distances offered, and the nearest one's index: the
+// ratio test of the searches by projection and along epipolar lines.
+struct NearestTwo {
+  int best = 256, second = 256, index = -1;
+  void Offer(int distance, int i) {
+    if (distance < best) {
+      second = best;
+      best = distance;
+      index = i;
+    } else if (distance < second) {
+      second = distance;
+    }
+  }
+  // A nearest one at most max_distance bits away and below ratio x the second's distance.
+  bool Passes(int max_distance, double ratio) const {
+    return index >= 0 && best <= max_distance && best <= ratio * second;
+  }
+};
+
 // Keypoints of one image bucketed on a grid of square cells, for the searches by projection
 // (loops, the front-end's local map): which keypoints lie within a radius of a pixel.
 //

@@ -135,6 +135,7 @@ void FrontEnd::Reset() {
   initialized_ = false;
   have_velocity_ = false;
   metric_ = false;
+  scale_confirmed_ = false;
   have_reference_ = false;
   keyframes_since_scale_ = 0;
 }
@@ -561,21 +562,16 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
     if (level < -1.0 || level > o_.features.levels) continue;  // seen at a scale ORB's pyramid cannot match
     const int predicted = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
     const double r = px * std::pow(static_cast<double>(o_.features.scale_factor), predicted);
-    int best = 256, second = 256, best_i = -1;
+    NearestTwo nearest;
     grid.ForEachWithin(uv.x, uv.y, r, [&](int i) {
       if (std::abs(k->features.keypoints[i].octave - predicted) > 1) return;
       int d = 256;
       for (const uchar* desc : point_descriptors)
         d = std::min(d, HammingDistance(desc, k->features.descriptors.ptr<uchar>(i)));
-      if (d < best) {
-        second = best;
-        best = d;
-        best_i = i;
-      } else if (d < second) {
-        second = d;
-      }
+      nearest.Offer(d, i);
     });
-    if (best_i < 0 || best > o_.local_map_max_distance || best > o_.local_map_ratio * second) continue;
+    if (!nearest.Passes(o_.local_map_max_distance, o_.local_map_ratio)) continue;
+    const int best = nearest.best, best_i = nearest.index;
     auto it = best_of_keypoint.find(best_i);
     if (it == best_of_keypoint.end() || best < it->second.first) best_of_keypoint[best_i] = {best, pid};
   }
@@ -590,6 +586,119 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
     ++found;
   }
   return found;
+}
+
+int FrontEnd::TriangulateWithNeighbours(Keyframe* k, const cv::Mat& mask) {
+  if (o_.triangulation_neighbours <= 0 || k->features.descriptors.empty()) return 0;
+  // One keyframe's side of the search: normalized coordinates, free keypoints (no map point, and
+  // no candidate track started there, which may become one later) and a grid of them.
+  struct Side {
+    Keyframe* kf = nullptr;
+    Eigen::Vector3d centre;
+    std::vector<Eigen::Vector2d> x;
+    std::vector<uint8_t> free;
+    std::unique_ptr<KeypointGrid> grid;
+  };
+  auto side_of = [&](Keyframe* kf) {
+    Side side;
+    side.kf = kf;
+    side.centre = kf->T_C_W.Inverse().translation();
+    side.x.reserve(kf->features.keypoints.size());
+    for (const cv::KeyPoint& kp : kf->features.keypoints) side.x.push_back(Normalized(kp.pt));
+    side.free.resize(kf->point_of_feature.size());
+    for (size_t i = 0; i < side.free.size(); ++i) side.free[i] = kf->point_of_feature[i] < 0;
+    for (const FeatureTrack& tr : tracks_) {
+      if (tr.point < 0 && tr.origin_kf == kf->id && tr.origin_feature >= 0 &&
+          tr.origin_feature < static_cast<int>(side.free.size()))
+        side.free[tr.origin_feature] = 0;
+    }
+    side.grid = std::make_unique<KeypointGrid>(kf->features.keypoints, camera_.width, camera_.height, 16.0,
+                                               [&](int i) { return side.free[i] != 0; });
+    return side;
+  };
+  Side self = side_of(k);
+  // The neighbours: the most covisible keyframes with a baseline to this one.
+  std::vector<Side> neighbours;
+  for (int id : map_.Covisible(k->id, 1)) {
+    if (static_cast<int>(neighbours.size()) >= o_.triangulation_neighbours) break;
+    Keyframe* n = map_.keyframe(id);
+    if (!n || n->features.descriptors.empty()) continue;
+    const std::optional<double> depth_n = MedianDepth(*n);
+    const Eigen::Vector3d c_n = n->T_C_W.Inverse().translation();
+    if (!depth_n || (c_n - self.centre).norm() < o_.min_baseline_ratio * *depth_n) continue;
+    neighbours.push_back(side_of(n));
+  }
+  const double min_parallax = o_.min_parallax_deg * M_PI / 180.0;
+  const double scale = o_.features.scale_factor;
+  const double search_px = o_.local_map_search_px * camera_.width / 640.0;
+  // A point seen from this keyframe at `octave`, looked for in another neighbour: the free keypoint
+  // near its projection, at the level its distance predicts (+-1), whose descriptor is within
+  // the epipolar search's distance and ratio; -1 if none.
+  auto find_in = [&](const Side& m, const Eigen::Vector3d& p_W, const uchar* descriptor, int octave,
+                     double distance_k) {
+    const Eigen::Vector3d p_C = m.kf->T_C_W * p_W;
+    if (p_C.z() <= 0) return -1;
+    const std::optional<Eigen::Vector2d> uv = camera_.Project(p_C);
+    if (!uv || uv->x() < 0 || uv->y() < 0 || uv->x() >= camera_.width || uv->y() >= camera_.height) return -1;
+    const double level = octave + std::log(distance_k / (p_W - m.centre).norm()) / std::log(scale);
+    if (level < -1.0 || level > o_.features.levels) return -1;
+    const int predicted = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
+    NearestTwo nearest;
+    m.grid->ForEachWithin(uv->x(), uv->y(), search_px * std::pow(scale, predicted), [&](int i) {
+      if (!m.free[i] || std::abs(m.kf->features.keypoints[i].octave - predicted) > 1) return;
+      nearest.Offer(HammingDistance(descriptor, m.kf->features.descriptors.ptr<uchar>(i)), i);
+    });
+    return nearest.Passes(o_.epipolar.max_descriptor_distance, o_.epipolar.ratio) ? nearest.index : -1;
+  };
+  int created = 0;
+  for (size_t ni = 0; ni < neighbours.size(); ++ni) {
+    Side& n = neighbours[ni];
+    const EpipolarView view_k{&k->features, &self.x, &self.free}, view_n{&n.kf->features, &n.x, &n.free};
+    const SE3 T_N_K = n.kf->T_C_W * k->T_C_W.Inverse();
+    for (const auto& [i, j] : MatchAlongEpipolarLines(view_k, view_n, T_N_K, focal_, scale, o_.epipolar)) {
+      const Eigen::Vector3d p = TriangulateDlt(k->T_C_W, n.kf->T_C_W, self.x[i], n.x[j]);
+      if (!p.allFinite() || ParallaxRad(p, self.centre, n.centre) < min_parallax) continue;
+      const Eigen::Vector3d a = k->T_C_W * p, b = n.kf->T_C_W * p;
+      if (a.z() <= 0 || b.z() <= 0) continue;
+      const int octave_k = k->features.keypoints[i].octave, octave_n = n.kf->features.keypoints[j].octave;
+      const double level_k = std::pow(scale, octave_k), level_n = std::pow(scale, octave_n);
+      if (focal_ * (a.head<2>() / a.z() - self.x[i]).norm() > o_.max_reprojection_px * level_k) continue;
+      if (focal_ * (b.head<2>() / b.z() - n.x[j]).norm() > o_.max_reprojection_px * level_n) continue;
+      // The two distances must agree with the two pyramid levels (a corner seen twice as far is
+      // detected one level of scale_factor^k finer), within 1.5 x scale_factor either way.
+      const double distance_k = (p - self.centre).norm(), distance_n = (p - n.centre).norm();
+      const double ratio_distance = distance_n / distance_k, ratio_octave = level_k / level_n;
+      const double tolerance = 1.5 * scale;
+      if (ratio_distance * tolerance < ratio_octave || ratio_distance > ratio_octave * tolerance) continue;
+      // Two views always agree along the epipolar line, right or wrong: the point must be found
+      // again in triangulation_confirmations other neighbours where it projects.
+      std::vector<std::pair<size_t, int>> confirmed;  // (neighbour, keypoint)
+      const uchar* descriptor = k->features.descriptors.ptr<uchar>(i);
+      for (size_t mi = 0; mi < neighbours.size(); ++mi) {
+        if (mi == ni) continue;
+        const int found = find_in(neighbours[mi], p, descriptor, octave_k, distance_k);
+        if (found >= 0) confirmed.push_back({mi, found});
+      }
+      if (static_cast<int>(confirmed.size()) < o_.triangulation_confirmations) continue;
+      MapPoint mp;
+      mp.p_W = p;
+      mp.octave = octave_k;
+      mp.reference_distance = distance_k;
+      mp.ground_votes = IsGround(mask, k->features.keypoints[i].pt);
+      const int pid = map_.AddPoint(std::move(mp));
+      auto observe = [&](Side* side, int keypoint) {
+        map_.AddObservation(pid, side->kf->id, side->x[keypoint]);
+        side->kf->point_of_feature[keypoint] = pid;
+        side->free[keypoint] = 0;
+      };
+      observe(&self, i);
+      observe(&n, j);
+      for (const auto& [mi, found] : confirmed) observe(&neighbours[mi], found);
+      if (static_cast<int>(tracks_.size()) < o_.max_tracks) tracks_.push_back(TrackFrom(*k, i, pid));
+      ++created;
+    }
+  }
+  return created;
 }
 
 void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
@@ -643,7 +752,11 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   }
   AttachTracksToFeatures(k, feature_image_);
   if (o_.search_local_map) stats_.points_refound += SearchLocalMap(k, last_kf, mask);
-  stats_.points_created += created;
+  const auto t_neighbours = Clock::now();
+  const int from_neighbours = TriangulateWithNeighbours(k, mask);
+  stats_.neighbour_triangulation_ms_total += Ms(t_neighbours, Clock::now());
+  stats_.points_from_neighbours += from_neighbours;
+  stats_.points_created += created + from_neighbours;
   AddNewTracks(*k);
   // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and
   // loop constraints to the reference keyframes, with the local bundle adjustment.
@@ -1119,9 +1232,31 @@ bool FrontEnd::UpdateScale() {
     T_C_W_last_ = SE3(T_C_W_last_.rotation(), T_C_W_last_.translation() * s->scale);
     for (const auto& [id, kf] : map_.keyframes()) renewed.push_back(id);
   } else {
-    // A metric map is corrected only when the latest part drifted by more than 2 %.
+    // A metric map is corrected only when the latest part drifted by more than 2 %, and only
+    // when its keyframes moved enough for their points to show the scale: while the robot turns
+    // on the spot the keyframes' baselines are a few centimetres, of the order of their pose
+    // error, and the points made from them are at no particular scale (a correction of 8.8
+    // was measured there).
+    // Monocular drift over scale_every keyframes is a few per cent to some tens: once a check
+    // has confirmed the segment's scale, a correction beyond a factor max_scale_correction was
+    // measured only from a wrong plane (one of 8.8 came from floor points near the horizon; the
+    // right ones measured reached 1.64). Before that the first fit of
+    // a young map may be far off, and the next check must be free to correct it (by 3.4 after
+    // a re-initialisation in the corridor).
+    const bool plausible = std::abs(std::log(s->scale)) <= std::log(o_.max_scale_correction);
+    if (scale_confirmed_ && !plausible) {
+      ++stats_.scale_checks_implausible;
+      return false;
+    }
+    scale_confirmed_ = scale_confirmed_ || plausible;
     if (std::abs(s->scale - 1.0) < 0.02) return false;
     const Eigen::Vector3d c = map_.keyframe(pivot)->T_C_W.Inverse().translation();
+    double span = 0.0;  // the map is metric: in metres, near enough
+    for (const Eigen::Vector3d& centre : centres) span = std::max(span, (centre - c).norm());
+    if (span < o_.min_scale_span_ratio * o_.camera_height_m) {
+      ++stats_.scale_checks_without_translation;
+      return false;
+    }
     auto rescale_pose = [&](const SE3& T_C_W) {
       const Eigen::Vector3d centre = c + s->scale * (T_C_W.Inverse().translation() - c);
       return SE3(T_C_W.rotation(), -(T_C_W.rotation() * centre));

@@ -22,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,7 @@
 #include "tenax/vlm/back_end.h"
 #include "tenax/vlm/bundle_adjustment.h"
 #include "tenax/vlm/constraint_builder.h"
+#include "tenax/vlm/epipolar_search.h"
 #include "tenax/vlm/features.h"
 #include "tenax/vlm/keyframe_database.h"
 #include "tenax/vlm/map.h"
@@ -101,6 +103,18 @@ struct FrontEndOptions {
   double local_map_search_px = 6.0;
   int local_map_max_distance = 50;
   double local_map_ratio = 0.8;
+  // New points between keyframes (ORB-SLAM's CreateNewMapPoints): the keyframe's free keypoints
+  // (no track, no local-map point) are matched along epipolar lines (epipolar_search.h) to the
+  // free keypoints of its triangulation_neighbours most covisible keyframes, and each pair that
+  // triangulates in front of both with the parallax, reprojection (x 1.2^level) and scale checks
+  // of tracked points becomes a point with a track. Tracks alone make points only where KLT
+  // follows a corner from one keyframe to a later one. 0 (the default) turns this off: it gave
+  // 3.4 x the points per keyframe and relocalised more queries near the map, but half of its
+  // relocalisations were wrong, and its ATE was mixed (docs/BENCHMARKS.md, session 14).
+  int triangulation_neighbours = 0;
+  int triangulation_confirmations = 1;  // other neighbours that must show the point where it projects
+  double min_baseline_ratio = 0.01;     // a neighbour's baseline / its median scene depth, at least
+  EpipolarSearchOptions epipolar;
   int reference_keyframes = 3;         // K: loop candidates per keyframe from place recognition
   int loop_min_shared_points = 15;     // keyframes sharing this many map points are neighbours, not loops
   ConstraintOptions constraints;
@@ -115,6 +129,12 @@ struct FrontEndOptions {
   int min_ground_points = 40;
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
+  // A check is skipped when the latest keyframes' centres lie within this x the camera height of
+  // the oldest (turning on the spot: too little translation to show the scale), or when the
+  // correction it asks for is larger than max_scale_correction (or smaller than its inverse)
+  // after an earlier check of the segment found its scale within that bound.
+  double min_scale_span_ratio = 0.5;
+  double max_scale_correction = 2.0;
   // Frames darker / brighter than these means, or with less texture (grey-level standard
   // deviation), are marked lost at once. Of the others, those whose spread is below
   // stretch_below_stddev (night, under-exposure) are stretched linearly to stretch_target_stddev
@@ -167,9 +187,13 @@ struct FrontEndStats {
   int sequential = 0, sequential_verified = 0, loop_candidates = 0, loops_verified = 0;
   int points_created = 0, points_culled = 0;
   int points_refound = 0;  // local-map points found again in a keyframe by projection
+  int points_from_neighbours = 0;  // of points_created: triangulated between keyframes (epipolar search)
+  double neighbour_triangulation_ms_total = 0.0;
   int relocalizations = 0, relocalization_attempts = 0;
   int late_frames = 0;  // frames localised afterwards in a map that was initialising
   int rescales = 0;
+  int scale_checks_without_translation = 0;  // skipped: the keyframes had hardly moved
+  int scale_checks_implausible = 0;          // skipped: the correction was too large
   double last_scale_factor = 1.0;
 };
 
@@ -247,6 +271,9 @@ class FrontEnd {
   void AttachTracksToFeatures(Keyframe* kf, const cv::Mat& gray);
   // The local map's untracked points matched into the new keyframe (search_local_map); returns how many.
   int SearchLocalMap(Keyframe* kf, int previous, const cv::Mat& mask);
+  // New points from the keyframe's free keypoints and its covisible keyframes' (see
+  // triangulation_neighbours); returns how many.
+  int TriangulateWithNeighbours(Keyframe* kf, const cv::Mat& mask);
   // The pyramid level at which a point `distance` away is seen (ORB-SLAM's PredictScale: the level
   // it was made at + log(d_made / distance) / log(scale factor)); unclamped.
   double PredictedLevel(const MapPoint& point, double distance) const;
@@ -317,6 +344,7 @@ class FrontEnd {
   int tracked_at_last_kf_ = 0;
   int frame_index_ = 0;
   bool metric_ = false;
+  bool scale_confirmed_ = false;  // a check of this segment found its scale within max_scale_correction
   int keyframes_since_scale_ = 0;
   bool lost_ = false;                  // relocalize_only: waiting to be found again
   int relocalized_from_keyframe_ = 0;  // the first keyframe made after the last relocalisation

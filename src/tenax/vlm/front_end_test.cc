@@ -73,6 +73,84 @@ TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
   EXPECT_NEAR(S->scale(), 1.0, 0.05);  // the map is metric from the floor
 }
 
+// The drive above with and without the triangulation between keyframes (epipolar search plus a
+// third view): with it, each keyframe sees more map points, and the drive is tracked as well.
+TEST(FrontEnd, KeyframesTriangulateNewPointsWithTheirCovisibleKeyframes) {
+  struct Drive {
+    FrontEndStats stats;
+    double points_per_keyframe = 0.0, ate = 0.0, path = 0.0, scale = 0.0;
+    int lost = 0;
+  };
+  auto run = [](int neighbours, Drive* d) {
+    auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
+    ASSERT_TRUE(source);
+    FrontEndOptions fo;
+    fo.camera_height_m = SimOptions().camera.height_m;
+    fo.triangulation_neighbours = neighbours;
+    FrontEnd fe(source->camera(), fo);
+    std::vector<Eigen::Vector3d> est, truth;
+    ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
+      d->lost += r.state == TrackingState::kLost;
+      if (r.T_W_C && fe.metric()) {
+        if (!truth.empty()) d->path += (f.T_W_C->translation() - truth.back()).norm();
+        est.push_back(r.T_W_C->translation());
+        truth.push_back(f.T_W_C->translation());
+      }
+    }));
+    fe.Finish();
+    d->stats = fe.stats();
+    int observed = 0;
+    for (const auto& [id, kf] : fe.map().keyframes()) {
+      for (int p : kf.points) {
+        const MapPoint* mp = fe.map().point(p);
+        observed += mp && !mp->bad;
+      }
+    }
+    ASSERT_GT(fe.map().keyframes().size(), 5u);
+    d->points_per_keyframe = static_cast<double>(observed) / fe.map().keyframes().size();
+    auto S = AlignUmeyama(est, truth, true);
+    ASSERT_TRUE(S);
+    d->ate = AlignedRmse(est, truth, *S);
+    d->scale = S->scale();
+  };
+  Drive with, without;
+  run(5, &with);
+  run(0, &without);
+  EXPECT_EQ(without.stats.points_from_neighbours, 0);
+  EXPECT_GT(with.stats.points_from_neighbours, 100);
+  EXPECT_GT(with.points_per_keyframe, 1.1 * without.points_per_keyframe)
+      << with.points_per_keyframe << " against " << without.points_per_keyframe;
+  EXPECT_EQ(with.lost, 0);
+  EXPECT_LT(with.ate, 0.02 * with.path) << "ATE " << with.ate << " m over " << with.path << " m";
+  EXPECT_NEAR(with.scale, 1.0, 0.05);
+}
+
+// Turning on the spot between two straight stretches: the keyframes of the turn hardly move,
+// so their floor points show no scale, and the scale checks then are skipped instead of
+// rescaling the map by whatever they measured. The map stays metric through the turn.
+TEST(FrontEnd, TurningOnTheSpotLeavesTheScaleAlone) {
+  auto source = ScriptedDrive({{0.25, 0.0, 3.0}, {0.0, 0.6, 8.0}, {0.25, 0.0, 3.0}}, 14.0);
+  ASSERT_TRUE(source);
+  FrontEndOptions fo;
+  fo.camera_height_m = SimOptions().camera.height_m;
+  FrontEnd fe(source->camera(), fo);
+  std::vector<Eigen::Vector3d> est, truth;
+  int lost = 0;
+  ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
+    lost += r.state == TrackingState::kLost;
+    if (r.T_W_C && fe.metric() && r.segment == 0) {
+      est.push_back(r.T_W_C->translation());
+      truth.push_back(f.T_W_C->translation());
+    }
+  }));
+  EXPECT_EQ(lost, 0);
+  EXPECT_GT(fe.stats().scale_checks_without_translation, 0)
+      << fe.stats().rescales << " rescales, " << fe.stats().scale_checks_implausible << " implausible";
+  auto S = AlignUmeyama(est, truth, true);
+  ASSERT_TRUE(S);
+  EXPECT_NEAR(S->scale(), 1.0, 0.08);
+}
+
 // A place met again: one lap and a bit of a circle. Without the local-map search no point seen
 // at the start is seen again after the lap (no track lives that long): the lap's end maps the
 // start's views again with new points. With it, the keyframes after the lap find some of the
