@@ -53,7 +53,8 @@ void AddExploreCommand(CLI::App& app, Action* action) {
   cmd->add_option("--max-features", a->max_features, "ORB features per frame and keyframe at 640x480 (default 1000)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--triangulation-neighbours", a->triangulation_neighbours,
-                  "VLM: covisible keyframes each keyframe triangulates new points with (default 5, 0: KLT tracks only)")
+                  "VLM: covisible keyframes each keyframe also triangulates new points with (default 0: KLT tracks "
+                  "only; 5 was measured)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--width", a->width, "camera width (default 640)");
   cmd->add_option("--height", a->height, "camera height (default 480)");

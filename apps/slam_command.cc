@@ -37,8 +37,8 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "pmc: threads for the parallel constraints and BA (default: the machine's cores - 1)");
   cmd->add_option("--max-features", a->max_features, "ORB features per keyframe at 640x480 (default 1000)");
   cmd->add_option("--triangulation-neighbours", a->triangulation_neighbours,
-                  "covisible keyframes each keyframe triangulates new points with (epipolar search; default 5, 0: "
-                  "KLT tracks only)")
+                  "covisible keyframes each keyframe also triangulates new points with (epipolar search, a third "
+                  "keyframe to confirm; default 0: points from KLT tracks only; 5 was measured)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option(
          "--submaps", a->submaps,

@@ -1232,24 +1232,10 @@ bool FrontEnd::UpdateScale() {
     T_C_W_last_ = SE3(T_C_W_last_.rotation(), T_C_W_last_.translation() * s->scale);
     for (const auto& [id, kf] : map_.keyframes()) renewed.push_back(id);
   } else {
-    // A metric map is corrected only when the latest part drifted by more than 2 %, and only
-    // when its keyframes moved enough for their points to show the scale: while the robot turns
-    // on the spot the keyframes' baselines are a few centimetres, of the order of their pose
-    // error, and the points made from them are at no particular scale (a correction of 8.8
-    // was measured there).
-    // Monocular drift over scale_every keyframes is a few per cent to some tens: once a check
-    // has confirmed the segment's scale, a correction beyond a factor max_scale_correction was
-    // measured only from a wrong plane (one of 8.8 came from floor points near the horizon; the
-    // right ones measured reached 1.64). Before that the first fit of
-    // a young map may be far off, and the next check must be free to correct it (by 3.4 after
-    // a re-initialisation in the corridor).
-    const bool plausible = std::abs(std::log(s->scale)) <= std::log(o_.max_scale_correction);
-    if (scale_confirmed_ && !plausible) {
-      ++stats_.scale_checks_implausible;
-      return false;
-    }
-    scale_confirmed_ = scale_confirmed_ || plausible;
-    if (std::abs(s->scale - 1.0) < 0.02) return false;
+    // A metric map is corrected only when its latest keyframes moved enough for their points to
+    // show the scale: while the robot turns on the spot their baselines are a few centimetres,
+    // of the order of their pose error, and the points made from them are at no particular
+    // scale (corrections of 1.24 and then 2.47 were measured in such a turn).
     const Eigen::Vector3d c = map_.keyframe(pivot)->T_C_W.Inverse().translation();
     double span = 0.0;  // the map is metric: in metres, near enough
     for (const Eigen::Vector3d& centre : centres) span = std::max(span, (centre - c).norm());
@@ -1257,6 +1243,20 @@ bool FrontEnd::UpdateScale() {
       ++stats_.scale_checks_without_translation;
       return false;
     }
+    // Monocular drift over scale_every keyframes is a few per cent to some tens: once a check
+    // has confirmed the segment's scale, a correction beyond a factor max_scale_correction was
+    // measured only from a wrong plane (one of 8.8 came from floor points near the horizon; the
+    // right ones measured reached 1.64). Before that, the first fit of a young map may be far
+    // off and the next check must be free to correct it (by 3.4 after a re-initialisation in
+    // the corridor).
+    const bool plausible = std::abs(std::log(s->scale)) <= std::log(o_.max_scale_correction);
+    if (scale_confirmed_ && !plausible) {
+      ++stats_.scale_checks_implausible;
+      return false;
+    }
+    scale_confirmed_ = scale_confirmed_ || plausible;
+    // It is corrected when the latest part drifted by more than 2 %.
+    if (std::abs(s->scale - 1.0) < 0.02) return false;
     auto rescale_pose = [&](const SE3& T_C_W) {
       const Eigen::Vector3d centre = c + s->scale * (T_C_W.Inverse().translation() - c);
       return SE3(T_C_W.rotation(), -(T_C_W.rotation() * centre));
