@@ -476,8 +476,26 @@ void FrontEnd::AttachTracksToFeatures(Keyframe* k, const cv::Mat& gray) {
 }
 
 double FrontEnd::PredictedLevel(const MapPoint& p, double distance) const {
-  if (!(distance > 0) || !(p.reference_distance > 0)) return p.octave;
-  return p.octave + std::log(p.reference_distance / distance) / std::log(static_cast<double>(o_.features.scale_factor));
+  return PredictedLevel(p.octave, p.reference_distance, distance);
+}
+
+double FrontEnd::PredictedLevel(int octave, double reference_distance, double distance) const {
+  if (!(distance > 0) || !(reference_distance > 0)) return octave;
+  return octave + std::log(reference_distance / distance) / std::log(static_cast<double>(o_.features.scale_factor));
+}
+
+std::optional<FrontEnd::SearchWindow> FrontEnd::WindowOf(const Eigen::Vector3d& p_C, double level) const {
+  const std::optional<Eigen::Vector2d> projected = camera_.Project(p_C);
+  if (!projected) return std::nullopt;
+  const cv::Point2d uv(projected->x(), projected->y());
+  if (uv.x < 0 || uv.y < 0 || uv.x >= camera_.width || uv.y >= camera_.height) return std::nullopt;
+  if (level < -1.0 || level > o_.features.levels) return std::nullopt;  // a scale ORB's pyramid cannot match
+  SearchWindow w;
+  w.uv = uv;
+  w.level = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
+  w.radius =
+      o_.local_map_search_px * camera_.width / 640.0 * std::pow(static_cast<double>(o_.features.scale_factor), w.level);
+  return w;
 }
 
 std::optional<double> FrontEnd::MedianDepth(const Keyframe& kf) const {
@@ -547,24 +565,17 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
   const KeypointGrid grid(k->features.keypoints, camera_.width, camera_.height, 16.0,
                           [&](int i) { return k->point_of_feature[i] < 0; });
   const Eigen::Vector3d centre = k->T_C_W.Inverse().translation();
-  const double px = o_.local_map_search_px * camera_.width / 640.0;
   // Each keypoint takes the point that describes it best.
   std::map<int, std::pair<int, int>> best_of_keypoint;  // keypoint -> (distance, point)
   for (const auto& [pid, point_descriptors] : descriptors) {
     const MapPoint* mp = map_.point(pid);
     const Eigen::Vector3d p_C = k->T_C_W * mp->p_W;
     if (p_C.z() <= 0.05 * median_depth) continue;
-    const std::optional<Eigen::Vector2d> projected = camera_.Project(p_C);
-    if (!projected) continue;
-    const cv::Point2d uv(projected->x(), projected->y());
-    if (uv.x < 0 || uv.y < 0 || uv.x >= camera_.width || uv.y >= camera_.height) continue;
-    const double level = PredictedLevel(*mp, (mp->p_W - centre).norm());
-    if (level < -1.0 || level > o_.features.levels) continue;  // seen at a scale ORB's pyramid cannot match
-    const int predicted = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
-    const double r = px * std::pow(static_cast<double>(o_.features.scale_factor), predicted);
+    const std::optional<SearchWindow> w = WindowOf(p_C, PredictedLevel(*mp, (mp->p_W - centre).norm()));
+    if (!w) continue;
     NearestTwo nearest;
-    grid.ForEachWithin(uv.x, uv.y, r, [&](int i) {
-      if (std::abs(k->features.keypoints[i].octave - predicted) > 1) return;
+    grid.ForEachWithin(w->uv.x, w->uv.y, w->radius, [&](int i) {
+      if (std::abs(k->features.keypoints[i].octave - w->level) > 1) return;
       int d = 256;
       for (const uchar* desc : point_descriptors)
         d = std::min(d, HammingDistance(desc, k->features.descriptors.ptr<uchar>(i)));
@@ -630,7 +641,6 @@ int FrontEnd::TriangulateWithNeighbours(Keyframe* k, const cv::Mat& mask) {
   }
   const double min_parallax = o_.min_parallax_deg * M_PI / 180.0;
   const double scale = o_.features.scale_factor;
-  const double search_px = o_.local_map_search_px * camera_.width / 640.0;
   // A point seen from this keyframe at `octave`, looked for in another neighbour: the free keypoint
   // near its projection, at the level its distance predicts (+-1), whose descriptor is within
   // the epipolar search's distance and ratio; -1 if none.
@@ -638,14 +648,11 @@ int FrontEnd::TriangulateWithNeighbours(Keyframe* k, const cv::Mat& mask) {
                      double distance_k) {
     const Eigen::Vector3d p_C = m.kf->T_C_W * p_W;
     if (p_C.z() <= 0) return -1;
-    const std::optional<Eigen::Vector2d> uv = camera_.Project(p_C);
-    if (!uv || uv->x() < 0 || uv->y() < 0 || uv->x() >= camera_.width || uv->y() >= camera_.height) return -1;
-    const double level = octave + std::log(distance_k / (p_W - m.centre).norm()) / std::log(scale);
-    if (level < -1.0 || level > o_.features.levels) return -1;
-    const int predicted = std::clamp(static_cast<int>(std::lround(level)), 0, o_.features.levels - 1);
+    const std::optional<SearchWindow> w = WindowOf(p_C, PredictedLevel(octave, distance_k, (p_W - m.centre).norm()));
+    if (!w) return -1;
     NearestTwo nearest;
-    m.grid->ForEachWithin(uv->x(), uv->y(), search_px * std::pow(scale, predicted), [&](int i) {
-      if (!m.free[i] || std::abs(m.kf->features.keypoints[i].octave - predicted) > 1) return;
+    m.grid->ForEachWithin(w->uv.x, w->uv.y, w->radius, [&](int i) {
+      if (!m.free[i] || std::abs(m.kf->features.keypoints[i].octave - w->level) > 1) return;
       nearest.Offer(HammingDistance(descriptor, m.kf->features.descriptors.ptr<uchar>(i)), i);
     });
     return nearest.Passes(o_.epipolar.max_descriptor_distance, o_.epipolar.ratio) ? nearest.index : -1;

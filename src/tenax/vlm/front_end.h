@@ -277,6 +277,17 @@ class FrontEnd {
   // The pyramid level at which a point `distance` away is seen (ORB-SLAM's PredictScale: the level
   // it was made at + log(d_made / distance) / log(scale factor)); unclamped.
   double PredictedLevel(const MapPoint& point, double distance) const;
+  double PredictedLevel(int octave, double reference_distance, double distance) const;
+  // Where a point at p_C (camera frame) predicted at pyramid `level` is searched for by
+  // projection: its pixel, that level rounded into the pyramid, and the radius
+  // (local_map_search_px at 640 px width x 1.2^level); empty when it projects outside the image
+  // or at a scale ORB's pyramid cannot match.
+  struct SearchWindow {
+    cv::Point2d uv;
+    int level = 0;
+    double radius = 0.0;
+  };
+  std::optional<SearchWindow> WindowOf(const Eigen::Vector3d& p_C, double level) const;
   // The median depth (in the camera) of the good points a keyframe observes; empty if none.
   std::optional<double> MedianDepth(const Keyframe& kf) const;
   // The keyframes whose points SearchLocalMap projects into `kf` (see search_local_map).

@@ -1,6 +1,7 @@
 #include "tenax/vlm/front_end.h"
 
 #include <functional>
+#include <optional>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -28,6 +29,29 @@ bool TrackAll(SimulatorFrameSource& source, FrontEnd& fe,
   }
 }
 
+// Every frame of `source` through `fe` (TrackAll): the estimated and true camera centres of the
+// frames localised once the map is metric (of the first segment only, when asked), the true path
+// along them, and the frames ok and lost. Empty if the source failed.
+struct Tracked {
+  std::vector<Eigen::Vector3d> est, truth;
+  double path = 0.0;
+  int ok = 0, lost = 0;
+};
+std::optional<Tracked> TrackAgainstTruth(SimulatorFrameSource& source, FrontEnd& fe, bool first_segment_only) {
+  Tracked t;
+  const bool read = TrackAll(source, fe, [&](const Frame& f, const TrackResult& r) {
+    t.lost += r.state == TrackingState::kLost;
+    t.ok += r.state == TrackingState::kOk;
+    if (r.T_W_C && fe.metric() && (!first_segment_only || r.segment == 0)) {
+      if (!t.truth.empty()) t.path += (f.T_W_C->translation() - t.truth.back()).norm();
+      t.est.push_back(r.T_W_C->translation());
+      t.truth.push_back(f.T_W_C->translation());
+    }
+  });
+  if (!read) return std::nullopt;
+  return t;
+}
+
 // The default world at 320 x 240, driven by `script` for `seconds`; null (and a test failure) if
 // the simulator cannot start.
 std::unique_ptr<SimulatorFrameSource> ScriptedDrive(std::vector<DriveSegment> script, double seconds) {
@@ -49,27 +73,17 @@ TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
   FrontEndOptions fo;
   fo.camera_height_m = SimOptions().camera.height_m;
   FrontEnd fe(source->camera(), fo);
-  std::vector<Eigen::Vector3d> est, truth;
-  int lost = 0, ok = 0;
-  double path = 0.0;
-  ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
-    lost += r.state == TrackingState::kLost;
-    ok += r.state == TrackingState::kOk;
-    if (r.T_W_C && fe.metric()) {
-      if (!truth.empty()) path += (f.T_W_C->translation() - truth.back()).norm();
-      est.push_back(r.T_W_C->translation());
-      truth.push_back(f.T_W_C->translation());
-    }
-  }));
-  EXPECT_EQ(lost, 0);
-  EXPECT_GT(ok, 120);
-  ASSERT_GT(est.size(), 100u);
+  const std::optional<Tracked> t = TrackAgainstTruth(*source, fe, false);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->lost, 0);
+  EXPECT_GT(t->ok, 120);
+  ASSERT_GT(t->est.size(), 100u);
   EXPECT_GT(fe.stats().keyframes, 5);
   EXPECT_GT(fe.stats().layer1_rejected, fe.stats().layer1_passed);  // most frames are not keyframes
-  auto S = AlignUmeyama(est, truth, true);
+  auto S = AlignUmeyama(t->est, t->truth, true);
   ASSERT_TRUE(S);
-  const double ate = AlignedRmse(est, truth, *S);
-  EXPECT_LT(ate, 0.02 * path) << "ATE " << ate << " m over " << path << " m";
+  const double ate = AlignedRmse(t->est, t->truth, *S);
+  EXPECT_LT(ate, 0.02 * t->path) << "ATE " << ate << " m over " << t->path << " m";
   EXPECT_NEAR(S->scale(), 1.0, 0.05);  // the map is metric from the floor
 }
 
@@ -88,15 +102,10 @@ TEST(FrontEnd, KeyframesTriangulateNewPointsWithTheirCovisibleKeyframes) {
     fo.camera_height_m = SimOptions().camera.height_m;
     fo.triangulation_neighbours = neighbours;
     FrontEnd fe(source->camera(), fo);
-    std::vector<Eigen::Vector3d> est, truth;
-    ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
-      d->lost += r.state == TrackingState::kLost;
-      if (r.T_W_C && fe.metric()) {
-        if (!truth.empty()) d->path += (f.T_W_C->translation() - truth.back()).norm();
-        est.push_back(r.T_W_C->translation());
-        truth.push_back(f.T_W_C->translation());
-      }
-    }));
+    const std::optional<Tracked> t = TrackAgainstTruth(*source, fe, false);
+    ASSERT_TRUE(t);
+    d->lost = t->lost;
+    d->path = t->path;
     fe.Finish();
     d->stats = fe.stats();
     int observed = 0;
@@ -108,9 +117,9 @@ TEST(FrontEnd, KeyframesTriangulateNewPointsWithTheirCovisibleKeyframes) {
     }
     ASSERT_GT(fe.map().keyframes().size(), 5u);
     d->points_per_keyframe = static_cast<double>(observed) / fe.map().keyframes().size();
-    auto S = AlignUmeyama(est, truth, true);
+    auto S = AlignUmeyama(t->est, t->truth, true);
     ASSERT_TRUE(S);
-    d->ate = AlignedRmse(est, truth, *S);
+    d->ate = AlignedRmse(t->est, t->truth, *S);
     d->scale = S->scale();
   };
   Drive with, without;
@@ -134,19 +143,12 @@ TEST(FrontEnd, TurningOnTheSpotLeavesTheScaleAlone) {
   FrontEndOptions fo;
   fo.camera_height_m = SimOptions().camera.height_m;
   FrontEnd fe(source->camera(), fo);
-  std::vector<Eigen::Vector3d> est, truth;
-  int lost = 0;
-  ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
-    lost += r.state == TrackingState::kLost;
-    if (r.T_W_C && fe.metric() && r.segment == 0) {
-      est.push_back(r.T_W_C->translation());
-      truth.push_back(f.T_W_C->translation());
-    }
-  }));
-  EXPECT_EQ(lost, 0);
+  const std::optional<Tracked> t = TrackAgainstTruth(*source, fe, true);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->lost, 0);
   EXPECT_GT(fe.stats().scale_checks_without_translation, 0)
       << fe.stats().rescales << " rescales, " << fe.stats().scale_checks_implausible << " implausible";
-  auto S = AlignUmeyama(est, truth, true);
+  auto S = AlignUmeyama(t->est, t->truth, true);
   ASSERT_TRUE(S);
   EXPECT_NEAR(S->scale(), 1.0, 0.08);
 }
@@ -169,14 +171,9 @@ TEST(FrontEnd, ALapFindsTheMapPointsOfItsStartAgain) {
     fo.camera_height_m = SimOptions().camera.height_m;
     fo.search_local_map = search;
     FrontEnd fe(source->camera(), fo);
-    std::vector<Eigen::Vector3d> est, truth;
-    ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
-      if (r.T_W_C && fe.metric() && r.segment == 0) {
-        if (!truth.empty()) lap->path += (f.T_W_C->translation() - truth.back()).norm();
-        est.push_back(r.T_W_C->translation());
-        truth.push_back(f.T_W_C->translation());
-      }
-    }));
+    const std::optional<Tracked> t = TrackAgainstTruth(*source, fe, true);
+    ASSERT_TRUE(t);
+    lap->path = t->path;
     fe.Finish();
     lap->stats = fe.stats();
     const auto& kfs = fe.map().keyframes();
@@ -194,9 +191,9 @@ TEST(FrontEnd, ALapFindsTheMapPointsOfItsStartAgain) {
       }
     }
     lap->shared_with_start = static_cast<int>(shared.size());
-    auto S = AlignUmeyama(est, truth, true);
+    auto S = AlignUmeyama(t->est, t->truth, true);
     ASSERT_TRUE(S);
-    lap->ate = AlignedRmse(est, truth, *S);
+    lap->ate = AlignedRmse(t->est, t->truth, *S);
   };
   Lap with, without;
   run(true, &with);
