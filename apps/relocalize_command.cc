@@ -16,6 +16,9 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
     int max_features = RelocalizerOptions{}.features.max_features;
     bool diagnose = false;
     std::string ground_robot_prior = "auto";
+    int min_inliers = RelocalizerOptions{}.planar_min_inliers;
+    int min_off_plane = RelocalizerOptions{}.min_off_plane_inliers;
+    int projection_rounds = RelocalizerOptions{}.constraints.projection_rounds;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("relocalize", "Locate independent images (no prior) in a saved map");
@@ -36,6 +39,21 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
                   "floor position (two-point RANSAC) and require level poses; off: the general 6-DoF verification")
       ->check(CLI::IsMember({"auto", "off"}))
       ->capture_default_str();
+  cmd->add_option("--min-inliers", a->min_inliers,
+                  "inliers a candidate's pose needs under the ground-robot prior (fewer: more queries located, more "
+                  "of them wrong)")
+      ->check(CLI::Range(4, 1000))
+      ->capture_default_str();
+  cmd->add_option("--min-off-plane-inliers", a->min_off_plane,
+                  "inliers a pose needs off the plane that holds most of its inliers (0: off); refuses poses resting "
+                  "on one periodic floor or wall alone, at the cost of right poses that do too")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--projection-rounds", a->projection_rounds,
+                  "rounds of matching the map's points by projection after a candidate's seed pose (each further one "
+                  "with the refined pose, in a 4-px window)")
+      ->check(CLI::Range(1, 5))
+      ->capture_default_str();
   cmd->add_flag("--diagnose", a->diagnose,
                 "also verify each query near the map against its truly nearest keyframes (near_verified_rate)");
   cmd->add_option("--out", a->out, "output folder")->required();
@@ -49,6 +67,9 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
       o.relocalizer.candidates = a->candidates;
       o.relocalizer.features.max_features = a->max_features;
       o.relocalizer.ground_robot_prior = a->ground_robot_prior == "auto";
+      o.relocalizer.planar_min_inliers = a->min_inliers;
+      o.relocalizer.min_off_plane_inliers = a->min_off_plane;
+      o.relocalizer.constraints.projection_rounds = a->projection_rounds;
       o.dataset_name = a->dataset;
       o.diagnose_near = a->diagnose;
       auto m = RunRelocalization(**source, o, a->out);

@@ -240,6 +240,15 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
   for (const char* f : {"relocalization.jsonl", "trajectory.txt", "events.jsonl", "plots/queries.png"}) {
     EXPECT_TRUE(fs::exists(dir / "reloc" / f)) << f;
   }
+  // The precision settings keep the map's own frames: their poses rest on more than the floor.
+  ASSERT_EQ(RunTenax("relocalize --map " + (dir / "map.tnx").string() + " --dataset tum:" + (dir / "self").string() +
+                     " --min-off-plane-inliers 4 --projection-rounds 2 --out " + (dir / "reloc_precise").string()),
+            0);
+  const std::string precise = ReadText(dir / "reloc_precise" / "metrics.json");
+  EXPECT_EQ(MetricOf(precise, "min_off_plane_inliers"), 4) << precise;
+  EXPECT_EQ(MetricOf(precise, "projection_rounds"), 2) << precise;
+  EXPECT_GE(MetricOf(precise, "success_rate"), 0.6) << precise;
+  EXPECT_GE(MetricOf(precise, "precision"), MetricOf(reloc, "precision") - 0.05) << precise;
   // Rendered queries: N images with their poses.
   ASSERT_EQ(RunTenax("simulate --queries 12 --width 320 --height 240 --seed 4 --out " + (dir / "q").string()), 0);
   std::ifstream gt(dir / "q" / "groundtruth.txt");

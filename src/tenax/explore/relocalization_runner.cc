@@ -204,8 +204,8 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     nlohmann::json j = {
         {"t", f.t}, {"localized", r.localized}, {"reason", r.reason}, {"candidates", r.candidates}, {"ms", r.ms}};
     nlohmann::json tried = nlohmann::json::array();
-    for (const auto& c : r.tried) tried.push_back({c.keyframe, c.score, c.matches, c.inliers, c.reason});
-    j["tried"] = tried;  // [keyframe, place score, matches, inliers, why not verified]
+    for (const auto& c : r.tried) tried.push_back({c.keyframe, c.score, c.matches, c.inliers, c.reason, c.off_plane});
+    j["tried"] = tried;  // [keyframe, place score, matches, inliers, why not verified, inliers off their plane]
     if (f.T_W_C && !f.gt_position_only) {
       q.truth = f.T_W_C->translation();
       j["truth_W"] = {q.truth.x(), q.truth.y(), q.truth.z()};
@@ -257,6 +257,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
       j["submap"] = r.submap;
       j["keyframe"] = r.keyframe;
       j["inliers"] = r.inliers;
+      j["off_plane"] = r.off_plane;
       const Eigen::Vector3d p_M = r.S_M_C.translation();
       j["position_M"] = {p_M.x(), p_M.y(), p_M.z()};
       if (auto it = S_W_M.find(r.submap); it != S_W_M.end()) {
@@ -317,6 +318,9 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
                       {"submaps_placed", static_cast<int>(S_W_M.size())},
                       {"submap_alignment_rmse_m", alignment_rmse},
                       {"ground_robot_prior", (*relocalizer)->uses_ground_robot_prior()},
+                      {"min_inliers", o.relocalizer.planar_min_inliers},
+                      {"min_off_plane_inliers", o.relocalizer.min_off_plane_inliers},
+                      {"projection_rounds", o.relocalizer.constraints.projection_rounds},
                       {"camera_up",
                        {{"up_C", {up.up_C.x(), up.up_C.y(), up.up_C.z()}},
                         {"planar", up.planar},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
@@ -193,18 +194,44 @@ Constraint Finish(const PinholeCamera& camera, const KeyframeView& cur, const Ke
   std::vector<Eigen::Vector3d> in_pts;
   std::vector<Eigen::Vector2d> in_xs;
   double sum2 = 0.0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    if (residual[i] > o.threshold_px) continue;
-    in_pts.push_back(pts[i]);
-    in_xs.push_back(xs[i]);
-    out.inlier_features.emplace_back(c.cur_feature[which[i]], c.ref_feature[which[i]]);
-    const int p_cur = cur.point_of_feature[c.cur_feature[which[i]]],
-              p_ref = ref.point_of_feature[c.ref_feature[which[i]]];
-    if (p_cur >= 0 && p_ref >= 0) out.inlier_points.emplace_back(p_cur, p_ref);
-    sum2 += residual[i] * residual[i];
-  }
-  out.inliers = static_cast<int>(in_pts.size());
+  // The refined pose's inliers among c's correspondences `index` (residual per entry).
+  auto keep_inliers = [&](const std::vector<int>& index, const std::vector<double>& residual) {
+    in_pts.clear(), in_xs.clear(), out.inlier_features.clear(), out.inlier_points.clear();
+    sum2 = 0.0;
+    for (size_t k = 0; k < index.size(); ++k) {
+      if (residual[k] > o.threshold_px) continue;
+      const int i = index[k];
+      in_pts.push_back(c.p_ref[i]);
+      in_xs.push_back(c.x_cur[i]);
+      out.inlier_features.emplace_back(c.cur_feature[i], c.ref_feature[i]);
+      const int p_cur = cur.point_of_feature[c.cur_feature[i]], p_ref = ref.point_of_feature[c.ref_feature[i]];
+      if (p_cur >= 0 && p_ref >= 0) out.inlier_points.emplace_back(p_cur, p_ref);
+      sum2 += residual[k] * residual[k];
+    }
+    out.inliers = static_cast<int>(in_pts.size());
+  };
+  keep_inliers(which, residual);
   if (out.inliers < o.min_inliers) return done(std::to_string(out.inliers) + " inliers after refinement");
+  // Further rounds (ORB-SLAM's relocalisation: search by projection again with the optimised
+  // pose, in a narrower window): a pose found from a few matches lands the rest of the points
+  // within pixels once refined. Each round is kept only when it has more inliers.
+  for (int round = 1; seed && round < o.projection_rounds; ++round) {
+    const double radius = o.refined_radius_px * std::max(0.5, camera.width / 640.0);
+    int projected = 0;
+    Correspondences again = ByProjection(camera, cur, ref, T_cur_ref, radius, o, &projected);
+    Normalise(camera, cur, &again);
+    SE3 T = T_cur_ref;
+    std::vector<double> r;
+    RefinePose(&T, again.p_ref, again.x_cur, bo, &r);
+    if (std::count_if(r.begin(), r.end(), [&](double e) { return e <= o.threshold_px; }) <= out.inliers) break;
+    T_cur_ref = T;
+    c = std::move(again);
+    out.projected = projected;
+    out.matches = static_cast<int>(c.p_ref.size());
+    std::vector<int> all(c.p_ref.size());
+    std::iota(all.begin(), all.end(), 0);
+    keep_inliers(all, r);
+  }
   out.rmse_px = std::sqrt(sum2 / out.inliers);
   out.information = PoseInformation(T_cur_ref, in_pts, in_xs, f);
   out.T_to_from = T_cur_ref.Inverse();

@@ -78,6 +78,10 @@ struct ConstraintOptions {
   int seed_min_matches = 20;
   int seed_min_inliers = 20;
   double guided_radius_px = 10.0;
+  // Rounds of matching by projection after a seed pose (1: one). Each further round projects the
+  // points again with the refined pose, within refined_radius_px (at 640 px width), and refines.
+  int projection_rounds = 1;
+  double refined_radius_px = 4.0;
   double threshold_px = 3.0;
   int ransac_iterations = 200;
   int min_scale_pairs = 10;

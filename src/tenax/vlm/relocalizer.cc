@@ -9,8 +9,9 @@
 
 #include <Eigen/Geometry>
 
-namespace tenax {
+#include "tenax/vlm/plane_support.h"
 
+namespace tenax {
 RelocalizerOptions::RelocalizerOptions() {
   constraints.seed_min_matches = 12;
   constraints.seed_min_inliers = 10;
@@ -28,6 +29,10 @@ bool RelocalizerOptions::Check(std::string* why) const {
   if (planar_pose.iterations < 1 || planar_pose.min_inliers < 2 || !(planar_pose.threshold_px > 0)) {
     return *why = "relocalizer.planar_pose needs iterations >= 1, min_inliers >= 2, threshold_px > 0", false;
   }
+  if (min_off_plane_inliers < 0 || !(plane_band > 0))
+    return *why = "relocalizer.min_off_plane_inliers must be >= 0 and plane_band > 0", false;
+  if (constraints.projection_rounds < 1 || !(constraints.refined_radius_px > 0))
+    return *why = "relocalizer.constraints.projection_rounds must be >= 1 and refined_radius_px > 0", false;
   if (!(max_tilt_deg > 0) || !(max_height > 0))
     return *why = "relocalizer.max_tilt_deg and max_height must be > 0", false;
   return true;
@@ -149,8 +154,7 @@ KeyframeView Relocalizer::LocalMap(size_t i) const {
 }
 
 Constraint Relocalizer::VerifyPlanar(const KeyframeView& query, const std::vector<Eigen::Vector2d>& x_query,
-                                     size_t i) const {
-  const KeyframeView local = LocalMap(i);
+                                     const KeyframeView& local, size_t i) const {
   Constraint c;
   c.kind = ConstraintKind::kLoop;
   c.from = query.id;
@@ -244,14 +248,27 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
   std::vector<std::pair<size_t, Constraint>> verified;
   for (const PlaceMatch& h : hits) {
     const size_t i = index_.at(h.keyframe);
+    const KeyframeView local = LocalMap(i);
     Constraint c = uses_ground_robot_prior()
-                       ? VerifyPlanar(query, x_query, i)
-                       : BuildConstraint(map_.camera, query, LocalMap(i), ConstraintKind::kLoop, o_.constraints);
-    out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason});
+                       ? VerifyPlanar(query, x_query, local, i)
+                       : BuildConstraint(map_.camera, query, local, ConstraintKind::kLoop, o_.constraints);
+    int off_plane = -1;
+    if (c.verified) {
+      std::vector<Eigen::Vector3d> p;
+      for (const auto& [q, r] : c.inlier_features) p.push_back(local.p_C[r]);
+      off_plane = PointsOffDominantPlane(p, o_.plane_band * median_depth_[i]);
+      if (off_plane < o_.min_off_plane_inliers) {
+        c.verified = false;
+        c.reason = cv::format("%d inliers, all but %d on one plane (< %d off it)", c.inliers, off_plane,
+                              o_.min_off_plane_inliers);
+      }
+    }
+    out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason, off_plane});
     if (!c.verified) continue;
     if (c.inliers > best.inliers) {
       best = c;
       best_view = i;
+      out.off_plane = off_plane;
     }
     verified.emplace_back(i, std::move(c));
   }

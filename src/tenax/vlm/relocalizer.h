@@ -68,6 +68,13 @@ struct RelocalizerOptions {
   PlanarPoseOptions planar_pose;
   double max_tilt_deg = 5.0;
   double max_height = 0.1;
+  // Periodic floors and walls (plane_support.h): a verified pose needs at least
+  // min_off_plane_inliers inliers farther than plane_band × the keyframe's median scene depth
+  // from the plane that holds most of them. 0: off (the default: in the lab world, 6 took the
+  // precision from 0.56 to 1.00 but the success rate near the map from 0.38 to 0.24 — right
+  // poses there rest mostly on the floor too; docs/BENCHMARKS.md).
+  int min_off_plane_inliers = 0;
+  double plane_band = 0.03;
   bool Check(std::string* why) const;
 };
 
@@ -82,8 +89,10 @@ struct RelocalizationResult {
     double score = 0.0;  // place recognition's
     int matches = 0, inliers = 0;
     std::string reason;  // the verification's, when it failed
+    int off_plane = -1;  // verified inliers off their dominant plane (-1: not verified)
   };
   std::vector<Tried> tried;  // each candidate, in place recognition's order
+  int off_plane = -1;        // the winner's inliers off their dominant plane
   Sim3 S_M_C;                // the query camera → its submap's frame (the submap's units)
   // Refused as ambiguous: the winner's pose and the rival's that disagreed with it (both in
   // `submap`), for diagnosis — was the refusal needed, or was one of them right?
@@ -111,7 +120,7 @@ class Relocalizer {
   KeyframeView LocalMap(size_t keyframe_index) const;
   RelocalizationResult Verify(const cv::Mat& gray, const std::vector<int>* keyframes) const;  // null: recognition
   Constraint VerifyPlanar(const KeyframeView& query, const std::vector<Eigen::Vector2d>& x_query,
-                          size_t keyframe_index) const;
+                          const KeyframeView& local, size_t keyframe_index) const;
 
   VisualMap map_;
   std::shared_ptr<const Vocabulary> vocabulary_;
