@@ -7,8 +7,8 @@
 
 namespace tenax {
 
-// Written here because it is a count over a few dozen points: OpenCV and PCL's plane fitters
-// refit a model the caller does not need (and PCL is not a dependency).
+// Written here: Debian's OpenCV (4.6) has no 3-D plane RANSAC, PCL is not a dependency, and this
+// is a count over a few dozen points.
 int PointsOffDominantPlane(const std::vector<Eigen::Vector3d>& points, double band, int iterations) {
   if (points.size() < 4) return 0;
   std::mt19937 rng(7);

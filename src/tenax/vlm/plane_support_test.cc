@@ -7,7 +7,7 @@
 namespace tenax {
 namespace {
 
-// A floor of 60 points with 1 cm of noise, and boxes standing on it.
+// n points of a floor 0.35 m below the camera, 1 cm of noise, 1–2 m ahead.
 std::vector<Eigen::Vector3d> Floor(int n, std::mt19937* rng) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::normal_distribution<double> noise(0.0, 0.01);

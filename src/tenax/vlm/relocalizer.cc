@@ -12,6 +12,7 @@
 #include "tenax/vlm/plane_support.h"
 
 namespace tenax {
+
 RelocalizerOptions::RelocalizerOptions() {
   constraints.seed_min_matches = 12;
   constraints.seed_min_inliers = 10;

@@ -70,9 +70,9 @@ struct RelocalizerOptions {
   double max_height = 0.1;
   // Periodic floors and walls (plane_support.h): a verified pose needs at least
   // min_off_plane_inliers inliers farther than plane_band × the keyframe's median scene depth
-  // from the plane that holds most of them. 0: off (the default: in the lab world, 6 took the
-  // precision from 0.56 to 1.00 but the success rate near the map from 0.38 to 0.24 — right
-  // poses there rest mostly on the floor too; docs/BENCHMARKS.md).
+  // from the plane that holds most of them. 0: off, the default: at 4, success near the map went
+  // 0.38 -> 0.27 in the lab world (precision 0.56 -> 1.00), 0.11 -> 0.24 in the default world and
+  // 0.08 -> 0 in a generated world whose right poses rest on its carpet alone (docs/BENCHMARKS.md).
   int min_off_plane_inliers = 0;
   double plane_band = 0.03;
   bool Check(std::string* why) const;
