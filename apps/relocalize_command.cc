@@ -18,6 +18,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
     std::string ground_robot_prior = "auto";
     int min_inliers = RelocalizerOptions{}.planar_min_inliers;
     int min_off_plane = RelocalizerOptions{}.min_off_plane_inliers;
+    int prefer_off_plane = RelocalizerOptions{}.prefer_off_plane_inliers;
     int projection_rounds = RelocalizerOptions{}.constraints.projection_rounds;
   };
   auto a = std::make_shared<Args>();
@@ -49,6 +50,11 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
                   "on one periodic floor or wall alone, at the cost of right poses that do too")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--prefer-off-plane-inliers", a->prefer_off_plane,
+                  "when some candidate's pose has this many inliers off its dominant plane, candidates with fewer "
+                  "neither win nor make it ambiguous (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--projection-rounds", a->projection_rounds,
                   "rounds of matching the map's points by projection after a candidate's seed pose (each further one "
                   "with the refined pose, in a 4-px window)")
@@ -69,6 +75,7 @@ void AddRelocalizeCommand(CLI::App& app, Action* action) {
       o.relocalizer.ground_robot_prior = a->ground_robot_prior == "auto";
       o.relocalizer.planar_min_inliers = a->min_inliers;
       o.relocalizer.min_off_plane_inliers = a->min_off_plane;
+      o.relocalizer.prefer_off_plane_inliers = a->prefer_off_plane;
       o.relocalizer.constraints.projection_rounds = a->projection_rounds;
       o.dataset_name = a->dataset;
       o.diagnose_near = a->diagnose;

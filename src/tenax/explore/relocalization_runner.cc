@@ -320,6 +320,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
                       {"ground_robot_prior", (*relocalizer)->uses_ground_robot_prior()},
                       {"min_inliers", o.relocalizer.planar_min_inliers},
                       {"min_off_plane_inliers", o.relocalizer.min_off_plane_inliers},
+                      {"prefer_off_plane_inliers", o.relocalizer.prefer_off_plane_inliers},
                       {"projection_rounds", o.relocalizer.constraints.projection_rounds},
                       {"camera_up",
                        {{"up_C", {up.up_C.x(), up.up_C.y(), up.up_C.z()}},

@@ -30,8 +30,9 @@ bool RelocalizerOptions::Check(std::string* why) const {
   if (planar_pose.iterations < 1 || planar_pose.min_inliers < 2 || !(planar_pose.threshold_px > 0)) {
     return *why = "relocalizer.planar_pose needs iterations >= 1, min_inliers >= 2, threshold_px > 0", false;
   }
-  if (min_off_plane_inliers < 0 || !(plane_band > 0))
-    return *why = "relocalizer.min_off_plane_inliers must be >= 0 and plane_band > 0", false;
+  if (min_off_plane_inliers < 0 || prefer_off_plane_inliers < 0 || !(plane_band > 0)) {
+    return *why = "relocalizer.min_off_plane_inliers and prefer_off_plane_inliers must be >= 0, plane_band > 0", false;
+  }
   if (constraints.projection_rounds < 1 || !(constraints.refined_radius_px > 0))
     return *why = "relocalizer.constraints.projection_rounds must be >= 1 and refined_radius_px > 0", false;
   if (!(max_tilt_deg > 0) || !(max_height > 0))
@@ -247,6 +248,7 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
   Constraint best;
   size_t best_view = 0;
   std::vector<std::pair<size_t, Constraint>> verified;
+  std::vector<int> verified_off_plane;
   for (const PlaceMatch& h : hits) {
     const size_t i = index_.at(h.keyframe);
     const KeyframeView local = LocalMap(i);
@@ -272,6 +274,25 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
       out.off_plane = off_plane;
     }
     verified.emplace_back(i, std::move(c));
+    verified_off_plane.push_back(off_plane);
+  }
+  // Poses that rest on one plane give way to one that does not: they neither win nor make it
+  // ambiguous (a periodic floor fits shifted and turned poses as well as the right one).
+  const int prefer = o_.prefer_off_plane_inliers;
+  if (prefer > 0 &&
+      std::any_of(verified_off_plane.begin(), verified_off_plane.end(), [&](int n) { return n >= prefer; })) {
+    std::vector<std::pair<size_t, Constraint>> kept;
+    best = Constraint{};
+    for (size_t k = 0; k < verified.size(); ++k) {
+      if (verified_off_plane[k] < prefer) continue;
+      if (verified[k].second.inliers > best.inliers) {
+        best = verified[k].second;
+        best_view = verified[k].first;
+        out.off_plane = verified_off_plane[k];
+      }
+      kept.push_back(std::move(verified[k]));
+    }
+    verified.swap(kept);
   }
   if (!best.verified) return done("none of " + std::to_string(hits.size()) + " candidate keyframes verified");
   const Sim3 S_M_best = map_.keyframes[best_view].S_M_K * Sim3(best.T_to_from);

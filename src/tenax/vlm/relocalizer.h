@@ -12,7 +12,8 @@
 // — the map itself never moves. When the map's keyframes moved as a ground robot's camera does,
 // the seed pose comes from the ground-robot prior instead (planar_pose.h, see the options). The
 // candidate with the most inliers wins, unless another one
-// verifies a different pose almost as well (the place is ambiguous: the query is refused).
+// verifies a different pose almost as well (the place is ambiguous: the query is refused);
+// candidates whose inliers lie on one plane give way to those whose inliers do not.
 // Locate is const and may be called from several threads at once.
 
 #include <memory>
@@ -74,6 +75,12 @@ struct RelocalizerOptions {
   // 0.38 -> 0.27 in the lab world (precision 0.56 -> 1.00), 0.11 -> 0.24 in the default world and
   // 0.08 -> 0 in a generated world whose right poses rest on its carpet alone (docs/BENCHMARKS.md).
   int min_off_plane_inliers = 0;
+  // The softer use of the same count: when some verified candidate has prefer_off_plane_inliers
+  // off its plane, candidates with fewer are set aside — they neither win nor make the winner
+  // ambiguous — and when none has, all compete as before. 0: off. At 4 the default world's
+  // success near the map went 0.11 -> 0.24 (7 of the 8 gained had been refused as ambiguous), lab
+  // and a generated world stayed as they were (0.38, 0.08), and no precision fell.
+  int prefer_off_plane_inliers = 4;
   double plane_band = 0.03;
   bool Check(std::string* why) const;
 };
