@@ -249,6 +249,7 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
   size_t best_view = 0;
   std::vector<std::pair<size_t, Constraint>> verified;
   std::vector<int> verified_off_plane;
+  std::vector<size_t> verified_tried;  // each verified candidate's entry in out.tried
   for (const PlaceMatch& h : hits) {
     const size_t i = index_.at(h.keyframe);
     const KeyframeView local = LocalMap(i);
@@ -275,6 +276,7 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
     }
     verified.emplace_back(i, std::move(c));
     verified_off_plane.push_back(off_plane);
+    verified_tried.push_back(out.tried.size() - 1);
   }
   // Poses that rest on one plane give way to one that does not: they neither win nor make it
   // ambiguous (a periodic floor fits shifted and turned poses as well as the right one).
@@ -284,7 +286,11 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
     std::vector<std::pair<size_t, Constraint>> kept;
     best = Constraint{};
     for (size_t k = 0; k < verified.size(); ++k) {
-      if (verified_off_plane[k] < prefer) continue;
+      if (verified_off_plane[k] < prefer) {
+        out.tried[verified_tried[k]].reason = cv::format(
+            "set aside: %d inliers off its plane, another candidate has >= %d", verified_off_plane[k], prefer);
+        continue;
+      }
       if (verified[k].second.inliers > best.inliers) {
         best = verified[k].second;
         best_view = verified[k].first;
