@@ -602,7 +602,8 @@ int FrontEnd::SearchLocalMap(Keyframe* k, int previous, const cv::Mat& mask) {
 int FrontEnd::TriangulateWithNeighbours(Keyframe* k, const cv::Mat& mask) {
   if (o_.triangulation_neighbours <= 0 || k->features.descriptors.empty()) return 0;
   // One keyframe's side of the search: normalized coordinates, free keypoints (no map point, and
-  // no candidate track started there, which may become one later) and a grid of them.
+  // no candidate track started there, which may become one later) and, for a neighbour (where
+  // points are looked for by projection), a grid of them.
   struct Side {
     Keyframe* kf = nullptr;
     Eigen::Vector3d centre;
@@ -610,7 +611,7 @@ int FrontEnd::TriangulateWithNeighbours(Keyframe* k, const cv::Mat& mask) {
     std::vector<uint8_t> free;
     std::unique_ptr<KeypointGrid> grid;
   };
-  auto side_of = [&](Keyframe* kf) {
+  auto side_of = [&](Keyframe* kf, bool with_grid) {
     Side side;
     side.kf = kf;
     side.centre = kf->T_C_W.Inverse().translation();
@@ -623,11 +624,13 @@ int FrontEnd::TriangulateWithNeighbours(Keyframe* k, const cv::Mat& mask) {
           tr.origin_feature < static_cast<int>(side.free.size()))
         side.free[tr.origin_feature] = 0;
     }
-    side.grid = std::make_unique<KeypointGrid>(kf->features.keypoints, camera_.width, camera_.height, 16.0,
-                                               [&](int i) { return side.free[i] != 0; });
+    if (with_grid) {
+      side.grid = std::make_unique<KeypointGrid>(kf->features.keypoints, camera_.width, camera_.height, 16.0,
+                                                 [&](int i) { return side.free[i] != 0; });
+    }
     return side;
   };
-  Side self = side_of(k);
+  Side self = side_of(k, false);
   // The neighbours: the most covisible keyframes with a baseline to this one.
   std::vector<Side> neighbours;
   for (int id : map_.Covisible(k->id, 1)) {
@@ -637,7 +640,7 @@ int FrontEnd::TriangulateWithNeighbours(Keyframe* k, const cv::Mat& mask) {
     const std::optional<double> depth_n = MedianDepth(*n);
     const Eigen::Vector3d c_n = n->T_C_W.Inverse().translation();
     if (!depth_n || (c_n - self.centre).norm() < o_.min_baseline_ratio * *depth_n) continue;
-    neighbours.push_back(side_of(n));
+    neighbours.push_back(side_of(n, true));
   }
   const double min_parallax = o_.min_parallax_deg * M_PI / 180.0;
   const double scale = o_.features.scale_factor;

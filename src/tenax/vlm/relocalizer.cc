@@ -245,11 +245,13 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
       x_query.push_back(map_.camera.Unproject(Eigen::Vector2d(k.pt.x, k.pt.y)).head<2>());
     }
   }
-  Constraint best;
-  size_t best_view = 0;
-  std::vector<std::pair<size_t, Constraint>> verified;
-  std::vector<int> verified_off_plane;
-  std::vector<size_t> verified_tried;  // each verified candidate's entry in out.tried
+  struct Verified {
+    size_t view;  // index into the map's keyframes
+    Constraint c;
+    int off_plane;  // inliers off their dominant plane
+    size_t tried;   // entry in out.tried
+  };
+  std::vector<Verified> verified;
   for (const PlaceMatch& h : hits) {
     const size_t i = index_.at(h.keyframe);
     const KeyframeView local = LocalMap(i);
@@ -268,42 +270,37 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
       }
     }
     out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason, off_plane});
-    if (!c.verified) continue;
-    if (c.inliers > best.inliers) {
-      best = c;
-      best_view = i;
-      out.off_plane = off_plane;
-    }
-    verified.emplace_back(i, std::move(c));
-    verified_off_plane.push_back(off_plane);
-    verified_tried.push_back(out.tried.size() - 1);
+    if (c.verified) verified.push_back({i, std::move(c), off_plane, out.tried.size() - 1});
   }
   // Poses that rest on one plane give way to one that does not: they neither win nor make it
-  // ambiguous (a periodic floor fits shifted and turned poses as well as the right one).
+  // ambiguous (a periodic floor fits shifted and turned poses as well as the right one). When
+  // no candidate reaches the bar, all compete.
   const int prefer = o_.prefer_off_plane_inliers;
-  if (prefer > 0 &&
-      std::any_of(verified_off_plane.begin(), verified_off_plane.end(), [&](int n) { return n >= prefer; })) {
-    std::vector<std::pair<size_t, Constraint>> kept;
-    best = Constraint{};
-    for (size_t k = 0; k < verified.size(); ++k) {
-      if (verified_off_plane[k] < prefer) {
-        out.tried[verified_tried[k]].reason = cv::format(
-            "set aside: %d inliers off its plane, another candidate has >= %d", verified_off_plane[k], prefer);
+  const bool some_off_plane = prefer > 0 && std::any_of(verified.begin(), verified.end(),
+                                                        [&](const Verified& v) { return v.off_plane >= prefer; });
+  if (some_off_plane) {
+    std::vector<Verified> kept;
+    for (Verified& v : verified) {
+      if (v.off_plane >= prefer) {
+        kept.push_back(std::move(v));
         continue;
       }
-      if (verified[k].second.inliers > best.inliers) {
-        best = verified[k].second;
-        best_view = verified[k].first;
-        out.off_plane = verified_off_plane[k];
-      }
-      kept.push_back(std::move(verified[k]));
+      out.tried[v.tried].reason =
+          cv::format("set aside: %d inliers off its plane, another candidate has >= %d", v.off_plane, prefer);
     }
     verified.swap(kept);
   }
-  if (!best.verified) return done("none of " + std::to_string(hits.size()) + " candidate keyframes verified");
+  if (verified.empty()) return done("none of " + std::to_string(hits.size()) + " candidate keyframes verified");
+  // The most inliers wins (the first of equals, in place recognition's order).
+  const Verified& winner = *std::max_element(
+      verified.begin(), verified.end(), [](const Verified& x, const Verified& y) { return x.c.inliers < y.c.inliers; });
+  const Constraint& best = winner.c;
+  const size_t best_view = winner.view;
+  out.off_plane = winner.off_plane;
   const Sim3 S_M_best = map_.keyframes[best_view].S_M_K * Sim3(best.T_to_from);
-  for (const auto& [i, c] : verified) {
-    const VisualMapKeyframe& k = map_.keyframes[i];
+  for (const Verified& v : verified) {
+    const Constraint& c = v.c;
+    const VisualMapKeyframe& k = map_.keyframes[v.view];
     if (k.submap != map_.keyframes[best_view].submap || c.inliers < o_.ambiguity_inlier_ratio * best.inliers) continue;
     if (o_.ambiguity_inlier_ratio <= 0.0) break;
     const Sim3 S_M_other = k.S_M_K * Sim3(c.T_to_from);
