@@ -15,7 +15,7 @@ namespace tenax::app {
 void AddExploreCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config, mode = "pmc";
-    std::string local_map_search = "on";
+    std::string local_map_search = "on", ground_prior = "on";
     double seconds = 600.0;
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0, max_features = 0, triangulation_neighbours = -1;
@@ -46,6 +46,10 @@ void AddExploreCommand(CLI::App& app, Action* action) {
          "VLM: search the local map's untracked points by projection at each keyframe (on) or KLT tracks only (off)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  cmd->add_option("--ground-motion-prior", a->ground_prior,
+                  "VLM: the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/ARCHITECTURE.md)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--queries", a->queries, "query images rendered after the run to measure relocalisation (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -73,6 +77,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.queries = a->queries;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
       o.slam.front_end.search_local_map = a->local_map_search == "on";
+      o.ground_motion_prior = a->ground_prior == "on";
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
       if (auto error =

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "completeness_args.h"
@@ -13,9 +14,10 @@ namespace tenax::app {
 void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
-    std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on";
+    std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on", ground_prior = "auto";
     CompletenessFlags completeness;
     double camera_height = -1.0, false_loops = 0.0;
+    std::optional<double> camera_forward, camera_pitch;
     int max_features = 0, threads = 0, triangulation_neighbours = -1;
     uint64_t seed = 1;
   };
@@ -31,6 +33,17 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--camera-height", a->camera_height,
                   "camera height above a flat floor, metres, to make the map metric (needs ground masks; default: "
                   "the recording's options.yaml if any, else unknown)");
+  cmd->add_option("--camera-forward", a->camera_forward,
+                  "metres the optical centre sits ahead of a ground robot's wheel axle (default: the recording's "
+                  "options.yaml if any)");
+  cmd->add_option("--camera-pitch", a->camera_pitch,
+                  "degrees the optical axis points below the horizontal on a ground robot (default: the recording's "
+                  "options.yaml if any)");
+  cmd->add_option("--ground-motion-prior", a->ground_prior,
+                  "the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/ARCHITECTURE.md): on, "
+                  "off, or auto (on when the camera's height, forward offset and pitch are known)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--vocabulary", a->vocabulary, "bag-of-words vocabulary for layer 2 and place recognition, or 'none'")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads,
@@ -78,10 +91,23 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       if (a->triangulation_neighbours >= 0) o.front_end.triangulation_neighbours = a->triangulation_neighbours;
       o.save_map = a->save_map;
       ApplyCompletenessFlags(a->completeness, &o.completeness);
-      if (a->camera_height >= 0) {
-        o.front_end.camera_height_m = a->camera_height;
-      } else if (auto h = RecordedCameraHeight(DatasetLocation(a->dataset))) {
-        o.front_end.camera_height_m = *h;
+      // The camera's mount: the flags over the recording's options.yaml.
+      CameraMount mount = RecordedCameraMount(DatasetLocation(a->dataset)).value_or(CameraMount{});
+      if (a->camera_height >= 0) mount.height_m = a->camera_height;
+      const bool recorded_pose = mount.has_pose;
+      if (a->camera_forward) mount.forward_m = *a->camera_forward;
+      if (a->camera_pitch) mount.pitch_deg = *a->camera_pitch;
+      mount.has_pose = (recorded_pose || a->camera_forward) && (recorded_pose || a->camera_pitch);
+      const bool mount_known = mount.height_m > 0 && mount.has_pose;
+      if (a->ground_prior == "on" && !mount_known) {
+        return Fail(
+            "--ground-motion-prior on needs the camera's place on the robot: --camera-height, "
+            "--camera-forward and --camera-pitch (or a recording's options.yaml)");
+      }
+      ApplyCameraMount(mount, a->ground_prior != "off", &o.front_end);
+      if (const std::string why = o.front_end.ground_motion.Check();
+          o.front_end.ground_motion.enabled && !why.empty()) {
+        return Fail("the camera's mount: " + why);
       }
       auto m = RunSlam(**source, o, a->out);
       if (!m) return Fail(m.error().message);

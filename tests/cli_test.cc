@@ -169,6 +169,8 @@ TEST(Cli, SlamStartsASubmapAtAKidnapAndMergesItOrRelocalisesWithout) {
   EXPECT_GE(MetricOf(on, "mapping_availability"), 0.95) << on;
   EXPECT_LT(MetricOf(on, "ate_percent_of_path"), 2.0) << on;
   EXPECT_GE(MetricOf(on, "points_fused"), 10) << on;  // the start's points, seen again from the new submap
+  // The recording's options.yaml gives the camera's mount, so the ground motion prior is on.
+  EXPECT_NE(on.find("\"ground_motion_prior\": true"), std::string::npos) << on;
   const std::string events = ReadText(dir / "on" / "events.jsonl");
   for (const char* type : {"\"tracking_lost\"", "\"submap_created\"", "\"submaps_merged\""}) {
     EXPECT_NE(events.find(type), std::string::npos) << type;
@@ -220,6 +222,10 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
       if (line.empty() || line[0] == '#' || i % 8 == 0) out << line << "\n";
     }
   }
+  // Without options.yaml the camera's mount is unknown: the ground motion prior cannot be asked for.
+  EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "self").string() + " --ground-motion-prior on --out " +
+                     (dir / "no_mount").string()),
+            1);
   ASSERT_EQ(RunTenax("relocalize --map " + (dir / "map.tnx").string() + " --dataset tum:" + (dir / "self").string() +
                      " --diagnose --out " + (dir / "reloc").string()),
             0);

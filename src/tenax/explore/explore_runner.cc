@@ -131,7 +131,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   so.progress = false;
   so.dataset_name = "explore " + o.world_name;
   so.save_map = (out / "map.tnx").string();
-  so.front_end.camera_height_m = sim_options.camera.height_m;
+  ApplyCameraMount(MountOf(sim_options.camera), o.ground_motion_prior, &so.front_end);
   const int control_height =
       std::max(8, static_cast<int>(std::lround(static_cast<double>(camera.height) * o.control_width / camera.width)));
   // The segmenter runs once per frame: its mask goes to the VLM (metric scale from the floor) and,

@@ -192,7 +192,7 @@ cv::Mat DrawTopView(const Evaluation& ev, const std::string& title) {
 
 }  // namespace
 
-std::optional<double> RecordedCameraHeight(const std::filesystem::path& dir) {
+std::optional<CameraMount> RecordedCameraMount(const std::filesystem::path& dir) {
   const auto file = dir / "options.yaml";
   if (!std::filesystem::exists(file)) return std::nullopt;
   auto node = LoadYamlFile(file);
@@ -200,10 +200,30 @@ std::optional<double> RecordedCameraHeight(const std::filesystem::path& dir) {
   const YAML::Node cam = (*node)["camera"];
   if (!cam || !cam["height_m"]) return std::nullopt;
   try {
-    return cam["height_m"].as<double>();
+    CameraMount m;
+    m.height_m = cam["height_m"].as<double>();
+    if (cam["forward_m"] && cam["pitch_deg"]) {
+      m.forward_m = cam["forward_m"].as<double>();
+      m.pitch_deg = cam["pitch_deg"].as<double>();
+      m.has_pose = true;
+    }
+    return m;
   } catch (const YAML::Exception&) {
     return std::nullopt;
   }
+}
+
+CameraMount MountOf(const SimCameraOptions& camera) {
+  return {camera.height_m, true, camera.forward_m, camera.pitch_deg};
+}
+
+void ApplyCameraMount(const CameraMount& mount, bool prior, FrontEndOptions* front_end) {
+  front_end->camera_height_m = mount.height_m;
+  GroundMotionPrior& g = front_end->ground_motion;
+  g.enabled = prior && mount.has_pose && mount.height_m > 0;
+  g.height_m = mount.height_m;
+  g.forward_m = mount.forward_m;
+  g.pitch_deg = mount.pitch_deg;
 }
 
 Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const std::filesystem::path& out,
@@ -233,6 +253,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
                 {"mode", mode},
                 {"vocabulary", vocabulary_path},
                 {"camera_height_m", o.front_end.camera_height_m},
+                {"ground_motion_prior", o.front_end.ground_motion.enabled},
                 {"submaps", o.submaps},
                 {"loop_robustness", LoopRobustnessName(o.back_end.graph.loops)}});
   size_t constraints_seen = 0;
@@ -597,6 +618,11 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["loop_constraints_correct"] = loops_correct;
   m["metric"] = fe.metric();
   m["camera_height_m"] = o.front_end.camera_height_m;
+  m["ground_motion_prior"] = o.front_end.ground_motion.enabled;
+  if (o.front_end.ground_motion.enabled) {
+    m["camera_forward_m"] = o.front_end.ground_motion.forward_m;
+    m["camera_pitch_deg"] = o.front_end.ground_motion.pitch_deg;
+  }
   m["rescales"] = st.rescales;
   m["points_refound"] = st.points_refound;
   m["points_from_neighbours"] = st.points_from_neighbours;

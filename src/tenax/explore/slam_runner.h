@@ -30,6 +30,7 @@
 #include "tenax/common/event_log.h"
 #include "tenax/common/result.h"
 #include "tenax/io/frame_source.h"
+#include "tenax/sim/sim_options.h"
 #include "tenax/termination/completeness.h"
 #include "tenax/vlm/front_end.h"
 
@@ -74,8 +75,19 @@ struct SlamHooks {
 Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& options, const std::filesystem::path& out,
                                const SlamHooks& hooks = {});
 
-// The camera height above the floor recorded with a simulator dataset (DIR/options.yaml, as
-// written by `tenax simulate`), if there is one.
-std::optional<double> RecordedCameraHeight(const std::filesystem::path& dataset_dir);
+// The camera's place on the robot recorded with a simulator dataset (DIR/options.yaml, as written
+// by `tenax simulate`), if there is one: its height above the floor, and (has_pose) how far ahead
+// of the wheel axle it sits and how far it is pitched down.
+struct CameraMount {
+  double height_m = 0.0;
+  bool has_pose = false;
+  double forward_m = 0.0, pitch_deg = 0.0;
+};
+std::optional<CameraMount> RecordedCameraMount(const std::filesystem::path& dataset_dir);
+// The simulated robot's camera mount.
+CameraMount MountOf(const SimCameraOptions& camera);
+// The mount in the front-end's options: its height (the metric scale from the floor) and, when
+// its pose is known too, the ground motion prior (enabled unless `prior` is false).
+void ApplyCameraMount(const CameraMount& mount, bool prior, FrontEndOptions* front_end);
 
 }  // namespace tenax

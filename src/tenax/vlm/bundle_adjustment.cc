@@ -5,6 +5,8 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include "tenax/vlm/ground_motion_error.h"
+
 namespace tenax {
 namespace {
 
@@ -27,6 +29,23 @@ struct Reprojection {
   Eigen::Vector2d x_;
   double f_;
 };
+
+// The ground motion prior's four errors, each divided by its standard deviation.
+struct GroundMotionCost {
+  GroundMotionCost(const SE3& T_B_C, const Eigen::Vector4d& weights) : T_B_C_(T_B_C), w_(weights) {}
+  template <typename T>
+  bool operator()(const T* q_a, const T* t_a, const T* q_b, const T* t_b, T* r) const {
+    GroundMotionErrorT(q_a, t_a, q_b, t_b, T_B_C_, r);
+    for (int i = 0; i < 4; ++i) r[i] *= T(w_[i]);
+    return true;
+  }
+  SE3 T_B_C_;
+  Eigen::Vector4d w_;
+};
+
+// Beyond this many standard deviations the prior's pull stops growing (a pose that was wrong
+// does not drag its neighbour along).
+constexpr double kPriorHuberSigmas = 3.0;
 
 double Residual(const SE3& T, const Eigen::Vector3d& p, const Eigen::Vector2d& x, double f) {
   const Eigen::Vector3d c = T * p;
@@ -55,6 +74,16 @@ BaStats SolveBundleAdjustment(BaProblem* pb, const BaOptions& o) {
     sum0 += e * e;
   }
   if (pb->observations.empty()) return s;
+  if (pb->ground.enabled) {
+    const SE3 T_B_C = pb->ground.T_B_C();
+    for (const auto& m : pb->motion_pairs) {
+      if (!(m.dt <= pb->ground.max_dt_s)) continue;
+      auto* cost = new ceres::AutoDiffCostFunction<GroundMotionCost, 4, 4, 3, 4, 3>(
+          new GroundMotionCost(T_B_C, pb->ground.Weights(m.dt, pb->metric)));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(kPriorHuberSigmas), q[m.pose_a].data(), t[m.pose_a].data(),
+                               q[m.pose_b].data(), t[m.pose_b].data());
+    }
+  }
   for (size_t i = 0; i < n_pose; ++i) {
     if (!problem.HasParameterBlock(q[i].data())) continue;
     problem.SetManifold(q[i].data(), new ceres::EigenQuaternionManifold);
@@ -99,9 +128,16 @@ BaStats SolveBundleAdjustment(BaProblem* pb, const BaOptions& o) {
 }
 
 BaStats RefinePose(SE3* T_C_W, const std::vector<Eigen::Vector3d>& points_W, const std::vector<Eigen::Vector2d>& x,
-                   const BaOptions& o, std::vector<double>* residual_px) {
+                   const BaOptions& o, std::vector<double>* residual_px, const PreviousPose* previous) {
   BaProblem pb;
   pb.poses = {*T_C_W};
+  if (previous && previous->ground.enabled) {
+    pb.poses.push_back(previous->T_C_W);
+    pb.pose_fixed = {false, true};
+    pb.motion_pairs.push_back({1, 0, previous->dt});
+    pb.ground = previous->ground;
+    pb.metric = previous->metric;
+  }
   pb.points = points_W;
   pb.point_fixed.assign(points_W.size(), true);
   pb.observations.reserve(x.size());

@@ -3,6 +3,7 @@
 // fixed points, and (local) bundle adjustment of several poses and points together. Poses are
 // T_C_W (world to camera, OpenCV axes); observations are normalized image coordinates (z = 1) and
 // residuals are scaled by a focal length, so thresholds are in pixels. Robust (Huber) loss.
+// Optionally the ground robot's motion prior (ground_motion_prior.h) ties pairs of poses.
 //
 //   BaProblem p;  p.poses = {...}; p.points = {...}; p.observations = {{pose, point, x}, ...};
 //   BaStats s = SolveBundleAdjustment(&p, BaOptions{});
@@ -13,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include "tenax/geometry/se3.h"
+#include "tenax/vlm/ground_motion_prior.h"
 
 namespace tenax {
 
@@ -40,13 +42,32 @@ struct BaProblem {
   std::vector<bool> point_fixed;
   std::vector<Observation> observations;
   std::vector<double> residual_px;  // per observation, after solving
+  // Pairs of poses (a before b, dt seconds apart) that the ground motion prior ties, when
+  // ground.enabled; its rise and slide count only when `metric` (the poses' units are metres).
+  struct MotionPair {
+    int pose_a = 0, pose_b = 0;
+    double dt = 0.0;
+  };
+  std::vector<MotionPair> motion_pairs;
+  GroundMotionPrior ground;
+  bool metric = false;
+};
+
+// The previous frame's pose for a motion-only refinement under the ground motion prior.
+struct PreviousPose {
+  SE3 T_C_W;
+  double dt = 0.0;  // seconds from it to the refined pose
+  GroundMotionPrior ground;
+  bool metric = false;
 };
 
 BaStats SolveBundleAdjustment(BaProblem* problem, const BaOptions& options);
 
-// Motion-only: refines T_C_W against fixed points; fills `residual_px` per pair when given.
+// Motion-only: refines T_C_W against fixed points; fills `residual_px` per pair when given. With
+// `previous` (and its prior enabled), the ground motion prior ties the pose to that fixed one.
 BaStats RefinePose(SE3* T_C_W, const std::vector<Eigen::Vector3d>& points_W, const std::vector<Eigen::Vector2d>& x,
-                   const BaOptions& options, std::vector<double>* residual_px = nullptr);
+                   const BaOptions& options, std::vector<double>* residual_px = nullptr,
+                   const PreviousPose* previous = nullptr);
 
 // The information matrix JᵀJ (σ = 1 px) of T_C_W observed through these fixed points, in Ceres's
 // tangent space: rotation as EigenQuaternionManifold's left perturbation, then translation.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <thread>
@@ -277,6 +278,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   LaunchMappingJob(PrepareMappingJob(id1, std::move(refs), true), &r.times);
   CollectMappingJob(false, &r.times);
   T_C_W_last_ = map_.keyframe(id1)->T_C_W;
+  t_last_pose_ = t;
   have_velocity_ = false;
   initialized_ = true;
   ++stats_.initializations;
@@ -298,7 +300,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   return r;
 }
 
-bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
+bool FrontEnd::EstimatePose(double t, SE3* T_C_W, int* inliers, std::string* reason) {
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Vector2d> xs;
   std::vector<int> idx;  // the track of each point
@@ -335,13 +337,16 @@ bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
     if (static_cast<int>(best.size()) >= o_.ok_inliers) break;
   }
   const BaOptions bo = PoseRefineOptions();
+  // The ground robot's prior ties this frame to the previous one (ground_motion_prior.h).
+  PreviousPose previous{T_C_W_last_, t - t_last_pose_, o_.ground_motion, metric_};
+  const PreviousPose* prior = o_.ground_motion.enabled ? &previous : nullptr;
   if (static_cast<int>(best.size()) < o_.weak_inliers) {
     // RANSAC found no pose with the points in front (a mirrored pose "explained" them, as seen
     // on near-planar structure while turning): refine the motion model's prediction instead, as
     // ORB-SLAM's tracking with the motion model does, and keep it if enough points fit.
     SE3 guess = have_velocity_ ? velocity_ * T_C_W_last_ : T_C_W_last_;
     std::vector<double> residual;
-    RefinePose(&guess, points, xs, bo, &residual);
+    RefinePose(&guess, points, xs, bo, &residual, prior);
     std::vector<int> fit;
     for (size_t k = 0; k < points.size(); ++k) {
       if ((guess * points[k]).z() > 0 && residual[k] <= o_.pnp_threshold_px) fit.push_back(static_cast<int>(k));
@@ -363,7 +368,7 @@ bool FrontEnd::EstimatePose(SE3* T_C_W, int* inliers, std::string* reason) {
     in_points.push_back(points[k]);
     in_xs.push_back(xs[k]);
   }
-  RefinePose(&T, in_points, in_xs, bo);
+  RefinePose(&T, in_points, in_xs, bo, nullptr, prior);
   // Re-classify every tracked point against the refined pose; outliers lose their map link.
   int n = 0;
   std::vector<bool> drop(tracks_.size(), false);
@@ -889,6 +894,20 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
       job->obs_ids.push_back({p, o.keyframe});
     }
   }
+  if (o_.ground_motion.enabled) {
+    // The ground robot's prior between each window keyframe and the one before it: its tilt only.
+    // Its rise and slide are lengths, which shrink with the map; where few keyframes hold the
+    // window's scale they pulled a young map to nothing (docs/BENCHMARKS.md, session 16).
+    pb.ground = o_.ground_motion;
+    pb.metric = false;
+    for (int k : window) {
+      auto it = kfs.find(k);
+      if (it == kfs.begin()) continue;
+      const auto before = std::prev(it);
+      const int a = add_pose(before->first, in_window.count(before->first) == 0 || before->first == first_kf);
+      pb.motion_pairs.push_back({a, pose_index.at(k), it->second.t - before->second.t});
+    }
+  }
   if (kfs.size() == 2) {
     // Two views, both fixed: only the points move (structure-only refinement); monocular BA
     // would otherwise shrink the young map.
@@ -1340,7 +1359,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     return r;
   }
   if (lost_) {
-    Relocalize(gray, &r);
+    if (Relocalize(gray, &r)) t_last_pose_ = t;
     ++frame_index_;
     return r;
   }
@@ -1351,7 +1370,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   std::string why;
   int inliers = 0;
   r.tracked = LinkedTracks();
-  const bool posed = EstimatePose(&T, &inliers, &why);
+  const bool posed = EstimatePose(t, &T, &inliers, &why);
   r.times.pose_ms = Ms(t0, Clock::now());
   r.inliers = inliers;
   if (!posed || inliers < o_.weak_inliers) {
@@ -1374,6 +1393,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   velocity_ = T * T_C_W_last_.Inverse();
   have_velocity_ = true;
   T_C_W_last_ = T;
+  t_last_pose_ = t;
   r.state = inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
   if (r.state == TrackingState::kWeak) r.reason = std::to_string(inliers) + " inliers (< " + std::to_string(o_.ok_inliers) + ")";
 

@@ -35,6 +35,7 @@
 #include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/epipolar_search.h"
 #include "tenax/vlm/features.h"
+#include "tenax/vlm/ground_motion_prior.h"
 #include "tenax/vlm/keyframe_database.h"
 #include "tenax/vlm/map.h"
 #include "tenax/vlm/pnp.h"
@@ -125,6 +126,10 @@ struct FrontEndOptions {
   // (the tracking thread keeps one), at least 1.
   int mapping_threads = 0;
   double camera_height_m = 0.0;        // > 0: make the map metric from the floor (needs masks)
+  // The ground robot's motion prior (ground_motion_prior.h; off unless the camera's place on a
+  // ground robot is known): each frame's motion-only refinement is tied to the previous frame's
+  // pose, and the local bundle adjustment ties each keyframe's tilt to the one before it.
+  GroundMotionPrior ground_motion;
   int min_ground_points = 40;
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
@@ -264,7 +269,7 @@ class FrontEnd {
   void TrackKlt(const std::vector<cv::Mat>& pyramid, const cv::Mat& gray, StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
   void StartInitialization(const cv::Mat& gray, double t);
-  bool EstimatePose(SE3* T_C_W, int* inliers, std::string* reason);
+  bool EstimatePose(double t, SE3* T_C_W, int* inliers, std::string* reason);
   void MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
                     TrackResult* r);
   void AttachTracksToFeatures(Keyframe* kf, const cv::Mat& gray);
@@ -350,6 +355,7 @@ class FrontEnd {
   cv::Mat ref_mask_;
   // Motion model.
   SE3 T_C_W_last_, velocity_;  // velocity_ = T_C_W_last * T_C_W_before^-1
+  double t_last_pose_ = 0.0;   // the time of T_C_W_last_
   bool have_velocity_ = false;
   int tracked_at_last_kf_ = 0;
   int frame_index_ = 0;

@@ -1,5 +1,6 @@
 #include "tenax/vlm/front_end.h"
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <set>
@@ -204,6 +205,61 @@ TEST(FrontEnd, ALapFindsTheMapPointsOfItsStartAgain) {
   EXPECT_GE(with.shared_with_start, 6);
   EXPECT_LT(with.ate, 0.02 * with.path);
   EXPECT_LT(with.ate, 1.25 * without.ate) << "without the search: " << without.ate << " m";
+}
+
+// A drive of straight stretches, a turn on the spot and an arc, with and without the ground
+// robot's motion prior (ground_motion_prior.h, the simulated robot's camera mount). With it the
+// estimate moves as the robot does — from frame to frame, less tilt and less sideways slide of
+// the base — and the drive is tracked within the same bound.
+TEST(FrontEnd, TheGroundMotionPriorMakesTheEstimateMoveAsAGroundRobot) {
+  struct Drive {
+    double ate = 0.0, path = 0.0, tilt_deg = 0.0, slide_mm = 0.0;  // tilt, slide: mean per frame
+    int lost = 0;
+  };
+  const SimOptions sim;
+  GroundMotionPrior mount;
+  mount.height_m = sim.camera.height_m;
+  mount.forward_m = sim.camera.forward_m;
+  mount.pitch_deg = sim.camera.pitch_deg;
+  auto run = [&](bool prior, Drive* d) {
+    auto source = ScriptedDrive({{0.25, 0.0, 3.0}, {0.0, 0.8, 3.0}, {0.25, 0.3, 5.0}}, 11.0);
+    ASSERT_TRUE(source);
+    FrontEndOptions fo;
+    fo.camera_height_m = sim.camera.height_m;
+    fo.ground_motion = mount;
+    fo.ground_motion.enabled = prior;
+    FrontEnd fe(source->camera(), fo);
+    std::vector<SE3> T_C_W;  // the metric frames of the first segment
+    Tracked t;
+    ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
+      t.lost += r.state == TrackingState::kLost;
+      if (!r.T_W_C || !fe.metric() || r.segment != 0) return;
+      if (!t.truth.empty()) t.path += (f.T_W_C->translation() - t.truth.back()).norm();
+      t.est.push_back(r.T_W_C->translation());
+      t.truth.push_back(f.T_W_C->translation());
+      T_C_W.push_back(r.T_W_C->Inverse());
+    }));
+    ASSERT_GT(T_C_W.size(), 100u);
+    d->lost = t.lost;
+    d->path = t.path;
+    auto S = AlignUmeyama(t.est, t.truth, true);
+    ASSERT_TRUE(S);
+    d->ate = AlignedRmse(t.est, t.truth, *S);
+    for (size_t i = 1; i < T_C_W.size(); ++i) {
+      const Eigen::Vector4d e = GroundMotionError(T_C_W[i - 1], T_C_W[i], mount.T_B_C());
+      d->tilt_deg += std::hypot(e[0], e[1]) * 180.0 / M_PI;
+      d->slide_mm += std::abs(e[3]) * 1000.0;
+    }
+    d->tilt_deg /= static_cast<double>(T_C_W.size() - 1);
+    d->slide_mm /= static_cast<double>(T_C_W.size() - 1);
+  };
+  Drive with, without;
+  run(true, &with);
+  run(false, &without);
+  EXPECT_EQ(with.lost, 0);
+  EXPECT_LT(with.ate, 0.02 * with.path) << "ATE " << with.ate << " m over " << with.path << " m";
+  EXPECT_LT(with.tilt_deg, 0.5 * without.tilt_deg) << with.tilt_deg << " against " << without.tilt_deg << " deg";
+  EXPECT_LT(with.slide_mm, 0.75 * without.slide_mm) << with.slide_mm << " against " << without.slide_mm << " mm";
 }
 
 // Keyframe layers: forward, then back over the same stretch with the same heading. The way back
