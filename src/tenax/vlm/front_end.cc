@@ -137,6 +137,7 @@ void FrontEnd::Reset() {
   have_velocity_ = false;
   metric_ = false;
   scale_confirmed_ = false;
+  refused_correction_.reset();
   have_reference_ = false;
   keyframes_since_scale_ = 0;
 }
@@ -1265,11 +1266,15 @@ bool FrontEnd::UpdateScale() {
     // show the scale: while the robot turns on the spot their baselines are a few centimetres,
     // of the order of their pose error, and the points made from them are at no particular
     // scale (corrections of 1.24 and then 2.47 were measured in such a turn).
+    // The span is compared with the camera height as the same floor plane measures it: a map
+    // whose scale collapsed (to a fifth and less, facing a bare wall: docs/BENCHMARKS.md, session
+    // 16) would otherwise look as if it never moved again and never be checked.
     const Eigen::Vector3d c = map_.keyframe(pivot)->T_C_W.Inverse().translation();
-    double span = 0.0;  // the map is metric: in metres, near enough
+    double span = 0.0;
     for (const Eigen::Vector3d& centre : centres) span = std::max(span, (centre - c).norm());
-    if (span < o_.min_scale_span_ratio * o_.camera_height_m) {
+    if (span < o_.min_scale_span_ratio * s->height_map) {
       ++stats_.scale_checks_without_translation;
+      refused_correction_.reset();
       return false;
     }
     // Monocular drift over scale_every keyframes is a few per cent to some tens: once a check
@@ -1278,12 +1283,16 @@ bool FrontEnd::UpdateScale() {
     // right ones measured reached 1.64). Before that, the first fit of a young map may be far
     // off and the next check must be free to correct it (by 3.4 after a re-initialisation in
     // the corridor).
-    const bool plausible = std::abs(std::log(s->scale)) <= std::log(o_.max_scale_correction);
-    if (scale_confirmed_ && !plausible) {
+    // A wrong plane does not come back the same from the next keyframes; a collapsed scale does:
+    // a large correction that the check before asked for too (within the tolerance) is applied.
+    if (!MayApplyScaleCorrection(s->scale, scale_confirmed_, refused_correction_, o_.max_scale_correction,
+                                 o_.repeated_correction_tolerance)) {
       ++stats_.scale_checks_implausible;
+      refused_correction_ = s->scale;
       return false;
     }
-    scale_confirmed_ = scale_confirmed_ || plausible;
+    refused_correction_.reset();
+    scale_confirmed_ = scale_confirmed_ || std::abs(std::log(s->scale)) <= std::log(o_.max_scale_correction);
     // It is corrected when the latest part drifted by more than 2 %.
     if (std::abs(s->scale - 1.0) < 0.02) return false;
     auto rescale_pose = [&](const SE3& T_C_W) {

@@ -134,11 +134,14 @@ struct FrontEndOptions {
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
   // A check is skipped when the latest keyframes' centres lie within this x the camera height of
-  // the oldest (turning on the spot: too little translation to show the scale), or when the
-  // correction it asks for is larger than max_scale_correction (or smaller than its inverse)
-  // after an earlier check of the segment found its scale within that bound.
+  // the oldest (turning on the spot: too little translation to show the scale; the span and the
+  // height both as the check's floor plane measures them, so that a map whose scale collapsed is
+  // still checked), or when the correction it asks for is larger than max_scale_correction (or
+  // smaller than its inverse) after an earlier check of the segment found its scale within that
+  // bound — unless the check before asked for one within repeated_correction_tolerance of it.
   double min_scale_span_ratio = 0.5;
   double max_scale_correction = 2.0;
+  double repeated_correction_tolerance = 1.25;  // 1: a large correction is never applied
   // Frames darker / brighter than these means, or with less texture (grey-level standard
   // deviation), are marked lost at once. Of the others, those whose spread is below
   // stretch_below_stddev (night, under-exposure) are stretched linearly to stretch_target_stddev
@@ -361,6 +364,7 @@ class FrontEnd {
   int frame_index_ = 0;
   bool metric_ = false;
   bool scale_confirmed_ = false;  // a check of this segment found its scale within max_scale_correction
+  std::optional<double> refused_correction_;  // the last check's, if it was refused as too large
   int keyframes_since_scale_ = 0;
   bool lost_ = false;                  // relocalize_only: waiting to be found again
   int relocalized_from_keyframe_ = 0;  // the first keyframe made after the last relocalisation

@@ -89,4 +89,10 @@ Result<GroundScale> EstimateGroundScale(const std::vector<Eigen::Vector3d>& g, c
   return r;
 }
 
+bool MayApplyScaleCorrection(double correction, bool scale_confirmed, std::optional<double> refused_before,
+                             double max_correction, double tolerance) {
+  if (!scale_confirmed || std::abs(std::log(correction)) <= std::log(max_correction)) return true;
+  return refused_before && std::abs(std::log(correction / *refused_before)) < std::log(tolerance);
+}
+
 }  // namespace tenax

@@ -7,6 +7,7 @@
 //   if (s) map.Scale(s->scale);
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,5 +28,12 @@ struct GroundScale {
 Result<GroundScale> EstimateGroundScale(const std::vector<Eigen::Vector3d>& ground_points_W,
                                         const std::vector<Eigen::Vector3d>& camera_centres_W, double camera_height_m,
                                         int min_points = 40, uint64_t seed = 1);
+
+// Whether a metric map's scale check may apply the correction it measured. Once the segment's
+// scale is confirmed, a correction beyond max_correction (or below its inverse) is refused as a
+// wrong plane — unless the check before was refused for one within `tolerance` of it (a
+// collapsed scale asks for the same again; a wrong plane does not come back the same).
+bool MayApplyScaleCorrection(double correction, bool scale_confirmed, std::optional<double> refused_before,
+                             double max_correction, double tolerance);
 
 }  // namespace tenax

@@ -37,5 +37,20 @@ TEST(GroundScale, RefusesTooFewPointsOrNoPlane) {
   EXPECT_FALSE(EstimateGroundScale(cloud, centres, 0.0));
 }
 
+// Before the segment's scale is confirmed any correction goes; after, one beyond the bound only
+// when the check before asked for about the same (a collapsed scale), not once (a wrong plane).
+TEST(GroundScale, ALargeCorrectionNeedsTheCheckBeforeToAgree) {
+  EXPECT_TRUE(MayApplyScaleCorrection(3.4, false, std::nullopt, 2.0, 1.25));
+  EXPECT_TRUE(MayApplyScaleCorrection(1.6, true, std::nullopt, 2.0, 1.25));
+  EXPECT_TRUE(MayApplyScaleCorrection(0.6, true, std::nullopt, 2.0, 1.25));
+  EXPECT_FALSE(MayApplyScaleCorrection(8.8, true, std::nullopt, 2.0, 1.25));
+  EXPECT_FALSE(MayApplyScaleCorrection(0.3, true, std::nullopt, 2.0, 1.25));
+  EXPECT_TRUE(MayApplyScaleCorrection(3.2, true, 3.0, 2.0, 1.25));
+  EXPECT_TRUE(MayApplyScaleCorrection(0.3, true, 0.33, 2.0, 1.25));
+  EXPECT_FALSE(MayApplyScaleCorrection(3.2, true, 8.8, 2.0, 1.25));   // not the same again
+  EXPECT_FALSE(MayApplyScaleCorrection(3.2, true, 0.31, 2.0, 1.25));  // the other way
+  EXPECT_FALSE(MayApplyScaleCorrection(3.2, true, 3.0, 2.0, 1.0));    // tolerance 1: never
+}
+
 }  // namespace
 }  // namespace tenax
