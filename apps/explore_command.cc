@@ -47,7 +47,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--ground-motion-prior", a->ground_prior,
-                  "VLM: the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/ARCHITECTURE.md)")
+                  "VLM: the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/VLM.md, step 4)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--queries", a->queries, "query images rendered after the run to measure relocalisation (0: none)")

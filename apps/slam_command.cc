@@ -40,7 +40,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "degrees the optical axis points below the horizontal on a ground robot (default: the recording's "
                   "options.yaml if any)");
   cmd->add_option("--ground-motion-prior", a->ground_prior,
-                  "the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/ARCHITECTURE.md): on, "
+                  "the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/VLM.md, step 4): on, "
                   "off, or auto (on when the camera's height, forward offset and pitch are known)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
