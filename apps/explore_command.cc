@@ -77,7 +77,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.queries = a->queries;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
       o.slam.front_end.search_local_map = a->local_map_search == "on";
-      o.ground_motion_prior = a->ground_prior == "on";
+      o.slam.front_end.ground_motion.enabled = a->ground_prior == "on";
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
       if (auto error =

@@ -41,10 +41,9 @@ struct ExploreOptions {
   SegmenterOptions segmenter_options;
   ActiveControllerOptions controller;
   SimOptions sim;
-  SlamOptions slam;                    // the VLM (mode pmc by default) and the termination condition
-  // The VLM's ground motion prior (ground_motion_prior.h), its mount taken from the simulated
-  // robot's camera (sim.camera).
-  bool ground_motion_prior = true;
+  // The VLM (mode pmc and the ground motion prior on by default; the prior's mount is the
+  // simulated robot's camera, sim.camera) and the termination condition.
+  SlamOptions slam;
   int queries = 100;                   // rendered after the run for reloc_success_rate; 0: none
   std::optional<uint64_t> query_seed;  // of the query set (default: seed + 1000)
   bool stop_on_completeness = true;    // false: run to max_seconds (the Fig. 15 baseline)

@@ -31,10 +31,11 @@ bool TrackAll(SimulatorFrameSource& source, FrontEnd& fe,
 }
 
 // Every frame of `source` through `fe` (TrackAll): the estimated and true camera centres of the
-// frames localised once the map is metric (of the first segment only, when asked), the true path
-// along them, and the frames ok and lost. Empty if the source failed.
+// frames localised once the map is metric (of the first segment only, when asked) and their
+// estimated poses, the true path along them, and the frames ok and lost. Empty if the source failed.
 struct Tracked {
   std::vector<Eigen::Vector3d> est, truth;
+  std::vector<SE3> T_C_W;
   double path = 0.0;
   int ok = 0, lost = 0;
 };
@@ -47,6 +48,7 @@ std::optional<Tracked> TrackAgainstTruth(SimulatorFrameSource& source, FrontEnd&
       if (!t.truth.empty()) t.path += (f.T_W_C->translation() - t.truth.back()).norm();
       t.est.push_back(r.T_W_C->translation());
       t.truth.push_back(f.T_W_C->translation());
+      t.T_C_W.push_back(r.T_W_C->Inverse());
     }
   });
   if (!read) return std::nullopt;
@@ -229,22 +231,15 @@ TEST(FrontEnd, TheGroundMotionPriorMakesTheEstimateMoveAsAGroundRobot) {
     fo.ground_motion = mount;
     fo.ground_motion.enabled = prior;
     FrontEnd fe(source->camera(), fo);
-    std::vector<SE3> T_C_W;  // the metric frames of the first segment
-    Tracked t;
-    ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
-      t.lost += r.state == TrackingState::kLost;
-      if (!r.T_W_C || !fe.metric() || r.segment != 0) return;
-      if (!t.truth.empty()) t.path += (f.T_W_C->translation() - t.truth.back()).norm();
-      t.est.push_back(r.T_W_C->translation());
-      t.truth.push_back(f.T_W_C->translation());
-      T_C_W.push_back(r.T_W_C->Inverse());
-    }));
+    const std::optional<Tracked> t = TrackAgainstTruth(*source, fe, true);
+    ASSERT_TRUE(t);
+    const std::vector<SE3>& T_C_W = t->T_C_W;
     ASSERT_GT(T_C_W.size(), 100u);
-    d->lost = t.lost;
-    d->path = t.path;
-    auto S = AlignUmeyama(t.est, t.truth, true);
+    d->lost = t->lost;
+    d->path = t->path;
+    auto S = AlignUmeyama(t->est, t->truth, true);
     ASSERT_TRUE(S);
-    d->ate = AlignedRmse(t.est, t.truth, *S);
+    d->ate = AlignedRmse(t->est, t->truth, *S);
     for (size_t i = 1; i < T_C_W.size(); ++i) {
       const Eigen::Vector4d e = GroundMotionError(T_C_W[i - 1], T_C_W[i], mount.T_B_C());
       d->tilt_deg += std::hypot(e[0], e[1]) * 180.0 / M_PI;
