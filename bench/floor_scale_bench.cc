@@ -1,0 +1,146 @@
+// How well does the floor's image motion give a baseline's metric length (vlm/floor_scale.h)?
+// For pairs of frames of a simulator recording (masks, ground truth and options.yaml's camera
+// mount), the true relative rotation and translation direction are given, optionally perturbed,
+// and the estimated length is compared with the true one.
+//
+//   build/tenax simulate --world corridor --seconds 120 --seed 3 --no-depth --out out/walk_corridor
+//   build/bench/floor_scale_bench --dataset out/walk_corridor [--gap 6] [--every 10]
+//       [--rotation-noise-deg 0.2] [--direction-noise-deg 2] [--normal-noise-deg 0.5]
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+
+#include "tenax/explore/slam_runner.h"
+#include "tenax/io/frame_source.h"
+#include "tenax/vlm/floor_scale.h"
+#include "tenax/vlm/ground_motion_prior.h"
+
+namespace {
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// A rotation by `deg` degrees about a random axis.
+Eigen::Matrix3d RandomTurn(std::mt19937_64* rng, double deg) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Eigen::Vector3d axis = Eigen::Vector3d(g(*rng), g(*rng), g(*rng)).normalized();
+  return Eigen::AngleAxisd(deg * M_PI / 180.0, axis).toRotationMatrix();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"metric baseline lengths from the floor's homography, against a simulator recording's truth"};
+  std::string dataset;
+  int gap = 6, every = 10;
+  double rotation_noise_deg = 0.0, direction_noise_deg = 0.0, normal_noise_deg = 0.0, min_true_m = 0.0;
+  uint64_t seed = 1;
+  app.add_option("--dataset", dataset, "a tenax simulate recording (TUM layout, masks, options.yaml)")->required();
+  app.add_option("--gap", gap, "frames between the two views of a pair")->capture_default_str();
+  app.add_option("--every", every, "a pair starts at every n-th frame")->capture_default_str();
+  app.add_option("--rotation-noise-deg", rotation_noise_deg, "relative rotation given off by this (random axis)")
+      ->capture_default_str();
+  app.add_option("--direction-noise-deg", direction_noise_deg, "translation direction given off by this")
+      ->capture_default_str();
+  app.add_option("--normal-noise-deg", normal_noise_deg, "floor normal given off by this")->capture_default_str();
+  app.add_option("--min-true-m", min_true_m, "pairs whose true baseline is shorter are left out")
+      ->capture_default_str();
+  app.add_option("--seed", seed, "of the perturbations")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  const auto mount = tenax::RecordedCameraMount(dataset);
+  if (!mount || !mount->has_pose) {
+    std::fprintf(stderr, "%s/options.yaml: no camera mount (height_m, forward_m, pitch_deg)\n", dataset.c_str());
+    return 1;
+  }
+  tenax::GroundMotionPrior prior;
+  prior.forward_m = mount->forward_m;
+  prior.height_m = mount->height_m;
+  prior.pitch_deg = mount->pitch_deg;
+  // The floor's normal in the camera: the base's down axis.
+  const Eigen::Vector3d n_C_true = prior.T_B_C().R().transpose() * Eigen::Vector3d(0, 0, -1);
+
+  auto source = tenax::OpenDataset("tum:" + dataset, std::nullopt);
+  if (!source) {
+    std::fprintf(stderr, "%s\n", source.error().message.c_str());
+    return 1;
+  }
+  const tenax::PinholeCamera camera = (*source)->camera();
+  const tenax::FloorScaleOptions options;
+  struct Kept {
+    int index;
+    tenax::SE3 T_W_C;
+    tenax::FloorView view;
+  };
+  std::map<int, Kept> kept;  // frames that start or end a pair
+  std::mt19937_64 rng(seed);
+  std::vector<double> errors, translation_flow, ms;
+  std::map<std::string, int> failures;
+  int pairs = 0;
+  while (true) {
+    auto next = (*source)->Next();
+    if (!next) {
+      std::fprintf(stderr, "%s\n", next.error().message.c_str());
+      return 1;
+    }
+    if (!*next) break;
+    const tenax::Frame& f = **next;
+    if (!f.T_W_C || f.ground_mask.empty()) continue;
+    const bool starts = f.index % every == 0, ends = f.index >= gap && (f.index - gap) % every == 0;
+    if (!starts && !ends) continue;
+    kept[f.index] = {f.index, *f.T_W_C, tenax::PrepareFloorView(f.image, f.ground_mask, options)};
+    if (!ends || !kept.count(f.index - gap)) continue;
+    const Kept& a = kept.at(f.index - gap);
+    const Kept& b = kept.at(f.index);
+    tenax::SE3 T_B_A = b.T_W_C.Inverse() * a.T_W_C;
+    const double true_m = T_B_A.translation().norm();
+    if (true_m < min_true_m) {
+      kept.erase(f.index - gap);
+      continue;
+    }
+    ++pairs;
+    Eigen::Matrix3d R = T_B_A.R();
+    Eigen::Vector3d t = T_B_A.translation();
+    if (rotation_noise_deg > 0) R = RandomTurn(&rng, rotation_noise_deg) * R;
+    if (direction_noise_deg > 0) t = RandomTurn(&rng, direction_noise_deg) * t;
+    const Eigen::Vector3d n_C =
+        normal_noise_deg > 0 ? Eigen::Vector3d(RandomTurn(&rng, normal_noise_deg) * n_C_true) : n_C_true;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto fit =
+        tenax::EstimateFloorBaseline(a.view, b.view, camera, tenax::SE3(R, t * 7.3), n_C, mount->height_m, options);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    kept.erase(f.index - gap);
+    if (!fit) {
+      const std::string& m = fit.error().message;
+      ++failures[m.substr(0, std::min(m.size(), m.find_first_of("0123456789")))];
+      continue;
+    }
+    errors.push_back(std::abs(fit->baseline_m / true_m - 1.0));
+    translation_flow.push_back(fit->translation_flow_px);
+  }
+  int within3 = 0, within10 = 0;
+  for (double e : errors) {
+    within3 += e <= 0.03;
+    within10 += e <= 0.10;
+  }
+  std::printf("%s: %d pairs (gap %d frames), %zu measured\n", dataset.c_str(), pairs, gap, errors.size());
+  std::printf("  |length / true - 1|: median %.4f, p75 %.4f, p90 %.4f; within 3 %%: %d, within 10 %%: %d\n",
+              Quantile(errors, 0.5), Quantile(errors, 0.75), Quantile(errors, 0.9), within3, within10);
+  std::printf("  translation flow (median px) %.1f; ms per pair: median %.2f\n", Quantile(translation_flow, 0.5),
+              Quantile(ms, 0.5));
+  for (const auto& [why, count] : failures) std::printf("  not measured (%d): %s\n", count, why.c_str());
+  return 0;
+}

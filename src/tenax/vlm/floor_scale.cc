@@ -1,0 +1,218 @@
+#include "tenax/vlm/floor_scale.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace tenax {
+namespace {
+
+// A pixel of A's floor at one level: where it is and its value.
+struct Sample {
+  float u, v, value;
+};
+
+struct Level {
+  const cv::Mat* image_a;
+  const cv::Mat* floor_a;
+  const cv::Mat* image_b;
+  const cv::Mat* floor_b;
+  double factor;
+  int stride;
+};
+
+// The intrinsics at a level whose pixels are `f` full-resolution pixels (centres of pixels kept).
+Eigen::Matrix3d LevelK(const PinholeCamera& c, double f) {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  K(0, 0) = c.fx * f;
+  K(1, 1) = c.fy * f;
+  K(0, 2) = f * (c.cx + 0.5) - 0.5;
+  K(1, 2) = f * (c.cy + 0.5) - 0.5;
+  return K;
+}
+
+std::vector<Sample> SamplesOf(const cv::Mat& image, const cv::Mat& floor, int stride) {
+  std::vector<Sample> s;
+  for (int v = 0; v < image.rows; v += stride) {
+    const uchar* m = floor.ptr<uchar>(v);
+    const float* g = image.ptr<float>(v);
+    for (int u = 0; u < image.cols; u += stride) {
+      if (m[u]) s.push_back({static_cast<float>(u), static_cast<float>(v), g[u]});
+    }
+  }
+  return s;
+}
+
+struct Score {
+  double zncc = -1.0;
+  int pixels = 0;
+};
+
+// ZNCC between A's floor samples and B sampled (bilinearly) where H sends them, over the samples
+// that land on B's floor.
+Score Compare(const std::vector<Sample>& samples, const cv::Mat& image_b, const cv::Mat& floor_b,
+              const Eigen::Matrix3d& H) {
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  int n = 0;
+  const int w = image_b.cols, h = image_b.rows;
+  for (const Sample& p : samples) {
+    const double z = H(2, 0) * p.u + H(2, 1) * p.v + H(2, 2);
+    if (z <= 1e-9) continue;
+    const double x = (H(0, 0) * p.u + H(0, 1) * p.v + H(0, 2)) / z;
+    const double y = (H(1, 0) * p.u + H(1, 1) * p.v + H(1, 2)) / z;
+    if (!(x >= 0 && y >= 0 && x < w - 1 && y < h - 1)) continue;
+    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+    if (!floor_b.at<uchar>(static_cast<int>(y + 0.5), static_cast<int>(x + 0.5))) continue;
+    const double fx = x - x0, fy = y - y0;
+    const float* r0 = image_b.ptr<float>(y0);
+    const float* r1 = image_b.ptr<float>(y0 + 1);
+    const double b = (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+    sa += p.value;
+    sb += b;
+    saa += static_cast<double>(p.value) * p.value;
+    sbb += b * b;
+    sab += p.value * b;
+    ++n;
+  }
+  Score s;
+  s.pixels = n;
+  if (n < 2) return s;
+  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  if (va <= 1e-9 || vb <= 1e-9) return s;
+  s.zncc = (sab - sa * sb / n) / std::sqrt(va * vb);
+  return s;
+}
+
+}  // namespace
+
+FloorView PrepareFloorView(const cv::Mat& gray, const cv::Mat& ground_mask, const FloorScaleOptions& o) {
+  FloorView v;
+  if (gray.empty() || ground_mask.empty() || gray.size() != ground_mask.size() || o.fine_width <= 0) return v;
+  cv::Mat g;
+  if (gray.channels() == 3) {
+    cv::cvtColor(gray, g, cv::COLOR_BGR2GRAY);
+  } else {
+    g = gray;
+  }
+  v.fine_factor = static_cast<double>(o.fine_width) / gray.cols;
+  v.coarse_factor = v.fine_factor / 2.0;
+  auto level = [&](double f, cv::Mat* image, cv::Mat* floor, int erode_px) {
+    const cv::Size size(std::max(8, static_cast<int>(std::lround(gray.cols * f))),
+                        std::max(8, static_cast<int>(std::lround(gray.rows * f))));
+    cv::Mat small;
+    cv::resize(g, small, size, 0, 0, cv::INTER_AREA);
+    small.convertTo(*image, CV_32F);
+    cv::GaussianBlur(*image, *image, cv::Size(), o.blur_sigma_px);
+    cv::resize(ground_mask, *floor, size, 0, 0, cv::INTER_NEAREST);
+    cv::threshold(*floor, *floor, 127, 255, cv::THRESH_BINARY);
+    if (erode_px > 0) {
+      cv::erode(*floor, *floor,
+                cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * erode_px + 1, 2 * erode_px + 1)));
+    }
+  };
+  level(v.fine_factor, &v.fine, &v.floor_fine, o.erode_px);
+  level(v.coarse_factor, &v.coarse, &v.floor_coarse, std::max(1, o.erode_px / 2));
+  return v;
+}
+
+Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView& b, const PinholeCamera& camera,
+                                            const SE3& T_B_A, const Eigen::Vector3d& n_A, double height_m,
+                                            const FloorScaleOptions& o) {
+  if (a.empty() || b.empty()) return Error{"floor scale: a view has no image or floor mask"};
+  if (!(height_m > 0)) return Error{"floor scale: camera height unknown"};
+  const double t_norm = T_B_A.translation().norm();
+  if (!(t_norm > 1e-12)) return Error{"floor scale: the views share their centre"};
+  const Eigen::Matrix3d R = T_B_A.R();
+  const Eigen::Vector3d t_dir = T_B_A.translation() / t_norm;
+  const Eigen::Vector3d n = n_A.normalized();
+  // H(b) at a level, for a baseline of b metres along t_dir.
+  auto homography = [&](double f, double baseline) {
+    const Eigen::Matrix3d K = LevelK(camera, f);
+    return Eigen::Matrix3d(K * (R + (baseline / height_m) * t_dir * n.transpose()) * K.inverse());
+  };
+  const std::vector<Sample> coarse = SamplesOf(a.coarse, a.floor_coarse, std::max(1, o.sample_stride));
+  const std::vector<Sample> fine = SamplesOf(a.fine, a.floor_fine, std::max(1, o.sample_stride));
+  if (static_cast<int>(fine.size()) < o.min_pixels) {
+    return Error{"floor scale: " + std::to_string(fine.size()) + " floor pixels in the first view"};
+  }
+  // Coarse: log-spaced lengths over the whole range.
+  std::vector<double> lengths;
+  std::vector<double> scores;
+  for (double len = o.min_baseline_m; len <= o.max_baseline_m; len *= 1.0 + o.coarse_step) {
+    lengths.push_back(len);
+    const Score s = Compare(coarse, b.coarse, b.floor_coarse, homography(a.coarse_factor, len));
+    scores.push_back(s.pixels * 4 >= o.min_pixels ? s.zncc : -1.0);
+  }
+  const size_t best = static_cast<size_t>(std::max_element(scores.begin(), scores.end()) - scores.begin());
+  if (scores[best] <= -1.0) return Error{"floor scale: the floors do not overlap"};
+  // Every length beyond +-peak_width of the best must align the floors worse by min_peak_margin:
+  // a repeated floor pattern matches at other lengths too, and a flat curve (too little texture,
+  // too short a baseline) says nothing.
+  double rival = -1.0;
+  for (size_t i = 0; i < lengths.size(); ++i) {
+    if (std::abs(std::log(lengths[i] / lengths[best])) > std::log1p(o.peak_width)) rival = std::max(rival, scores[i]);
+  }
+  // Fine: around the coarse best, +-1.5 coarse steps, then a parabola through the best three.
+  const int half = static_cast<int>(std::ceil(1.5 * o.coarse_step / o.fine_step));
+  std::vector<double> fine_len, fine_score;
+  int fine_best = -1;
+  Score at_best;
+  for (int k = -half; k <= half; ++k) {
+    const double len = lengths[best] * std::pow(1.0 + o.fine_step, k);
+    const Score s = Compare(fine, b.fine, b.floor_fine, homography(a.fine_factor, len));
+    fine_len.push_back(len);
+    fine_score.push_back(s.pixels >= o.min_pixels ? s.zncc : -1.0);
+    if (fine_best < 0 || fine_score.back() > fine_score[fine_best]) {
+      fine_best = static_cast<int>(fine_score.size()) - 1;
+      at_best = s;
+    }
+  }
+  if (fine_score[fine_best] <= -1.0) {
+    return Error{"floor scale: " + std::to_string(at_best.pixels) + " floor pixels land on the second view's floor"};
+  }
+  double length = fine_len[fine_best];
+  if (fine_best > 0 && fine_best + 1 < static_cast<int>(fine_len.size())) {
+    const double y0 = fine_score[fine_best - 1], y1 = fine_score[fine_best], y2 = fine_score[fine_best + 1];
+    const double denom = y0 - 2 * y1 + y2;
+    if (denom < 0 && y0 > -1.0 && y2 > -1.0) {
+      const double offset = std::clamp(0.5 * (y0 - y2) / denom, -0.5, 0.5);
+      length *= std::pow(1.0 + o.fine_step, offset);
+    }
+  }
+  FloorBaseline r;
+  r.baseline_m = length;
+  r.zncc = fine_score[fine_best];
+  r.margin = scores[best] - rival;
+  r.pixels = at_best.pixels;
+  // The translation's share of the floor's motion, in full-resolution pixels.
+  {
+    const Eigen::Matrix3d H = homography(a.fine_factor, length), H0 = homography(a.fine_factor, 0.0);
+    std::vector<double> flow;
+    flow.reserve(fine.size());
+    for (const Sample& p : fine) {
+      const Eigen::Vector3d x(p.u, p.v, 1.0);
+      const Eigen::Vector3d y = H * x, y0 = H0 * x;
+      if (y.z() <= 1e-9 || y0.z() <= 1e-9) continue;
+      flow.push_back((y.head<2>() / y.z() - y0.head<2>() / y0.z()).norm() / a.fine_factor);
+    }
+    if (!flow.empty()) {
+      std::nth_element(flow.begin(), flow.begin() + flow.size() / 2, flow.end());
+      r.translation_flow_px = flow[flow.size() / 2];
+    }
+  }
+  if (r.zncc < o.min_zncc) return Error{"floor scale: the floors agree only to ZNCC " + std::to_string(r.zncc)};
+  if (r.translation_flow_px < o.min_translation_flow_px) {
+    return Error{"floor scale: the translation moves the floor by " + std::to_string(r.translation_flow_px) + " px"};
+  }
+  if (r.margin < o.min_peak_margin) {
+    return Error{"floor scale: another length aligns the floors nearly as well (margin " + std::to_string(r.margin) +
+                 ")"};
+  }
+
+  return r;
+}
+
+}  // namespace tenax
