@@ -15,7 +15,7 @@ namespace tenax::app {
 void AddExploreCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config, mode = "pmc";
-    std::string local_map_search = "on", ground_prior = "on";
+    std::string local_map_search = "on", ground_prior = "on", floor_scale = "on";
     double seconds = 600.0;
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0, max_features = 0, triangulation_neighbours = -1;
@@ -50,6 +50,11 @@ void AddExploreCommand(CLI::App& app, Action* action) {
                   "VLM: the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/VLM.md, step 4)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  cmd->add_option("--floor-scale", a->floor_scale,
+                  "VLM: the metric scale from the floor's image motion between keyframes (docs/VLM.md, step 9); off: "
+                  "from the floor points alone")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--queries", a->queries, "query images rendered after the run to measure relocalisation (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -78,6 +83,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
       o.slam.front_end.search_local_map = a->local_map_search == "on";
       o.slam.front_end.ground_motion.enabled = a->ground_prior == "on";
+      o.slam.front_end.floor_scale = a->floor_scale == "on";
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
       if (auto error =

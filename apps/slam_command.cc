@@ -14,7 +14,8 @@ namespace tenax::app {
 void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
-    std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on", ground_prior = "auto";
+    std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on", ground_prior = "auto",
+                floor_scale = "auto";
     CompletenessFlags completeness;
     double camera_height = -1.0, false_loops = 0.0;
     std::optional<double> camera_forward, camera_pitch;
@@ -42,6 +43,12 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--ground-motion-prior", a->ground_prior,
                   "the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/VLM.md, step 4): on, "
                   "off, or auto (on when the camera's height, forward offset and pitch are known)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("--floor-scale", a->floor_scale,
+                  "the metric scale from the floor's image motion between keyframes (docs/VLM.md, step 9): on, off, "
+                  "or auto (on when the camera's height, forward offset and pitch are known); without it, from "
+                  "the floor points alone")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   cmd->add_option("--vocabulary", a->vocabulary, "bag-of-words vocabulary for layer 2 and place recognition, or 'none'")
@@ -104,7 +111,12 @@ void AddSlamCommand(CLI::App& app, Action* action) {
             "--ground-motion-prior on needs the camera's place on the robot: --camera-height, "
             "--camera-forward and --camera-pitch (or a recording's options.yaml)");
       }
-      ApplyCameraMount(mount, a->ground_prior != "off", &o.front_end);
+      if (a->floor_scale == "on" && !mount_known) {
+        return Fail(
+            "--floor-scale on needs the camera's place on the robot: --camera-height, --camera-forward and "
+            "--camera-pitch, or a recording whose options.yaml gives them");
+      }
+      ApplyCameraMount(mount, a->ground_prior != "off", a->floor_scale != "off", &o.front_end);
       if (const std::string why = o.front_end.ground_motion.Check();
           o.front_end.ground_motion.enabled && !why.empty()) {
         return Fail("the camera's mount: " + why);

@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     so.progress = false;
     so.dataset_name = world;
     so.save_map = map.string();
-    if (auto m = tenax::RecordedCameraMount(rec)) tenax::ApplyCameraMount(*m, true, &so.front_end);
+    if (auto m = tenax::RecordedCameraMount(rec)) tenax::ApplyCameraMount(*m, true, true, &so.front_end);
     auto sm = tenax::RunSlam(**source, so, dir / "slam");
     if (!sm) {
       std::printf("%-10s error: %s\n", world.c_str(), sm.error().message.c_str());

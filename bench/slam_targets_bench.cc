@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
     tenax::SlamOptions o;
     o.progress = false;
     o.dataset_name = "sim:" + world;
-    tenax::ApplyCameraMount(tenax::MountOf(so.camera), true, &o.front_end);
+    tenax::ApplyCameraMount(tenax::MountOf(so.camera), true, true, &o.front_end);
     o.front_end.mode = mode;
     o.front_end.mapping_threads = threads;
     auto m = tenax::RunSlam(source, o, std::filesystem::path(out) / (world + tag));

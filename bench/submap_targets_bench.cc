@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     o.progress = false;
     o.dataset_name = name;
     o.front_end.mode = tenax::ExecutionMode::kPmc;
-    if (auto m = tenax::RecordedCameraMount(rec)) tenax::ApplyCameraMount(*m, true, &o.front_end);
+    if (auto m = tenax::RecordedCameraMount(rec)) tenax::ApplyCameraMount(*m, true, true, &o.front_end);
     auto m = tenax::RunSlam(**source, o, std::filesystem::path(out) / (rec.filename().string() + tag));
     if (!m) {
       std::printf("%-26s error: %s\n", name.c_str(), m.error().message.c_str());

@@ -206,6 +206,8 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
   const std::string slam = ReadText(dir / "slam" / "metrics.json");
   EXPECT_GE(MetricOf(slam, "map_keyframes"), 10) << slam;
   EXPECT_GE(MetricOf(slam, "completeness_evaluations"), 1) << slam;
+  // The recording's options.yaml gives the mount: the floor's motion measures keyframe baselines.
+  EXPECT_GE(MetricOf(slam, "floor_pairs_measured"), 1) << slam;
   for (const char* f : {"plots/completeness_grid.png", "plots/density_windows.png", "plots/grid_score.png"}) {
     EXPECT_TRUE(fs::exists(dir / "slam" / f)) << f;
   }
@@ -225,6 +227,9 @@ TEST(Cli, SavedMapRelocalisesImagesAndBadMapsFail) {
   // Without options.yaml the camera's mount is unknown: the ground motion prior cannot be asked for.
   EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "self").string() + " --ground-motion-prior on --out " +
                      (dir / "no_mount").string()),
+            1);
+  EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "self").string() + " --floor-scale on --out " +
+                     (dir / "no_mount_floor").string()),
             1);
   ASSERT_EQ(RunTenax("relocalize --map " + (dir / "map.tnx").string() + " --dataset tum:" + (dir / "self").string() +
                      " --diagnose --out " + (dir / "reloc").string()),

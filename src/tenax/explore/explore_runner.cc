@@ -87,6 +87,7 @@ std::vector<PlanCells> KeyframeLayers(const VisualMap& map) {
 ExploreOptions::ExploreOptions() {
   slam.front_end.mode = ExecutionMode::kPmc;
   slam.front_end.ground_motion.enabled = true;
+  slam.front_end.floor_scale = true;
 }
 
 Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) {
@@ -134,7 +135,8 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   so.progress = false;
   so.dataset_name = "explore " + o.world_name;
   so.save_map = (out / "map.tnx").string();
-  ApplyCameraMount(MountOf(sim_options.camera), o.slam.front_end.ground_motion.enabled, &so.front_end);
+  ApplyCameraMount(MountOf(sim_options.camera), o.slam.front_end.ground_motion.enabled, o.slam.front_end.floor_scale,
+                   &so.front_end);
   const int control_height =
       std::max(8, static_cast<int>(std::lround(static_cast<double>(camera.height) * o.control_width / camera.width)));
   // The segmenter runs once per frame: its mask goes to the VLM (metric scale from the floor) and,

@@ -217,13 +217,14 @@ CameraMount MountOf(const SimCameraOptions& camera) {
   return {camera.height_m, true, camera.forward_m, camera.pitch_deg};
 }
 
-void ApplyCameraMount(const CameraMount& mount, bool prior, FrontEndOptions* front_end) {
+void ApplyCameraMount(const CameraMount& mount, bool prior, bool floor_scale, FrontEndOptions* front_end) {
   front_end->camera_height_m = mount.height_m;
   GroundMotionPrior& g = front_end->ground_motion;
   g.enabled = prior && mount.has_pose && mount.height_m > 0;
   g.height_m = mount.height_m;
   g.forward_m = mount.forward_m;
   g.pitch_deg = mount.pitch_deg;
+  front_end->floor_scale = floor_scale && mount.has_pose && mount.height_m > 0;
 }
 
 Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const std::filesystem::path& out,
@@ -254,6 +255,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
                 {"vocabulary", vocabulary_path},
                 {"camera_height_m", o.front_end.camera_height_m},
                 {"ground_motion_prior", o.front_end.ground_motion.enabled},
+                {"floor_scale", o.front_end.floor_scale},
                 {"submaps", o.submaps},
                 {"loop_robustness", LoopRobustnessName(o.back_end.graph.loops)}});
   size_t constraints_seen = 0;
@@ -619,6 +621,13 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["metric"] = fe.metric();
   m["camera_height_m"] = o.front_end.camera_height_m;
   m["ground_motion_prior"] = o.front_end.ground_motion.enabled;
+  m["floor_scale"] = o.front_end.floor_scale;
+  if (o.front_end.floor_scale) {
+    m["floor_pairs_tried"] = st.floor_pairs_tried;
+    m["floor_pairs_measured"] = st.floor_pairs_measured;
+    m["scale_checks_from_floor_motion"] = st.scale_checks_from_floor_motion;
+    m["floor_scale_ms_mean"] = st.floor_pairs_tried > 0 ? st.floor_scale_ms_total / st.floor_pairs_tried : 0.0;
+  }
   if (o.front_end.ground_motion.enabled) {
     m["camera_forward_m"] = o.front_end.ground_motion.forward_m;
     m["camera_pitch_deg"] = o.front_end.ground_motion.pitch_deg;

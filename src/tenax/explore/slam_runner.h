@@ -87,7 +87,8 @@ std::optional<CameraMount> RecordedCameraMount(const std::filesystem::path& data
 // The simulated robot's camera mount.
 CameraMount MountOf(const SimCameraOptions& camera);
 // The mount in the front-end's options: its height (the metric scale from the floor) and, when
-// its pose is known too, the ground motion prior (enabled unless `prior` is false).
-void ApplyCameraMount(const CameraMount& mount, bool prior, FrontEndOptions* front_end);
+// its pose is known too, the ground motion prior (enabled unless `prior` is false) and the scale
+// from the floor's motion (unless `floor_scale` is false).
+void ApplyCameraMount(const CameraMount& mount, bool prior, bool floor_scale, FrontEndOptions* front_end);
 
 }  // namespace tenax

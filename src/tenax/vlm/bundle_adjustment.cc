@@ -43,6 +43,26 @@ struct GroundMotionCost {
   Eigen::Vector4d w_;
 };
 
+// A metric length between two camera centres (c = -R^T t), divided by its standard deviation.
+struct BaselineCost {
+  BaselineCost(double length, double sigma) : length_(length), sigma_(sigma) {}
+  template <typename T>
+  bool operator()(const T* q_a, const T* t_a, const T* q_b, const T* t_b, T* r) const {
+    auto centre = [](const T* q, const T* t, T* c) {
+      const T q_inverse[4] = {q[3], -q[0], -q[1], -q[2]};  // (w, x, y, z) of R^T
+      const T minus_t[3] = {-t[0], -t[1], -t[2]};
+      ceres::QuaternionRotatePoint(q_inverse, minus_t, c);
+    };
+    T c_a[3], c_b[3];
+    centre(q_a, t_a, c_a);
+    centre(q_b, t_b, c_b);
+    const T dx = c_b[0] - c_a[0], dy = c_b[1] - c_a[1], dz = c_b[2] - c_a[2];
+    r[0] = (ceres::sqrt(dx * dx + dy * dy + dz * dz + T(1e-18)) - T(length_)) / T(sigma_);
+    return true;
+  }
+  double length_, sigma_;
+};
+
 // Beyond this many standard deviations the prior's pull stops growing (a pose that was wrong
 // does not drag its neighbour along).
 constexpr double kPriorHuberSigmas = 3.0;
@@ -83,6 +103,12 @@ BaStats SolveBundleAdjustment(BaProblem* pb, const BaOptions& o) {
       problem.AddResidualBlock(cost, new ceres::HuberLoss(kPriorHuberSigmas), q[m.pose_a].data(), t[m.pose_a].data(),
                                q[m.pose_b].data(), t[m.pose_b].data());
     }
+  }
+  for (const auto& b : pb->baselines) {
+    if (!(b.sigma > 0) || b.pose_a == b.pose_b) continue;
+    auto* cost = new ceres::AutoDiffCostFunction<BaselineCost, 1, 4, 3, 4, 3>(new BaselineCost(b.length, b.sigma));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(kPriorHuberSigmas), q[b.pose_a].data(), t[b.pose_a].data(),
+                             q[b.pose_b].data(), t[b.pose_b].data());
   }
   for (size_t i = 0; i < n_pose; ++i) {
     if (!problem.HasParameterBlock(q[i].data())) continue;

@@ -51,6 +51,13 @@ struct BaProblem {
   std::vector<MotionPair> motion_pairs;
   GroundMotionPrior ground;
   bool metric = false;
+  // Measured lengths between two poses' camera centres, in the poses' units, each with its
+  // standard deviation (the floor's motion between keyframes: floor_scale.h). Huber beyond 3 sigma.
+  struct Baseline {
+    int pose_a = 0, pose_b = 0;
+    double length = 0.0, sigma = 0.0;
+  };
+  std::vector<Baseline> baselines;
 };
 
 // The previous frame's pose for a motion-only refinement under the ground motion prior.

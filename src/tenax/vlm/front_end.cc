@@ -140,6 +140,52 @@ void FrontEnd::Reset() {
   refused_correction_.reset();
   have_reference_ = false;
   keyframes_since_scale_ = 0;
+  floor_baseline_m_.clear();
+  last_floor_view_ = FloorView{};
+  last_floor_view_keyframe_ = -1;
+}
+
+bool FrontEnd::FloorScaleUsable() const { return o_.floor_scale && o_.camera_height_m > 0; }
+
+void FrontEnd::NoteFloorView(int keyframe, int previous, FloorView view) {
+  const auto t0 = Clock::now();
+  const Keyframe* a = map_.keyframe(previous);
+  const Keyframe* b = map_.keyframe(keyframe);
+  if (a && b && previous == last_floor_view_keyframe_ && !view.empty()) {
+    ++stats_.floor_pairs_tried;
+    // The floor's normal in the camera: the base's down axis, through the mount.
+    const Eigen::Vector3d n_A = o_.ground_motion.T_B_C().R().transpose() * Eigen::Vector3d(0, 0, -1);
+    const SE3 T_B_A = b->T_C_W * a->T_C_W.Inverse();
+    auto fit =
+        EstimateFloorBaseline(last_floor_view_, view, camera_, T_B_A, n_A, o_.camera_height_m, o_.floor_scale_options);
+    if (fit) {
+      ++stats_.floor_pairs_measured;
+      floor_baseline_m_[keyframe] = {previous, fit->baseline_m};
+    }
+  }
+  last_floor_view_ = std::move(view);
+  last_floor_view_keyframe_ = keyframe;
+  // Only the latest pairs are ever looked at.
+  while (floor_baseline_m_.size() > static_cast<size_t>(4 * o_.scale_keyframes))
+    floor_baseline_m_.erase(floor_baseline_m_.begin());
+  stats_.floor_scale_ms_total += Ms(t0, Clock::now());
+}
+
+std::optional<std::pair<double, int>> FrontEnd::FloorMotionScale(const std::vector<int>& keyframes) const {
+  const std::set<int> in(keyframes.begin(), keyframes.end());
+  std::vector<double> ratios;
+  for (int k : keyframes) {
+    auto it = floor_baseline_m_.find(k);
+    if (it == floor_baseline_m_.end() || !in.count(it->second.first)) continue;
+    const Keyframe* a = map_.keyframe(it->second.first);
+    const Keyframe* b = map_.keyframe(k);
+    if (!a || !b) continue;
+    const double map_baseline = (b->T_C_W.Inverse().translation() - a->T_C_W.Inverse().translation()).norm();
+    if (map_baseline > 0) ratios.push_back(it->second.second / map_baseline);
+  }
+  if (static_cast<int>(ratios.size()) < std::max(1, o_.floor_scale_min_pairs)) return std::nullopt;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return std::make_pair(ratios[ratios.size() / 2], static_cast<int>(ratios.size()));
 }
 
 void FrontEnd::TrackKlt(const std::vector<cv::Mat>& pyr, const cv::Mat& gray, StageTimes* times) {
@@ -205,6 +251,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
       ++ref_frames_ > o_.init_max_frames) {
     StartInitialization(gray, t);
     ref_mask_ = mask.empty() ? cv::Mat() : mask.clone();
+    ref_floor_view_ = FloorScaleUsable() ? PrepareFloorView(gray, mask, o_.floor_scale_options) : FloorView{};
     r.reason = "new initialisation reference (" + std::to_string(tracks_.size()) + " features)";
     r.times.init_ms = Ms(t0, Clock::now());
     return r;
@@ -245,6 +292,14 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   k1.t = t;
   k1.T_C_W = init->T_C1_C0;
   const int id1 = map_.AddKeyframe(std::move(k1));
+  floor_baseline_m_.clear();
+  last_floor_view_keyframe_ = -1;
+  if (!ref_floor_view_.empty()) {
+    last_floor_view_ = std::move(ref_floor_view_);
+    last_floor_view_keyframe_ = id0;
+    ref_floor_view_ = FloorView{};
+  }
+  if (FloorScaleUsable()) NoteFloorView(id1, id0, PrepareFloorView(gray, mask, o_.floor_scale_options));
   std::vector<FeatureTrack> kept;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     if (!init->good[i]) continue;
@@ -731,6 +786,8 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   kf.features = std::move(features);
   kf.point_of_feature.assign(kf.features.keypoints.size(), -1);
   const int id = map_.AddKeyframe(std::move(kf));
+  if (FloorScaleUsable() && !mask.empty())
+    NoteFloorView(id, last_kf, PrepareFloorView(gray, mask, o_.floor_scale_options));
   Keyframe* k = map_.keyframe(id);
   const SE3 T_C_W = k->T_C_W;
   const Eigen::Vector3d c_now = T_C_W.Inverse().translation();
@@ -907,6 +964,17 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
       const auto before = std::prev(it);
       const int a = add_pose(before->first, in_window.count(before->first) == 0 || before->first == first_kf);
       pb.motion_pairs.push_back({a, pose_index.at(k), it->second.t - before->second.t});
+    }
+  }
+  if (metric_ && FloorScaleUsable() && o_.floor_baseline_sigma > 0) {
+    // The floor's metric baselines between window keyframes and their predecessors hold the
+    // window's scale where its points cannot (a young map facing a wall shrinks: session 17).
+    for (int k : window) {
+      auto it = floor_baseline_m_.find(k);
+      if (it == floor_baseline_m_.end() || !map_.keyframe(it->second.first)) continue;
+      const int before = it->second.first;
+      const int a = add_pose(before, in_window.count(before) == 0 || before == first_kf);
+      pb.baselines.push_back({a, pose_index.at(k), it->second.second, o_.floor_baseline_sigma * it->second.second});
     }
   }
   if (kfs.size() == 2) {
@@ -1254,7 +1322,17 @@ bool FrontEnd::UpdateScale() {
     if (p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
   }
   for (int k : recent) centres.push_back(map_.keyframe(k)->T_C_W.Inverse().translation());
-  auto s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
+  Result<GroundScale> s = Error{""};
+  if (auto floor = FloorScaleUsable() ? FloorMotionScale(recent) : std::nullopt) {
+    GroundScale g;
+    g.scale = floor->first;
+    g.height_map = o_.camera_height_m / floor->first;
+    g.inliers = floor->second;
+    s = g;
+    ++stats_.scale_checks_from_floor_motion;
+  } else {
+    s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
+  }
   if (!s) return false;
   std::vector<int> renewed;  // keyframes whose snapshots must be seen in the new units
   if (!metric_) {

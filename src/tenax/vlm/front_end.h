@@ -35,6 +35,7 @@
 #include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/epipolar_search.h"
 #include "tenax/vlm/features.h"
+#include "tenax/vlm/floor_scale.h"
 #include "tenax/vlm/ground_motion_prior.h"
 #include "tenax/vlm/keyframe_database.h"
 #include "tenax/vlm/map.h"
@@ -130,6 +131,19 @@ struct FrontEndOptions {
   // ground robot is known): each frame's motion-only refinement is tied to the previous frame's
   // pose, and the local bundle adjustment ties each keyframe's tilt to the one before it.
   GroundMotionPrior ground_motion;
+  // The scale from the floor's image motion (floor_scale.h), when the camera's mount is known
+  // (ground_motion's forward_m, height_m and pitch_deg give the floor's normal; camera_height_m and
+  // the masks are needed too): each keyframe's floor is aligned with the one before it, which
+  // gives their baseline in metres. A scale check takes the median of baseline / map baseline
+  // over the pairs among its keyframes when at least floor_scale_min_pairs were measured, and
+  // the plane of the floor points otherwise. Floor points are few on a bare floor (a corridor's
+  // wood: 0-31 per 10 keyframes, docs/BENCHMARKS.md session 16); its image moves all the same.
+  bool floor_scale = false;
+  int floor_scale_min_pairs = 3;
+  // Once the map is metric, the local bundle adjustment holds each measured baseline with this
+  // relative standard deviation (0: it does not).
+  double floor_baseline_sigma = 0.05;
+  FloorScaleOptions floor_scale_options;
   int min_ground_points = 40;
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
@@ -201,6 +215,9 @@ struct FrontEndStats {
   int rescales = 0;
   int scale_checks_without_translation = 0;  // skipped: the keyframes had hardly moved
   int scale_checks_implausible = 0;          // skipped: the correction was too large
+  int floor_pairs_tried = 0, floor_pairs_measured = 0;  // keyframe pairs aligned on the floor (floor_scale)
+  int scale_checks_from_floor_motion = 0;               // checks that measured the scale from the floor's motion
+  double floor_scale_ms_total = 0.0;
   double last_scale_factor = 1.0;
 };
 
@@ -281,6 +298,12 @@ class FrontEnd {
   // New points from the keyframe's free keypoints and its covisible keyframes' (see
   // triangulation_neighbours); returns how many.
   int TriangulateWithNeighbours(Keyframe* kf, const cv::Mat& mask);
+  // floor_scale: aligns a new keyframe's floor with its predecessor's and keeps the baseline.
+  bool FloorScaleUsable() const;
+  void NoteFloorView(int keyframe, int previous, FloorView view);
+  // floor_scale: the median of metric / map baseline over the measured pairs among `keyframes`
+  // (both of a pair in it), with how many; empty below floor_scale_min_pairs.
+  std::optional<std::pair<double, int>> FloorMotionScale(const std::vector<int>& keyframes) const;
   // The pyramid level at which a point `distance` away is seen (ORB-SLAM's PredictScale: the level
   // it was made at + log(d_made / distance) / log(scale factor)); unclamped.
   double PredictedLevel(const MapPoint& point, double distance) const;
@@ -356,6 +379,12 @@ class FrontEnd {
   int ref_frames_ = 0;
   Features ref_features_;
   cv::Mat ref_mask_;
+  FloorView ref_floor_view_;  // floor_scale: the initialisation reference's floor
+  // floor_scale: the latest keyframe's floor, and each keyframe's metric baseline from the one
+  // before it (keyframe -> (predecessor, metres)).
+  FloorView last_floor_view_;
+  int last_floor_view_keyframe_ = -1;
+  std::map<int, std::pair<int, double>> floor_baseline_m_;
   // Motion model.
   SE3 T_C_W_last_, velocity_;  // velocity_ = T_C_W_last * T_C_W_before^-1
   double t_last_pose_ = 0.0;   // the time of T_C_W_last_
