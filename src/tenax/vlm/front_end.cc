@@ -147,8 +147,9 @@ void FrontEnd::Reset() {
 
 bool FrontEnd::FloorScaleUsable() const { return o_.floor_scale && o_.camera_height_m > 0; }
 
-void FrontEnd::NoteFloorView(int keyframe, int previous, FloorView view) {
+void FrontEnd::NoteFloorView(int keyframe, int previous, const cv::Mat& gray, const cv::Mat& mask) {
   const auto t0 = Clock::now();
+  FloorView view = PrepareFloorView(gray, mask, o_.floor_scale_options);
   const Keyframe* a = map_.keyframe(previous);
   const Keyframe* b = map_.keyframe(keyframe);
   if (a && b && previous == last_floor_view_keyframe_ && !view.empty()) {
@@ -299,7 +300,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
     last_floor_view_keyframe_ = id0;
     ref_floor_view_ = FloorView{};
   }
-  if (FloorScaleUsable()) NoteFloorView(id1, id0, PrepareFloorView(gray, mask, o_.floor_scale_options));
+  if (FloorScaleUsable()) NoteFloorView(id1, id0, gray, mask);
   std::vector<FeatureTrack> kept;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     if (!init->good[i]) continue;
@@ -786,8 +787,7 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   kf.features = std::move(features);
   kf.point_of_feature.assign(kf.features.keypoints.size(), -1);
   const int id = map_.AddKeyframe(std::move(kf));
-  if (FloorScaleUsable() && !mask.empty())
-    NoteFloorView(id, last_kf, PrepareFloorView(gray, mask, o_.floor_scale_options));
+  if (FloorScaleUsable() && !mask.empty()) NoteFloorView(id, last_kf, gray, mask);
   Keyframe* k = map_.keyframe(id);
   const SE3 T_C_W = k->T_C_W;
   const Eigen::Vector3d c_now = T_C_W.Inverse().translation();
@@ -968,7 +968,8 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
   }
   if (metric_ && FloorScaleUsable() && o_.floor_baseline_sigma > 0) {
     // The floor's metric baselines between window keyframes and their predecessors hold the
-    // window's scale where its points cannot (a young map facing a wall shrinks: session 17).
+    // window's scale where its points cannot (facing a bare wall it collapses between scale
+    // checks: docs/BENCHMARKS.md, session 17).
     for (int k : window) {
       auto it = floor_baseline_m_.find(k);
       if (it == floor_baseline_m_.end() || !map_.keyframe(it->second.first)) continue;
@@ -1322,17 +1323,17 @@ bool FrontEnd::UpdateScale() {
     if (p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
   }
   for (int k : recent) centres.push_back(map_.keyframe(k)->T_C_W.Inverse().translation());
-  Result<GroundScale> s = Error{""};
-  if (auto floor = FloorScaleUsable() ? FloorMotionScale(recent) : std::nullopt) {
+  // The floor's motion when enough pairs measured it, else the floor points' plane.
+  const auto floor = FloorScaleUsable() ? FloorMotionScale(recent) : std::nullopt;
+  Result<GroundScale> s = [&]() -> Result<GroundScale> {
+    if (!floor) return EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
     GroundScale g;
     g.scale = floor->first;
     g.height_map = o_.camera_height_m / floor->first;
     g.inliers = floor->second;
-    s = g;
-    ++stats_.scale_checks_from_floor_motion;
-  } else {
-    s = EstimateGroundScale(ground, centres, o_.camera_height_m, o_.min_ground_points);
-  }
+    return g;
+  }();
+  if (floor) ++stats_.scale_checks_from_floor_motion;
   if (!s) return false;
   std::vector<int> renewed;  // keyframes whose snapshots must be seen in the new units
   if (!metric_) {

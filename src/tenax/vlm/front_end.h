@@ -217,7 +217,7 @@ struct FrontEndStats {
   int scale_checks_implausible = 0;          // skipped: the correction was too large
   int floor_pairs_tried = 0, floor_pairs_measured = 0;  // keyframe pairs aligned on the floor (floor_scale)
   int scale_checks_from_floor_motion = 0;               // checks that measured the scale from the floor's motion
-  double floor_scale_ms_total = 0.0;
+  double floor_scale_ms_total = 0.0;  // preparing the keyframes' floors and aligning the pairs
   double last_scale_factor = 1.0;
 };
 
@@ -300,7 +300,7 @@ class FrontEnd {
   int TriangulateWithNeighbours(Keyframe* kf, const cv::Mat& mask);
   // floor_scale: aligns a new keyframe's floor with its predecessor's and keeps the baseline.
   bool FloorScaleUsable() const;
-  void NoteFloorView(int keyframe, int previous, FloorView view);
+  void NoteFloorView(int keyframe, int previous, const cv::Mat& gray, const cv::Mat& mask);
   // floor_scale: the median of metric / map baseline over the measured pairs among `keyframes`
   // (both of a pair in it), with how many; empty below floor_scale_min_pairs.
   std::optional<std::pair<double, int>> FloorMotionScale(const std::vector<int>& keyframes) const;
