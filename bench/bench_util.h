@@ -1,7 +1,9 @@
 #pragma once
-// Small helpers the episode benchmarks share: comma-separated lists from the command line and
-// numbers read from a run's metrics (-1 when absent or null, printed as "not measured").
+// Small helpers the benchmarks share: comma-separated lists from the command line, numbers read
+// from a run's metrics (-1 when absent or null, printed as "not measured"), and quantiles.
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +23,14 @@ inline std::vector<std::string> Split(const std::string& s) {
 
 inline double Num(const nlohmann::json& m, const char* k) {
   return m.contains(k) && m[k].is_number() ? m[k].get<double>() : -1.0;
+}
+
+// The q-quantile (0..1, the lower of two middles) of the values; NaN when there are none.
+inline double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
 }
 
 }  // namespace tenax::bench

@@ -17,7 +17,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
 #include <Eigen/Geometry>
+#include "bench_util.h"
 
 #include "tenax/explore/slam_runner.h"
 #include "tenax/io/frame_source.h"
@@ -26,12 +28,7 @@
 
 namespace {
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
-}
+using tenax::bench::Quantile;
 
 // A rotation by `deg` degrees about a random axis.
 Eigen::Matrix3d RandomTurn(std::mt19937_64* rng, double deg) {
@@ -70,8 +67,7 @@ int main(int argc, char** argv) {
   prior.forward_m = mount->forward_m;
   prior.height_m = mount->height_m;
   prior.pitch_deg = mount->pitch_deg;
-  // The floor's normal in the camera: the base's down axis.
-  const Eigen::Vector3d n_C_true = prior.T_B_C().R().transpose() * Eigen::Vector3d(0, 0, -1);
+  const Eigen::Vector3d n_C_true = prior.FloorNormalInCamera();
 
   auto source = tenax::OpenDataset("tum:" + dataset, std::nullopt);
   if (!source) {
@@ -81,7 +77,6 @@ int main(int argc, char** argv) {
   const tenax::PinholeCamera camera = (*source)->camera();
   const tenax::FloorScaleOptions options;
   struct Kept {
-    int index;
     tenax::SE3 T_W_C;
     tenax::FloorView view;
   };
@@ -101,7 +96,7 @@ int main(int argc, char** argv) {
     if (!f.T_W_C || f.ground_mask.empty()) continue;
     const bool starts = f.index % every == 0, ends = f.index >= gap && (f.index - gap) % every == 0;
     if (!starts && !ends) continue;
-    kept[f.index] = {f.index, *f.T_W_C, tenax::PrepareFloorView(f.image, f.ground_mask, options)};
+    kept[f.index] = {*f.T_W_C, tenax::PrepareFloorView(f.image, f.ground_mask, options)};
     if (!ends || !kept.count(f.index - gap)) continue;
     const Kept& a = kept.at(f.index - gap);
     const Kept& b = kept.at(f.index);
@@ -119,6 +114,7 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d n_C =
         normal_noise_deg > 0 ? Eigen::Vector3d(RandomTurn(&rng, normal_noise_deg) * n_C_true) : n_C_true;
     const auto t0 = std::chrono::steady_clock::now();
+    // The translation in an arbitrary map unit (x 7.3): only its direction is used.
     auto fit =
         tenax::EstimateFloorBaseline(a.view, b.view, camera, tenax::SE3(R, t * 7.3), n_C, mount->height_m, options);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

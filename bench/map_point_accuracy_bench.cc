@@ -19,6 +19,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench_util.h"
+
 #include "tenax/geometry/alignment.h"
 #include "tenax/io/frame_source.h"
 #include "tenax/vlm/map_file.h"
@@ -27,12 +29,7 @@
 
 namespace {
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
-}
+using tenax::bench::Quantile;
 
 // The rendered depth at a feature's pixel (nearest), or 0 outside the image or where there is none.
 float TrueDepthAt(const cv::Mat& depth_m, const cv::Point2f& px) {

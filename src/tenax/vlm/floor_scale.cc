@@ -15,15 +15,6 @@ struct Sample {
   float u, v, value;
 };
 
-struct Level {
-  const cv::Mat* image_a;
-  const cv::Mat* floor_a;
-  const cv::Mat* image_b;
-  const cv::Mat* floor_b;
-  double factor;
-  int stride;
-};
-
 // The intrinsics at a level whose pixels are `f` full-resolution pixels (centres of pixels kept).
 Eigen::Matrix3d LevelK(const PinholeCamera& c, double f) {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
@@ -144,7 +135,7 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
   for (double len = o.min_baseline_m; len <= o.max_baseline_m; len *= 1.0 + o.coarse_step) {
     lengths.push_back(len);
     const Score s = Compare(coarse, b.coarse, b.floor_coarse, homography(a.coarse_factor, len));
-    scores.push_back(s.pixels * 4 >= o.min_pixels ? s.zncc : -1.0);
+    scores.push_back(s.pixels * 4 >= o.min_pixels ? s.zncc : -1.0);  // half the width: a quarter of the pixels
   }
   const size_t best = static_cast<size_t>(std::max_element(scores.begin(), scores.end()) - scores.begin());
   if (scores[best] <= -1.0) return Error{"floor scale: the floors do not overlap"};

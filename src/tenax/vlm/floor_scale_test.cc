@@ -76,7 +76,7 @@ Eigen::Vector3d MountNormal() {
   GroundMotionPrior g;
   g.height_m = kHeight;
   g.pitch_deg = kPitchDeg;
-  return g.T_B_C().R().transpose() * Eigen::Vector3d(0, 0, -1);
+  return g.FloorNormalInCamera();
 }
 
 TEST(FloorScale, TheMountGivesTheFloorNormalInTheCamera) {

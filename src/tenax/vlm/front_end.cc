@@ -140,7 +140,7 @@ void FrontEnd::Reset() {
   refused_correction_.reset();
   have_reference_ = false;
   keyframes_since_scale_ = 0;
-  floor_baseline_m_.clear();
+  floor_pairs_.clear();
   last_floor_view_ = FloorView{};
   last_floor_view_keyframe_ = -1;
 }
@@ -154,21 +154,19 @@ void FrontEnd::NoteFloorView(int keyframe, int previous, const cv::Mat& gray, co
   const Keyframe* b = map_.keyframe(keyframe);
   if (a && b && previous == last_floor_view_keyframe_ && !view.empty()) {
     ++stats_.floor_pairs_tried;
-    // The floor's normal in the camera: the base's down axis, through the mount.
-    const Eigen::Vector3d n_A = o_.ground_motion.T_B_C().R().transpose() * Eigen::Vector3d(0, 0, -1);
+    const Eigen::Vector3d n_A = o_.ground_motion.FloorNormalInCamera();
     const SE3 T_B_A = b->T_C_W * a->T_C_W.Inverse();
     auto fit =
         EstimateFloorBaseline(last_floor_view_, view, camera_, T_B_A, n_A, o_.camera_height_m, o_.floor_scale_options);
     if (fit) {
       ++stats_.floor_pairs_measured;
-      floor_baseline_m_[keyframe] = {previous, fit->baseline_m};
+      floor_pairs_[keyframe] = {previous, fit->baseline_m};
     }
   }
   last_floor_view_ = std::move(view);
   last_floor_view_keyframe_ = keyframe;
   // Only the latest pairs are ever looked at.
-  while (floor_baseline_m_.size() > static_cast<size_t>(4 * o_.scale_keyframes))
-    floor_baseline_m_.erase(floor_baseline_m_.begin());
+  while (floor_pairs_.size() > static_cast<size_t>(4 * o_.scale_keyframes)) floor_pairs_.erase(floor_pairs_.begin());
   stats_.floor_scale_ms_total += Ms(t0, Clock::now());
 }
 
@@ -176,13 +174,13 @@ std::optional<std::pair<double, int>> FrontEnd::FloorMotionScale(const std::vect
   const std::set<int> in(keyframes.begin(), keyframes.end());
   std::vector<double> ratios;
   for (int k : keyframes) {
-    auto it = floor_baseline_m_.find(k);
-    if (it == floor_baseline_m_.end() || !in.count(it->second.first)) continue;
-    const Keyframe* a = map_.keyframe(it->second.first);
+    auto it = floor_pairs_.find(k);
+    if (it == floor_pairs_.end() || !in.count(it->second.from)) continue;
+    const Keyframe* a = map_.keyframe(it->second.from);
     const Keyframe* b = map_.keyframe(k);
     if (!a || !b) continue;
     const double map_baseline = (b->T_C_W.Inverse().translation() - a->T_C_W.Inverse().translation()).norm();
-    if (map_baseline > 0) ratios.push_back(it->second.second / map_baseline);
+    if (map_baseline > 0) ratios.push_back(it->second.baseline_m / map_baseline);
   }
   if (static_cast<int>(ratios.size()) < std::max(1, o_.floor_scale_min_pairs)) return std::nullopt;
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
@@ -293,7 +291,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   k1.t = t;
   k1.T_C_W = init->T_C1_C0;
   const int id1 = map_.AddKeyframe(std::move(k1));
-  floor_baseline_m_.clear();
+  floor_pairs_.clear();
   last_floor_view_keyframe_ = -1;
   if (!ref_floor_view_.empty()) {
     last_floor_view_ = std::move(ref_floor_view_);
@@ -971,11 +969,12 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
     // window's scale where its points cannot (facing a bare wall it collapses between scale
     // checks: docs/BENCHMARKS.md, session 17).
     for (int k : window) {
-      auto it = floor_baseline_m_.find(k);
-      if (it == floor_baseline_m_.end() || !map_.keyframe(it->second.first)) continue;
-      const int before = it->second.first;
+      auto it = floor_pairs_.find(k);
+      if (it == floor_pairs_.end() || !map_.keyframe(it->second.from)) continue;
+      const int before = it->second.from;
+      const double length = it->second.baseline_m;
       const int a = add_pose(before, in_window.count(before) == 0 || before == first_kf);
-      pb.baselines.push_back({a, pose_index.at(k), it->second.second, o_.floor_baseline_sigma * it->second.second});
+      pb.baselines.push_back({a, pose_index.at(k), length, o_.floor_baseline_sigma * length});
     }
   }
   if (kfs.size() == 2) {

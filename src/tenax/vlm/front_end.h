@@ -381,10 +381,14 @@ class FrontEnd {
   cv::Mat ref_mask_;
   FloorView ref_floor_view_;  // floor_scale: the initialisation reference's floor
   // floor_scale: the latest keyframe's floor, and each keyframe's metric baseline from the one
-  // before it (keyframe -> (predecessor, metres)).
+  // before it (keyed by the later keyframe).
   FloorView last_floor_view_;
   int last_floor_view_keyframe_ = -1;
-  std::map<int, std::pair<int, double>> floor_baseline_m_;
+  struct FloorPair {
+    int from = -1;  // the predecessor
+    double baseline_m = 0.0;
+  };
+  std::map<int, FloorPair> floor_pairs_;
   // Motion model.
   SE3 T_C_W_last_, velocity_;  // velocity_ = T_C_W_last * T_C_W_before^-1
   double t_last_pose_ = 0.0;   // the time of T_C_W_last_

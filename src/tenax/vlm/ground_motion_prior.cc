@@ -18,6 +18,10 @@ SE3 GroundMotionPrior::T_B_C() const {
   return SE3(R_B_C, Eigen::Vector3d(forward_m, 0, height_m));
 }
 
+Eigen::Vector3d GroundMotionPrior::FloorNormalInCamera() const {
+  return T_B_C().R().transpose() * Eigen::Vector3d(0, 0, -1);
+}
+
 Eigen::Vector4d GroundMotionPrior::Weights(double dt, bool metric) const {
   // Repeated or reordered timestamps never give an infinite weight.
   const double ratio = std::max(dt, 1.0 / 120.0) / reference_s;

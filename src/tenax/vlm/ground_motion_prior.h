@@ -45,6 +45,9 @@ struct GroundMotionPrior {
 
   // The camera's pose in the base frame.
   SE3 T_B_C() const;
+  // The floor's unit normal in the camera, pointing from the camera down to the floor (the base's
+  // down axis): what the floor's homography needs (floor_scale.h).
+  Eigen::Vector3d FloorNormalInCamera() const;
   // 1 / sigma for (roll, pitch, rise, slide) of two poses dt apart; rise and slide are 0 unless
   // `metric` (the map's units are metres).
   Eigen::Vector4d Weights(double dt, bool metric) const;
