@@ -141,33 +141,48 @@ void FrontEnd::Reset() {
   have_reference_ = false;
   keyframes_since_scale_ = 0;
   floor_pairs_.clear();
-  last_floor_view_ = FloorView{};
+  last_floor_view_.reset();
   last_floor_view_keyframe_ = -1;
 }
 
 bool FrontEnd::FloorScaleUsable() const { return o_.floor_scale && o_.camera_height_m > 0; }
 
-void FrontEnd::NoteFloorView(int keyframe, int previous, const cv::Mat& gray, const cv::Mat& mask) {
-  const auto t0 = Clock::now();
-  FloorView view = PrepareFloorView(gray, mask, o_.floor_scale_options);
+FrontEnd::MappingJob::FloorTask FrontEnd::FloorTaskFor(int keyframe, int previous, const cv::Mat& gray,
+                                                       const cv::Mat& mask) const {
+  MappingJob::FloorTask task;
+  task.from = previous;
+  task.to = keyframe;
+  task.gray = gray.clone();
+  task.mask = mask.clone();
   const Keyframe* a = map_.keyframe(previous);
   const Keyframe* b = map_.keyframe(keyframe);
-  if (a && b && previous == last_floor_view_keyframe_ && !view.empty()) {
-    ++stats_.floor_pairs_tried;
-    const Eigen::Vector3d n_A = o_.ground_motion.FloorNormalInCamera();
-    const SE3 T_B_A = b->T_C_W * a->T_C_W.Inverse();
-    auto fit =
-        EstimateFloorBaseline(last_floor_view_, view, camera_, T_B_A, n_A, o_.camera_height_m, o_.floor_scale_options);
+  if (a && b && previous == last_floor_view_keyframe_ && last_floor_view_ && !last_floor_view_->empty()) {
+    task.previous = last_floor_view_;
+    task.T_B_A = b->T_C_W * a->T_C_W.Inverse();
+  }
+  return task;
+}
+
+void FrontEnd::RunFloorTask(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& o) {
+  MappingJob::FloorTask& f = *job->floor;
+  const auto t0 = Clock::now();
+  auto view = std::make_shared<const FloorView>(PrepareFloorView(f.gray, f.mask, o.floor_scale_options));
+  if (f.previous && !view->empty()) {
+    f.tried = true;
+    auto fit = EstimateFloorBaseline(*f.previous, *view, camera, f.T_B_A, o.ground_motion.FloorNormalInCamera(),
+                                     o.camera_height_m, o.floor_scale_options);
     if (fit) {
-      ++stats_.floor_pairs_measured;
-      floor_pairs_[keyframe] = {previous, fit->baseline_m};
+      f.baseline_m = fit->baseline_m;
+      if (f.ba_pair) {
+        job->ba.baselines.push_back(
+            {f.ba_pair->first, f.ba_pair->second, fit->baseline_m, o.floor_baseline_sigma * fit->baseline_m});
+      }
     }
   }
-  last_floor_view_ = std::move(view);
-  last_floor_view_keyframe_ = keyframe;
-  // Only the latest pairs are ever looked at.
-  while (floor_pairs_.size() > static_cast<size_t>(4 * o_.scale_keyframes)) floor_pairs_.erase(floor_pairs_.begin());
-  stats_.floor_scale_ms_total += Ms(t0, Clock::now());
+  f.view = std::move(view);
+  f.gray.release();
+  f.mask.release();
+  f.ms = Ms(t0, Clock::now());
 }
 
 std::optional<std::pair<double, int>> FrontEnd::FloorMotionScale(const std::vector<int>& keyframes) const {
@@ -292,13 +307,15 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   k1.T_C_W = init->T_C1_C0;
   const int id1 = map_.AddKeyframe(std::move(k1));
   floor_pairs_.clear();
+  last_floor_view_.reset();
   last_floor_view_keyframe_ = -1;
   if (!ref_floor_view_.empty()) {
-    last_floor_view_ = std::move(ref_floor_view_);
+    last_floor_view_ = std::make_shared<const FloorView>(std::move(ref_floor_view_));
     last_floor_view_keyframe_ = id0;
     ref_floor_view_ = FloorView{};
   }
-  if (FloorScaleUsable()) NoteFloorView(id1, id0, gray, mask);
+  std::optional<MappingJob::FloorTask> floor;
+  if (FloorScaleUsable()) floor = FloorTaskFor(id1, id0, gray, mask);
   std::vector<FeatureTrack> kept;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     if (!init->good[i]) continue;
@@ -330,7 +347,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   std::vector<std::shared_ptr<const KeyframeView>> refs = EnterKeyframe(id1, id0, std::move(bow1));
   if (vocabulary_) places_.Add(id0, vocabulary_->Transform(map_.keyframe(id0)->features.descriptors));
   r.references = static_cast<int>(refs.size()) - 1;
-  LaunchMappingJob(PrepareMappingJob(id1, std::move(refs), true), &r.times);
+  LaunchMappingJob(PrepareMappingJob(id1, std::move(refs), true, std::move(floor)), &r.times);
   CollectMappingJob(false, &r.times);
   T_C_W_last_ = map_.keyframe(id1)->T_C_W;
   t_last_pose_ = t;
@@ -785,7 +802,8 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   kf.features = std::move(features);
   kf.point_of_feature.assign(kf.features.keypoints.size(), -1);
   const int id = map_.AddKeyframe(std::move(kf));
-  if (FloorScaleUsable() && !mask.empty()) NoteFloorView(id, last_kf, gray, mask);
+  std::optional<MappingJob::FloorTask> floor;
+  if (FloorScaleUsable() && !mask.empty()) floor = FloorTaskFor(id, last_kf, gray, mask);
   Keyframe* k = map_.keyframe(id);
   const SE3 T_C_W = k->T_C_W;
   const Eigen::Vector3d c_now = T_C_W.Inverse().translation();
@@ -834,7 +852,7 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   const bool sequential = view(last_kf) != nullptr;
   std::vector<std::shared_ptr<const KeyframeView>> refs = EnterKeyframe(id, last_kf, std::move(bow));
   r->references = static_cast<int>(refs.size()) - (sequential ? 1 : 0);
-  auto job = PrepareMappingJob(id, std::move(refs), sequential);
+  auto job = PrepareMappingJob(id, std::move(refs), sequential, std::move(floor));
   r->times.keyframe_ms = Ms(t0, Clock::now());
   job->apply_at_frame = frame_index_ + o_.mapping_delay_frames;
   LaunchMappingJob(std::move(job), &r->times);
@@ -907,8 +925,10 @@ std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(in
 
 std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
                                                                   std::vector<std::shared_ptr<const KeyframeView>> refs,
-                                                                  bool first_is_sequential) const {
+                                                                  bool first_is_sequential,
+                                                                  std::optional<MappingJob::FloorTask> floor) const {
   auto job = std::make_unique<MappingJob>();
+  job->floor = std::move(floor);
   job->current = view(keyframe);
   job->references = std::move(refs);
   job->first_is_sequential = first_is_sequential;
@@ -976,6 +996,12 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
       const int a = add_pose(before, in_window.count(before) == 0 || before == first_kf);
       pb.baselines.push_back({a, pose_index.at(k), length, o_.floor_baseline_sigma * length});
     }
+    // The new keyframe's own pair is aligned by the job itself, just before its BA.
+    if (job->floor && job->floor->previous && in_window.count(keyframe) && map_.keyframe(job->floor->from)) {
+      const int before = job->floor->from;
+      job->floor->ba_pair = {add_pose(before, in_window.count(before) == 0 || before == first_kf),
+                             pose_index.at(keyframe)};
+    }
   }
   if (kfs.size() == 2) {
     // Two views, both fixed: only the points move (structure-only refinement); monocular BA
@@ -991,6 +1017,7 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
 void FrontEnd::RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& o, double focal,
                              tbb::task_arena* arena) {
   auto bundle_adjust = [&] {
+    if (job->floor) RunFloorTask(job, camera, o);
     const auto t0 = Clock::now();
     if (!job->ba.observations.empty()) {
       BaOptions bo;
@@ -1052,6 +1079,19 @@ void FrontEnd::CollectMappingJob(bool discard, StageTimes* times) {
     constraints_.push_back(c);
   }
   if (job->current) job_constraints_[job->current->id] = job->constraints;
+  if (const auto& f = job->floor) {
+    stats_.floor_pairs_tried += f->tried;
+    stats_.floor_scale_ms_total += f->ms;
+    if (f->baseline_m) {
+      ++stats_.floor_pairs_measured;
+      floor_pairs_[f->to] = {f->from, *f->baseline_m};
+      // Only the latest pairs are ever looked at.
+      while (floor_pairs_.size() > static_cast<size_t>(4 * o_.scale_keyframes))
+        floor_pairs_.erase(floor_pairs_.begin());
+    }
+    last_floor_view_ = f->view;
+    last_floor_view_keyframe_ = f->to;
+  }
   if (discard) return;
   if (job->ba.residual_px.size() != job->ba.observations.size()) {
     HandOver(false);

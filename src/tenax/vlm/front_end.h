@@ -281,6 +281,21 @@ class FrontEnd {
     int apply_at_frame = 0;
     std::vector<Constraint> constraints;
     double ba_ms = 0.0, constraints_ms = 0.0;
+    // floor_scale: the new keyframe's floor is prepared and aligned with its predecessor's here,
+    // off the tracking thread, before the BA (which then holds the baseline when ba_pair is set).
+    struct FloorTask {
+      int from = -1, to = -1;                      // the predecessor and the new keyframe
+      cv::Mat gray, mask;                          // the new keyframe's image and floor (copies)
+      std::shared_ptr<const FloorView> previous;   // the predecessor's floor; null: no pair to align
+      SE3 T_B_A;                                   // the new keyframe from the predecessor, in the map
+      std::optional<std::pair<int, int>> ba_pair;  // (from, to) as indices of ba.poses
+      // Results.
+      std::shared_ptr<const FloorView> view;  // the new keyframe's floor, for the next pair
+      bool tried = false;
+      std::optional<double> baseline_m;
+      double ms = 0.0;
+    };
+    std::optional<FloorTask> floor;
   };
 
   std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
@@ -298,9 +313,11 @@ class FrontEnd {
   // New points from the keyframe's free keypoints and its covisible keyframes' (see
   // triangulation_neighbours); returns how many.
   int TriangulateWithNeighbours(Keyframe* kf, const cv::Mat& mask);
-  // floor_scale: aligns a new keyframe's floor with its predecessor's and keeps the baseline.
+  // floor_scale: the mapping job's task for a new keyframe (its floor, and the pair with its
+  // predecessor when that one's floor is known), run by RunFloorTask, kept by CollectMappingJob.
   bool FloorScaleUsable() const;
-  void NoteFloorView(int keyframe, int previous, const cv::Mat& gray, const cv::Mat& mask);
+  MappingJob::FloorTask FloorTaskFor(int keyframe, int previous, const cv::Mat& gray, const cv::Mat& mask) const;
+  static void RunFloorTask(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& options);
   // floor_scale: the median of metric / map baseline over the measured pairs among `keyframes`
   // (both of a pair in it), with how many; empty below floor_scale_min_pairs.
   std::optional<std::pair<double, int>> FloorMotionScale(const std::vector<int>& keyframes) const;
@@ -331,7 +348,8 @@ class FrontEnd {
   std::vector<std::shared_ptr<const KeyframeView>> EnterKeyframe(int keyframe, int previous, BowVector bow);
   std::vector<std::shared_ptr<const KeyframeView>> ReferenceKeyframes(int keyframe, const BowVector& bow) const;
   std::unique_ptr<MappingJob> PrepareMappingJob(int keyframe, std::vector<std::shared_ptr<const KeyframeView>> refs,
-                                                bool first_is_sequential) const;
+                                                bool first_is_sequential,
+                                                std::optional<MappingJob::FloorTask> floor = std::nullopt) const;
   static void RunMappingJob(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& options, double focal,
                             tbb::task_arena* arena);
   void LaunchMappingJob(std::unique_ptr<MappingJob> job, StageTimes* times);
@@ -382,7 +400,7 @@ class FrontEnd {
   FloorView ref_floor_view_;  // floor_scale: the initialisation reference's floor
   // floor_scale: the latest keyframe's floor, and each keyframe's metric baseline from the one
   // before it (keyed by the later keyframe).
-  FloorView last_floor_view_;
+  std::shared_ptr<const FloorView> last_floor_view_;
   int last_floor_view_keyframe_ = -1;
   struct FloorPair {
     int from = -1;  // the predecessor
