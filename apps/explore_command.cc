@@ -14,7 +14,7 @@ namespace tenax::app {
 
 void AddExploreCommand(CLI::App& app, Action* action) {
   struct Args {
-    std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config, mode = "pmc";
+    std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config, mode = "pmc", record;
     std::string local_map_search = "on", ground_prior = "on", floor_scale = "on";
     double seconds = 600.0;
     uint64_t seed = 0;
@@ -58,6 +58,9 @@ void AddExploreCommand(CLI::App& app, Action* action) {
   cmd->add_option("--queries", a->queries, "query images rendered after the run to measure relocalisation (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--record", a->record,
+                  "also record every camera frame there as a simulator dataset (TUM layout, true masks and poses), "
+                  "to replay the run's VLM with tenax slam");
   AddCompletenessFlags(cmd, &a->completeness);
   cmd->add_option("--max-features", a->max_features, "ORB features per frame and keyframe at 640x480 (default 1000)")
       ->check(CLI::PositiveNumber);
@@ -80,6 +83,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.seed = a->seed;
       o.realtime = a->realtime;
       o.queries = a->queries;
+      o.record = a->record;
       o.slam.front_end.mode = *ParseExecutionMode(a->mode);
       o.slam.front_end.search_local_map = a->local_map_search == "on";
       o.slam.front_end.ground_motion.enabled = a->ground_prior == "on";

@@ -15,7 +15,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
     std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on", ground_prior = "auto",
-                floor_scale = "auto";
+                floor_scale = "auto", ground_masks = "dataset", ground_classes;
     CompletenessFlags completeness;
     double camera_height = -1.0, false_loops = 0.0;
     std::optional<double> camera_forward, camera_pitch;
@@ -51,6 +51,12 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "the floor points alone")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
+  cmd->add_option("--ground-masks", a->ground_masks,
+                  "the floor masks for the metric scale: dataset (the recording's own), or a segmenter run on "
+                  "every frame: classical, cnn (the shipped model) or onnx:FILE")
+      ->capture_default_str();
+  cmd->add_option("--ground-classes", a->ground_classes,
+                  "with onnx:FILE, the output classes that are ground (e.g. 3,4)");
   cmd->add_option("--vocabulary", a->vocabulary, "bag-of-words vocabulary for layer 2 and place recognition, or 'none'")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads,
@@ -97,6 +103,15 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.front_end.triangulation_neighbours = a->triangulation_neighbours;
       o.save_map = a->save_map;
+      o.ground_masks = a->ground_masks;
+      if (o.ground_masks == "oracle") {
+        return Fail("--ground-masks oracle: the dataset's own masks are --ground-masks dataset");
+      }
+      if (!a->ground_classes.empty()) {
+        if (const auto error = ParseGroundClasses(a->ground_classes, &o.segmenter.cnn.ground_classes)) {
+          return Fail(*error);
+        }
+      }
       ApplyCompletenessFlags(a->completeness, &o.completeness);
       // The camera's mount: the flags over the recording's options.yaml.
       CameraMount mount = RecordedCameraMount(DatasetLocation(a->dataset)).value_or(CameraMount{});

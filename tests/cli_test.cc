@@ -346,9 +346,19 @@ TEST(Cli, ExploreRunsEveryModuleAndIsDeterministic) {
   EXPECT_EQ(RunTenax("map grade --map " + (dir / "a" / "map.tnx").string() + " --heading-samples some --out " +
                      (dir / "grade2").string()),
             2);
-  ASSERT_EQ(RunTenax(args + (dir / "b").string()), 0);
+  // The same seed, recorded this time: the same run, and its recording replays the VLM's part of
+  // it with the masks the run's segmenter made.
+  ASSERT_EQ(RunTenax(args + (dir / "b").string() + " --record " + (dir / "rec").string()), 0);
   EXPECT_EQ(ReadText(dir / "b" / "trajectory.txt"), ReadText(dir / "a" / "trajectory.txt"));
   EXPECT_EQ(ReadText(dir / "b" / "trajectory_true.txt"), ReadText(dir / "a" / "trajectory_true.txt"));
+  ASSERT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --mode pmc --ground-masks cnn --out " +
+                     (dir / "replay").string()),
+            0);
+  EXPECT_EQ(ReadText(dir / "replay" / "trajectory.txt"), ReadText(dir / "a" / "trajectory.txt"));
+  EXPECT_NE(ReadText(dir / "replay" / "metrics.json").find("\"ground_masks\": \"cnn\""), std::string::npos);
+  EXPECT_EQ(RunTenax("slam --dataset tum:" + (dir / "rec").string() + " --ground-masks nonsense --out " +
+                     (dir / "x").string()),
+            1);
   EXPECT_EQ(RunTenax("explore --seconds 0 --out " + (dir / "x").string()), 2);
 }
 

@@ -266,7 +266,7 @@ Result<Calibration> ReadCalibration(const std::filesystem::path& path) {
 
 Status WriteRosCameraInfo(const std::filesystem::path& path, const PinholeCamera& c, const std::string& name) {
   std::ostringstream s;
-  s.precision(12);
+  s.precision(17);  // max_digits10: the file reads back to the same doubles (a recording replays exactly)
   s << "# ROS camera_info format\n"
     << "image_width: " << c.width << "\nimage_height: " << c.height << "\ncamera_name: " << name << "\n"
     << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << c.fx << ", 0, " << c.cx << ", 0, " << c.fy << ", "

@@ -18,6 +18,7 @@
 #include "tenax/explore/relocalization_runner.h"
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
+#include "tenax/io/tum_dataset_writer.h"
 #include "tenax/report/html_report.h"
 #include "tenax/report/plot.h"
 #include "tenax/report/png_file.h"
@@ -134,6 +135,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   SlamOptions so = o.slam;
   so.progress = false;
   so.dataset_name = "explore " + o.world_name;
+  so.ground_masks = o.segmenter;
   so.save_map = (out / "map.tnx").string();
   ApplyCameraMount(MountOf(sim_options.camera), o.slam.front_end.ground_motion.enabled, o.slam.front_end.floor_scale,
                    &so.front_end);
@@ -158,6 +160,16 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     }
     return mask;
   };
+  std::optional<TumDatasetWriter> recording;
+  if (!o.record.empty()) {
+    if (auto st = EnsureDirectory(o.record); !st) return st.error();
+    if (auto st = WriteFileAtomically(o.record / "options.yaml", SimOptionsToYaml(sim_options)); !st) {
+      return st.error();
+    }
+    auto w = TumDatasetWriter::Create(o.record, camera, true, false);
+    if (!w) return w.error();
+    recording.emplace(std::move(*w));
+  }
   ProgressLine progress("explore", 5.0);
   const auto wall0 = std::chrono::steady_clock::now();
   int frames = 0, weak_frames = 0, tracked = -1, keyframes_seen = 0;
@@ -171,6 +183,9 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   hooks.ground_mask = [&](const Frame& f) { return segment(f); };
   hooks.after_frame = [&](const Frame& f, const TrackResult* r, const CompletenessEvaluator& completeness) {
     segment(f);
+    if (recording && f.T_W_C) {
+      if (auto st = recording->Add(f.t, f.image, f.ground_mask, cv::Mat(), *f.T_W_C); !st) failure = st.error();
+    }
     if (r) {
       tracked = r->state == TrackingState::kOk || r->state == TrackingState::kWeak ? r->tracked : 0;
       vlm_state = TrackingStateName(r->state);
@@ -212,6 +227,9 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   auto vlm = RunSlam(source, so, out, hooks);
   if (!vlm) return vlm.error();
   if (failure) return *failure;
+  if (recording) {
+    if (auto st = recording->Finish(); !st) return st.error();
+  }
   const double wall = Seconds(wall0, std::chrono::steady_clock::now());
   nlohmann::json m = *vlm;
   const bool complete = m.value("completeness_complete", false);

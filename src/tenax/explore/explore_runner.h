@@ -54,6 +54,10 @@ struct ExploreOptions {
   int control_width = 160;             // the mask is reduced to this width for planning
   double coverage_cell_m = 0.1, coverage_range_m = 4.0;
   bool progress = true;
+  // Non-empty: every camera frame (as the VLM gets it: faults included) is also recorded there as a
+  // simulator dataset (TUM layout with the true masks and poses, and options.yaml), so that
+  // `tenax slam --dataset tum:DIR --ground-masks S` replays the run's VLM.
+  std::filesystem::path record;
   ExploreOptions();
 };
 

@@ -243,6 +243,25 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (auto s = own_events.Open(out / "events.jsonl"); !s) return s.error();
   }
   EventLog& events = hooks.events ? *hooks.events : own_events;
+  // The floor masks: the caller's, a segmenter's, or the dataset's own.
+  std::unique_ptr<GroundSegmenter> segmenter;
+  if (!hooks.ground_mask && o.ground_masks != "dataset") {
+    auto s = MakeGroundSegmenter(o.ground_masks, o.segmenter);
+    if (!s) return Error{"--ground-masks " + o.ground_masks + ": " + s.error().message};
+    segmenter = std::move(*s);
+  }
+  int segmenter_failures = 0;
+  auto ground_mask_of = [&](const Frame& f) -> cv::Mat {
+    if (hooks.ground_mask) return hooks.ground_mask(f);
+    if (!segmenter) return f.ground_mask;
+    auto m = segmenter->Segment({f.image, f.ground_mask});
+    if (m) return *m;
+    // A frame the segmenter cannot take has no floor for the scale; the run goes on.
+    if (segmenter_failures++ == 0) {
+      events.Write(f.t, "segmenter_failed", {{"frame", f.index}, {"reason", m.error().message}});
+    }
+    return cv::Mat();
+  };
   const char* mode = ExecutionModeName(o.front_end.mode);
   FrontEndOptions fo = o.front_end;
   fo.relocalize_only = !o.submaps;
@@ -256,6 +275,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
                 {"camera_height_m", o.front_end.camera_height_m},
                 {"ground_motion_prior", o.front_end.ground_motion.enabled},
                 {"floor_scale", o.front_end.floor_scale},
+                {"ground_masks", o.ground_masks},
                 {"submaps", o.submaps},
                 {"loop_robustness", LoopRobustnessName(o.back_end.graph.loops)}});
   size_t constraints_seen = 0;
@@ -412,7 +432,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (f.T_W_C) truth_at[f.t] = *f.T_W_C;
     if (f.T_W_C && f.gt_position_only) truth_position_only.insert(f.t);
     const auto t0 = std::chrono::steady_clock::now();
-    const TrackResult r = fe.Track(gray, f.t, hooks.ground_mask ? hooks.ground_mask(f) : f.ground_mask);
+    const TrackResult r = fe.Track(gray, f.t, ground_mask_of(f));
     track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++n_frames;
     sum.klt_ms += r.times.klt_ms;
@@ -622,6 +642,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["camera_height_m"] = o.front_end.camera_height_m;
   m["ground_motion_prior"] = o.front_end.ground_motion.enabled;
   m["floor_scale"] = o.front_end.floor_scale;
+  m["ground_masks"] = o.ground_masks;
+  if (segmenter) m["segmenter_failures"] = segmenter_failures;
   if (o.front_end.floor_scale) {
     m["floor_pairs_tried"] = st.floor_pairs_tried;
     m["floor_pairs_measured"] = st.floor_pairs_measured;

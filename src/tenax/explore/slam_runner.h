@@ -29,6 +29,7 @@
 
 #include "tenax/common/event_log.h"
 #include "tenax/common/result.h"
+#include "tenax/control/ground_segmenter.h"
 #include "tenax/io/frame_source.h"
 #include "tenax/sim/sim_options.h"
 #include "tenax/termination/completeness.h"
@@ -53,6 +54,12 @@ struct SlamOptions {
   // run: the metrics say when it would have).
   CompletenessOptions completeness;
   std::string save_map;  // non-empty: the final map is saved there (map.tnx format)
+  // Where the floor masks for the metric scale come from: "dataset" (the recording's own, e.g. a
+  // simulator's true masks; none for most real datasets) or a segmenter run on every frame
+  // ("classical", "cnn", "onnx:FILE"; control/ground_segmenter.h), as on the robot. A caller's
+  // SlamHooks::ground_mask takes precedence and names its source here.
+  std::string ground_masks = "dataset";
+  SegmenterOptions segmenter;
 };
 
 // What a caller that closes a loop around the VLM (tenax explore) adds to a run.

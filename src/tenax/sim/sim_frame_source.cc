@@ -110,7 +110,9 @@ Result<std::optional<Frame>> SimulatorFrameSource::Next() {
     }
     Frame out;
     out.index = index_++;
-    out.t = t;
+    // The timestamp in whole microseconds, as a recording holds it (TumDatasetWriter): a run and
+    // its recording give the VLM the same numbers.
+    out.t = std::round(t * 1e6) / 1e6;
     out.image = last_.bgr.clone();
     faults_.ApplyToImage(t, &out.image);
     out.ground_mask = last_.ground_mask;
