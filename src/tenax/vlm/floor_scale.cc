@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include <ceres/ceres.h>
+#include <ceres/cubic_interpolation.h>
+#include <ceres/rotation.h>
 #include <opencv2/imgproc.hpp>
 
 namespace tenax {
@@ -75,6 +78,83 @@ Score Compare(const std::vector<Sample>& samples, const cv::Mat& image_b, const 
   if (va <= 1e-9 || vb <= 1e-9) return s;
   s.zncc = (sab - sa * sb / n) / std::sqrt(va * vb);
   return s;
+}
+
+// One floor pixel of A in the direct alignment of the two floors: its point on the plane (fixed,
+// from the known normal and height) is moved by the pose being refined and projected into B,
+// whose image there, under an affine change of brightness, should equal A's value.
+struct FloorPixelResidual {
+  using Interpolator = ceres::BiCubicInterpolator<ceres::Grid2D<float, 1>>;
+  const Interpolator* image_b;
+  Eigen::Vector3d X_A;  // metres, camera A
+  double value_a;
+  double fx, fy, cx, cy;  // the level's intrinsics
+
+  template <typename T>
+  bool operator()(const T* rotation, const T* translation, const T* brightness, T* residual) const {
+    const T X[3] = {T(X_A.x()), T(X_A.y()), T(X_A.z())};
+    T Y[3];
+    ceres::AngleAxisRotatePoint(rotation, X, Y);
+    for (int i = 0; i < 3; ++i) Y[i] += translation[i];
+    if (!(Y[2] > T(1e-6))) return false;
+    const T u = T(fx) * Y[0] / Y[2] + T(cx), v = T(fy) * Y[1] / Y[2] + T(cy);
+    T b;
+    image_b->Evaluate(v, u, &b);
+    residual[0] = brightness[0] * b + brightness[1] - T(value_a);
+    return true;
+  }
+};
+
+// Refines T_B_A (metric) by aligning A's floor samples with B: rotation, translation and an
+// affine brightness change by Ceres over the bicubic-interpolated image (Huber loss: pixels the
+// mask calls floor wrongly). Returns false when the solver fails.
+bool RefineFloorPose(const std::vector<Sample>& samples, const cv::Mat& image_b, const cv::Mat& floor_b,
+                     const Eigen::Matrix3d& K, const Eigen::Vector3d& n, double height_m, const FloorScaleOptions& o,
+                     SE3* T_B_A) {
+  CHECK(image_b.isContinuous() && image_b.type() == CV_32F);
+  const ceres::Grid2D<float, 1> grid(image_b.ptr<float>(), 0, image_b.rows, 0, image_b.cols);
+  const FloorPixelResidual::Interpolator interpolator(grid);
+  const Eigen::Matrix3d K_inv = K.inverse();
+  Eigen::AngleAxisd aa(T_B_A->R());
+  double rotation[3] = {aa.angle() * aa.axis().x(), aa.angle() * aa.axis().y(), aa.angle() * aa.axis().z()};
+  double translation[3] = {T_B_A->translation().x(), T_B_A->translation().y(), T_B_A->translation().z()};
+  double brightness[2] = {1.0, 0.0};
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  ceres::HuberLoss loss(o.refine_huber);
+  const SE3 T0 = *T_B_A;
+  const size_t every = static_cast<size_t>(std::max(1, o.refine_sample_every));
+  for (size_t i = 0; i < samples.size(); i += every) {
+    const Sample& p = samples[i];
+    const Eigen::Vector3d ray = K_inv * Eigen::Vector3d(p.u, p.v, 1.0);
+    const double along = n.dot(ray);
+    if (along <= 1e-6) continue;
+    // Only samples that land well inside B's floor at the start take part.
+    const Eigen::Vector3d Y = K * (T0 * (ray * (height_m / along)));
+    if (Y.z() <= 1e-6) continue;
+    const double x = Y.x() / Y.z(), y = Y.y() / Y.z();
+    if (!(x >= 2 && y >= 2 && x < image_b.cols - 3 && y < image_b.rows - 3)) continue;
+    if (!floor_b.at<uchar>(static_cast<int>(y + 0.5), static_cast<int>(x + 0.5))) continue;
+    auto* cost = new ceres::AutoDiffCostFunction<FloorPixelResidual, 1, 3, 3, 2>(
+        new FloorPixelResidual{&interpolator, ray * (height_m / along), p.value, K(0, 0), K(1, 1), K(0, 2), K(1, 2)});
+    problem.AddResidualBlock(cost, &loss, rotation, translation, brightness);
+  }
+  if (problem.NumResidualBlocks() == 0) return false;
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.refine_iterations;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return false;
+  Eigen::Vector3d w(rotation[0], rotation[1], rotation[2]);
+  const double angle = w.norm();
+  const Eigen::Matrix3d R =
+      angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  *T_B_A = SE3(R, Eigen::Vector3d(translation[0], translation[1], translation[2]));
+  return true;
 }
 
 }  // namespace
@@ -201,6 +281,26 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
   if (r.margin < o.min_peak_margin) {
     return Error{"floor scale: another length aligns the floors nearly as well (margin " + std::to_string(r.margin) +
                  ")"};
+  }
+  if (o.refine_pose) {
+    // The map's rotation and direction are not exact, and the length absorbs their error (0.2 deg
+    // of rotation: 3 % of length). The floors themselves say the whole pose.
+    SE3 T = SE3(R, t_dir * length);
+    const Eigen::Matrix3d K = LevelK(camera, a.fine_factor);
+    if (!RefineFloorPose(fine, b.fine, b.floor_fine, K, n, height_m, o, &T))
+      return Error{"floor scale: the pose refinement failed"};
+    const double change_deg = Eigen::AngleAxisd(T.R() * R.transpose()).angle() * 180.0 / M_PI;
+    const Eigen::Matrix3d H = K * (T.R() + T.translation() * n.transpose() / height_m) * K.inverse();
+    const Score refined = Compare(fine, b.fine, b.floor_fine, H);
+    if (change_deg > o.max_refine_rotation_deg || refined.pixels < o.min_pixels || refined.zncc < r.zncc) {
+      return Error{"floor scale: the pose refinement aligned the floors to ZNCC " + std::to_string(refined.zncc) +
+                   " (the length alone: " + std::to_string(r.zncc) + ") and turned the rotation by " +
+                   std::to_string(change_deg) + " deg"};
+    }
+    r.rotation_change_deg = change_deg;
+    r.baseline_m = T.translation().norm();
+    r.zncc = refined.zncc;
+    r.T_B_A = T;
   }
 
   return r;

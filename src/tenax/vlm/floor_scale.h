@@ -6,18 +6,23 @@
 // unknown, and it is found by aligning the floor pixels of A with those of B: the baseline, in
 // metres, whose homography makes the two floors agree best (zero-mean normalised
 // cross-correlation, a coarse search over a wide range of lengths on blurred half-size images,
-// then a fine one at the best). Dividing it by the map's baseline gives the map's scale.
+// then a fine one at the best). From there the whole relative pose is refined on the floors
+// (refine_pose), since an error in the map's rotation would otherwise pass into the length.
+// Dividing the length by the map's baseline gives the map's scale.
 //
 // This needs no triangulated floor point: a bare floor whose shading varies slowly (a corridor's
 // wood, a carpet) has few corners, so few floor points, but its whole image still moves with the
 // plane (docs/BENCHMARKS.md, session 17). It needs the camera's tilt on the base (the normal),
 // so it is used only when the mount is known. Written here because OpenCV's ECC and
-// findHomography estimate a free homography (8 unknowns), not the one unknown length of a known
-// plane's.
+// findHomography estimate a free homography (8 unknowns), not the one unknown length, or the six
+// of a pose, of a known plane's (ECC's lengths were 0.7 % off where the refinement's are 0.1 %:
+// docs/VLM.md, step 9); the refinement itself is a Ceres problem.
 //
 //   FloorView a = PrepareFloorView(gray_a, mask_a, {}), b = PrepareFloorView(gray_b, mask_b, {});
 //   auto fit = EstimateFloorBaseline(a, b, camera, T_B_A, n_A, 0.35, {});
 //   if (fit) scale = fit->baseline_m / T_B_A.translation().norm();
+
+#include <optional>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -47,6 +52,15 @@ struct FloorScaleOptions {
   // texture or too short a baseline, says nothing).
   double min_peak_margin = 0.03;
   double peak_width = 0.25;
+  // Then the whole relative pose is refined on the floors (rotation, translation and an affine
+  // brightness change, Ceres over the fine level's samples), so that the map's rotation error does
+  // not bias the length. The pair is refused when the refinement turns the rotation by more than
+  // max_refine_rotation_deg or aligns the floors worse than the length alone did.
+  bool refine_pose = true;
+  int refine_iterations = 10;
+  int refine_sample_every = 4;  // of the fine level's floor samples
+  double refine_huber = 10.0;   // grey levels
+  double max_refine_rotation_deg = 1.0;
 };
 
 // One view's floor, prepared once for all the pairs it takes part in.
@@ -66,6 +80,9 @@ struct FloorBaseline {
   double margin = 0;      // over the best length beyond +-peak_width (coarse search)
   double translation_flow_px = 0;
   int pixels = 0;  // floor pixels compared at the fine level
+  // refine_pose: the refined relative pose (metric translation) and how far it turned the map's.
+  std::optional<SE3> T_B_A;
+  double rotation_change_deg = 0;
 };
 
 // The metric length of T_B_A's translation (its direction is used, not its length), given the

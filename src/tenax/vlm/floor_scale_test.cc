@@ -106,21 +106,34 @@ TEST(FloorScale, FindsTheBaselineOfADriveAndATurnWhateverTheMapsUnit) {
   }
 }
 
-TEST(FloorScale, AWrongRotationShowsInTheLength) {
-  // The estimate rests on the map's rotation: 1 degree of extra pitch moves the floor as a
-  // different length would, so the fit must not come out the same.
+TEST(FloorScale, AWrongRotationBiasesTheLengthUnlessThePoseIsRefined) {
+  // The length alone rests on the map's rotation: half a degree of extra pitch moves the floor as
+  // a different length would. Refining the whole pose on the floors finds the rotation and the
+  // length again.
   const PinholeCamera cam = PinholeCamera::FromFovY(640, 480, 60.0 * M_PI / 180.0);
   const SE3 T_W_A = CameraPose(0.0, 0.0, 0.0), T_W_B = CameraPose(0.10, 0.0, 0.0);
   const Pair p = MakePair(cam, T_W_A, T_W_B);
-  const Eigen::Matrix3d pitch = Eigen::AngleAxisd(M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d pitch = Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const SE3 wrong(pitch * p.T_B_A.R(), p.T_B_A.translation());
-  auto right = EstimateFloorBaseline(p.a, p.b, cam, p.T_B_A, MountNormal(), kHeight, {});
-  auto off = EstimateFloorBaseline(p.a, p.b, cam, wrong, MountNormal(), kHeight, {});
+  FloorScaleOptions length_only;
+  length_only.refine_pose = false;
+  auto right = EstimateFloorBaseline(p.a, p.b, cam, p.T_B_A, MountNormal(), kHeight, length_only);
+  auto off = EstimateFloorBaseline(p.a, p.b, cam, wrong, MountNormal(), kHeight, length_only);
   ASSERT_TRUE(right) << right.error().message;
   EXPECT_NEAR(right->baseline_m, 0.10, 0.001);
   if (off) {
-    EXPECT_GT(std::abs(off->baseline_m - 0.10), 0.005);
+    EXPECT_GT(std::abs(off->baseline_m - 0.10), 0.004);
   }
+  auto refined = EstimateFloorBaseline(p.a, p.b, cam, wrong, MountNormal(), kHeight, {});
+  ASSERT_TRUE(refined) << refined.error().message;
+  EXPECT_NEAR(refined->baseline_m, 0.10, 0.001);
+  ASSERT_TRUE(refined->T_B_A);
+  EXPECT_LT(Eigen::AngleAxisd(refined->T_B_A->R() * p.T_B_A.R().transpose()).angle() * 180.0 / M_PI, 0.05);
+  EXPECT_NEAR(refined->rotation_change_deg, 0.5, 0.05);
+  // A rotation that far off is not refined but refused.
+  FloorScaleOptions strict;
+  strict.max_refine_rotation_deg = 0.25;
+  EXPECT_FALSE(EstimateFloorBaseline(p.a, p.b, cam, wrong, MountNormal(), kHeight, strict));
 }
 
 TEST(FloorScale, ATurnOnTheSpotOrNoFloorGivesNoLength) {

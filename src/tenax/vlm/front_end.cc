@@ -141,25 +141,29 @@ void FrontEnd::Reset() {
   have_reference_ = false;
   keyframes_since_scale_ = 0;
   floor_pairs_.clear();
-  last_floor_view_.reset();
-  last_floor_view_keyframe_ = -1;
+  floor_views_.clear();
 }
 
 bool FrontEnd::FloorScaleUsable() const { return o_.floor_scale && o_.camera_height_m > 0; }
 
-FrontEnd::MappingJob::FloorTask FrontEnd::FloorTaskFor(int keyframe, int previous, const cv::Mat& gray,
-                                                       const cv::Mat& mask) const {
+FrontEnd::MappingJob::FloorTask FrontEnd::FloorTaskFor(int keyframe, const cv::Mat& gray, const cv::Mat& mask) const {
   MappingJob::FloorTask task;
-  task.from = previous;
   task.to = keyframe;
   task.gray = gray.clone();
   task.mask = mask.clone();
-  const Keyframe* a = map_.keyframe(previous);
   const Keyframe* b = map_.keyframe(keyframe);
-  if (a && b && previous == last_floor_view_keyframe_ && last_floor_view_ && !last_floor_view_->empty()) {
-    task.previous = last_floor_view_;
-    task.T_B_A = b->T_C_W * a->T_C_W.Inverse();
+  if (!b) return task;
+  // The latest kept floor at least floor_pair_min_s older, else the oldest kept.
+  int from = -1;
+  for (const auto& [k, view] : floor_views_) {
+    const Keyframe* a = map_.keyframe(k);
+    if (k == keyframe || !a || view->empty() || a->t >= b->t) continue;
+    if (from < 0 || b->t - a->t >= o_.floor_pair_min_s) from = k;
   }
+  if (from < 0) return task;
+  task.from = from;
+  task.previous = floor_views_.at(from);
+  task.T_B_A = b->T_C_W * map_.keyframe(from)->T_C_W.Inverse();
   return task;
 }
 
@@ -307,15 +311,13 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   k1.T_C_W = init->T_C1_C0;
   const int id1 = map_.AddKeyframe(std::move(k1));
   floor_pairs_.clear();
-  last_floor_view_.reset();
-  last_floor_view_keyframe_ = -1;
+  floor_views_.clear();
   if (!ref_floor_view_.empty()) {
-    last_floor_view_ = std::make_shared<const FloorView>(std::move(ref_floor_view_));
-    last_floor_view_keyframe_ = id0;
+    floor_views_[id0] = std::make_shared<const FloorView>(std::move(ref_floor_view_));
     ref_floor_view_ = FloorView{};
   }
   std::optional<MappingJob::FloorTask> floor;
-  if (FloorScaleUsable()) floor = FloorTaskFor(id1, id0, gray, mask);
+  if (FloorScaleUsable()) floor = FloorTaskFor(id1, gray, mask);
   std::vector<FeatureTrack> kept;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     if (!init->good[i]) continue;
@@ -803,7 +805,7 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   kf.point_of_feature.assign(kf.features.keypoints.size(), -1);
   const int id = map_.AddKeyframe(std::move(kf));
   std::optional<MappingJob::FloorTask> floor;
-  if (FloorScaleUsable() && !mask.empty()) floor = FloorTaskFor(id, last_kf, gray, mask);
+  if (FloorScaleUsable() && !mask.empty()) floor = FloorTaskFor(id, gray, mask);
   Keyframe* k = map_.keyframe(id);
   const SE3 T_C_W = k->T_C_W;
   const Eigen::Vector3d c_now = T_C_W.Inverse().translation();
@@ -1089,8 +1091,14 @@ void FrontEnd::CollectMappingJob(bool discard, StageTimes* times) {
       while (floor_pairs_.size() > static_cast<size_t>(4 * o_.scale_keyframes))
         floor_pairs_.erase(floor_pairs_.begin());
     }
-    last_floor_view_ = f->view;
-    last_floor_view_keyframe_ = f->to;
+    // The new floor is kept, and floors too old to pair with any later keyframe are let go.
+    const Keyframe* to = map_.keyframe(f->to);
+    if (to && f->view && !f->view->empty()) floor_views_[f->to] = f->view;
+    for (auto it = floor_views_.begin(); it != floor_views_.end();) {
+      const Keyframe* k = map_.keyframe(it->first);
+      const bool old = !k || (to && to->t - k->t > 3.0 * o_.floor_pair_min_s);
+      it = old ? floor_views_.erase(it) : std::next(it);
+    }
   }
   if (discard) return;
   if (job->ba.residual_px.size() != job->ba.observations.size()) {

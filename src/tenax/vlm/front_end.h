@@ -133,13 +133,18 @@ struct FrontEndOptions {
   GroundMotionPrior ground_motion;
   // The scale from the floor's image motion (floor_scale.h), when the camera's mount is known
   // (ground_motion's forward_m, height_m and pitch_deg give the floor's normal; camera_height_m and
-  // the masks are needed too): each keyframe's floor is aligned with the one before it, which
+  // the masks are needed too): each keyframe's floor is aligned with an earlier keyframe's, which
   // gives their baseline in metres. A scale check takes the median of baseline / map baseline
   // over the pairs among its keyframes when at least floor_scale_min_pairs were measured, and
   // the plane of the floor points otherwise. Floor points are few on a bare floor (a corridor's
   // wood: 0-31 per 10 keyframes, docs/BENCHMARKS.md session 16); its image moves all the same.
   bool floor_scale = false;
   int floor_scale_min_pairs = 3;
+  // The earlier keyframe is the latest at least this long before (the oldest kept, while none is):
+  // a short baseline rarely gives a clear length. With the true poses, 2 / 3 / 6 / 10 / 15 frames
+  // apart at 15 fps measured 1 / 14 / 54 / 80 / 88 % of a corridor walk's pairs, all within 0.3 %
+  // (p90), and 21 / 46 / 49 / 67 % (3 to 15 frames) in two_rooms (docs/BENCHMARKS.md, session 18).
+  double floor_pair_min_s = 0.6;
   // Once the map is metric, the local bundle adjustment holds each measured baseline with this
   // relative standard deviation (0: it does not).
   double floor_baseline_sigma = 0.05;
@@ -313,10 +318,11 @@ class FrontEnd {
   // New points from the keyframe's free keypoints and its covisible keyframes' (see
   // triangulation_neighbours); returns how many.
   int TriangulateWithNeighbours(Keyframe* kf, const cv::Mat& mask);
-  // floor_scale: the mapping job's task for a new keyframe (its floor, and the pair with its
-  // predecessor when that one's floor is known), run by RunFloorTask, kept by CollectMappingJob.
+  // floor_scale: the mapping job's task for a new keyframe (its floor, and the pair with an
+  // earlier keyframe whose floor is kept; floor_pair_min_s), run by RunFloorTask, kept by
+  // CollectMappingJob.
   bool FloorScaleUsable() const;
-  MappingJob::FloorTask FloorTaskFor(int keyframe, int previous, const cv::Mat& gray, const cv::Mat& mask) const;
+  MappingJob::FloorTask FloorTaskFor(int keyframe, const cv::Mat& gray, const cv::Mat& mask) const;
   static void RunFloorTask(MappingJob* job, const PinholeCamera& camera, const FrontEndOptions& options);
   // floor_scale: the median of metric / map baseline over the measured pairs among `keyframes`
   // (both of a pair in it), with how many; empty below floor_scale_min_pairs.
@@ -400,8 +406,8 @@ class FrontEnd {
   FloorView ref_floor_view_;  // floor_scale: the initialisation reference's floor
   // floor_scale: the latest keyframe's floor, and each keyframe's metric baseline from the one
   // before it (keyed by the later keyframe).
-  std::shared_ptr<const FloorView> last_floor_view_;
-  int last_floor_view_keyframe_ = -1;
+  // The latest keyframes' floors (the last ones within 3 floor_pair_min_s), by keyframe.
+  std::map<int, std::shared_ptr<const FloorView>> floor_views_;
   struct FloorPair {
     int from = -1;  // the predecessor
     double baseline_m = 0.0;
