@@ -111,7 +111,7 @@ struct FloorPixelResidual {
 bool RefineFloorPose(const std::vector<Sample>& samples, const cv::Mat& image_b, const cv::Mat& floor_b,
                      const Eigen::Matrix3d& K, const Eigen::Vector3d& n, double height_m, const FloorScaleOptions& o,
                      SE3* T_B_A) {
-  CHECK(image_b.isContinuous() && image_b.type() == CV_32F);
+  if (!image_b.isContinuous() || image_b.type() != CV_32F) return false;  // PrepareFloorView's are
   const ceres::Grid2D<float, 1> grid(image_b.ptr<float>(), 0, image_b.rows, 0, image_b.cols);
   const FloorPixelResidual::Interpolator interpolator(grid);
   const Eigen::Matrix3d K_inv = K.inverse();
