@@ -52,11 +52,13 @@ struct FloorScaleOptions {
   // texture or too short a baseline, says nothing).
   double min_peak_margin = 0.03;
   double peak_width = 0.25;
-  // Then the whole relative pose is refined on the floors (rotation, translation and an affine
+  // Then the whole relative pose may be refined on the floors (rotation, translation and an affine
   // brightness change, Ceres over the fine level's samples), so that the map's rotation error does
   // not bias the length. The pair is refused when the refinement turns the rotation by more than
-  // max_refine_rotation_deg or aligns the floors worse than the length alone did.
-  bool refine_pose = true;
+  // max_refine_rotation_deg or aligns the floors worse than the length alone did. Off by default:
+  // its lengths are far better (0.1 % against 2-3 % with a map's poses), but in the front-end it
+  // made replayed explorations worse (docs/BENCHMARKS.md, session 18).
+  bool refine_pose = false;
   int refine_iterations = 10;
   int refine_sample_every = 4;  // of the fine level's floor samples
   double refine_huber = 10.0;   // grey levels

@@ -124,14 +124,16 @@ TEST(FloorScale, AWrongRotationBiasesTheLengthUnlessThePoseIsRefined) {
   if (off) {
     EXPECT_GT(std::abs(off->baseline_m - 0.10), 0.004);
   }
-  auto refined = EstimateFloorBaseline(p.a, p.b, cam, wrong, MountNormal(), kHeight, {});
+  FloorScaleOptions refine;
+  refine.refine_pose = true;
+  auto refined = EstimateFloorBaseline(p.a, p.b, cam, wrong, MountNormal(), kHeight, refine);
   ASSERT_TRUE(refined) << refined.error().message;
   EXPECT_NEAR(refined->baseline_m, 0.10, 0.001);
   ASSERT_TRUE(refined->T_B_A);
   EXPECT_LT(Eigen::AngleAxisd(refined->T_B_A->R() * p.T_B_A.R().transpose()).angle() * 180.0 / M_PI, 0.05);
   EXPECT_NEAR(refined->rotation_change_deg, 0.5, 0.05);
   // A rotation that far off is not refined but refused.
-  FloorScaleOptions strict;
+  FloorScaleOptions strict = refine;
   strict.max_refine_rotation_deg = 0.25;
   EXPECT_FALSE(EstimateFloorBaseline(p.a, p.b, cam, wrong, MountNormal(), kHeight, strict));
 }

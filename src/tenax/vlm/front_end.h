@@ -140,11 +140,13 @@ struct FrontEndOptions {
   // wood: 0-31 per 10 keyframes, docs/BENCHMARKS.md session 16); its image moves all the same.
   bool floor_scale = false;
   int floor_scale_min_pairs = 3;
-  // The earlier keyframe is the latest at least this long before (the oldest kept, while none is):
-  // a short baseline rarely gives a clear length. With the true poses, 2 / 3 / 6 / 10 / 15 frames
-  // apart at 15 fps measured 1 / 14 / 54 / 80 / 88 % of a corridor walk's pairs, all within 0.3 %
-  // (p90), and 21 / 46 / 49 / 67 % (3 to 15 frames) in two_rooms (docs/BENCHMARKS.md, session 18).
-  double floor_pair_min_s = 0.6;
+  // The earlier keyframe is the latest at least this long before (the oldest kept, while none is;
+  // 0: the predecessor). A short baseline rarely gives a clear length: with the true poses, 2 / 3 /
+  // 6 / 10 / 15 frames apart at 15 fps measured 1 / 14 / 54 / 80 / 88 % of a corridor walk's
+  // pairs, all within 0.3 % (p90), and 21 / 46 / 49 / 67 % (3 to 15 frames) in two_rooms. 0.6 s
+  // with floor_scale_options.refine_pose improved the walks' medians but made replayed
+  // explorations worse, so both are off by default (docs/BENCHMARKS.md, session 18).
+  double floor_pair_min_s = 0.0;
   // Once the map is metric, the local bundle adjustment holds each measured baseline with this
   // relative standard deviation (0: it does not).
   double floor_baseline_sigma = 0.05;
