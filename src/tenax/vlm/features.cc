@@ -80,14 +80,23 @@ Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points,
   return out;
 }
 
-cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev) {
+GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev) {
   cv::Scalar mean, stddev;
   cv::meanStdDev(gray, mean, stddev);
-  if (!(stddev[0] < below_stddev) || !(stddev[0] > 0)) return gray;
+  if (!(stddev[0] < below_stddev) || !(stddev[0] > 0)) return {};
   const double gain = target_stddev / stddev[0];
+  return {gain, 128.0 - gain * mean[0]};
+}
+
+cv::Mat GreyMap::Apply(const cv::Mat& gray) const {
+  if (IsIdentity()) return gray;
   cv::Mat out;
-  gray.convertTo(out, CV_8U, gain, 128.0 - gain * mean[0]);
+  gray.convertTo(out, CV_8U, gain, offset);
   return out;
+}
+
+cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev) {
+  return ContrastStretchFor(gray, below_stddev, target_stddev).Apply(gray);
 }
 
 KeypointGrid::KeypointGrid(const std::vector<cv::KeyPoint>& keypoints, int width, int height, double cell,

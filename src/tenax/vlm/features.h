@@ -37,6 +37,17 @@ struct Features {
 // ORB features; other frames come back as they are.
 cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev);
 
+// A linear grey-level map, out = gain x in + offset, saturated to 8 bits.
+struct GreyMap {
+  double gain = 1.0, offset = 0.0;
+  bool IsIdentity() const { return gain == 1.0 && offset == 0.0; }
+  bool operator==(const GreyMap&) const = default;
+  cv::Mat Apply(const cv::Mat& gray) const;
+};
+
+// StretchContrast's map for `gray` (the identity when it is not stretched).
+GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev);
+
 // Detects and describes up to max_features (scaled to the image size) corners of a grayscale
 // image, at most max/cells + a share of the left-over per grid cell. `mask`, when given, is 8-bit
 // and non-zero where features may be found.

@@ -64,5 +64,28 @@ TEST(Features, TheSamePointInAShiftedImageHasACloseDescriptor) {
   EXPECT_GT(close, n * 9 / 10);
 }
 
+// A dim frame's stretch brings its spread to the target about mid-grey, and the same map applied
+// to a second frame keeps the two frames' brightness relation (what KLT's pair needs); a frame
+// above the knee, or a flat one, is left as it is.
+TEST(Features, ADimFramesStretchIsOneLinearMapForAPair) {
+  const cv::Mat day = TexturedImage(5);
+  cv::Scalar m0, s0;
+  cv::meanStdDev(day, m0, s0);
+  cv::Mat dark, darker;
+  day.convertTo(dark, CV_8U, 2.0 / s0[0], 9.0 - 2.0 / s0[0] * m0[0]);
+  const GreyMap map = ContrastStretchFor(dark, 10.0, 40.0);
+  ASSERT_FALSE(map.IsIdentity());
+  cv::Scalar m, s;
+  cv::meanStdDev(map.Apply(dark), m, s);
+  EXPECT_NEAR(s[0], 40.0, 0.5);
+  EXPECT_NEAR(m[0], 128.0, 0.5);
+  EXPECT_EQ(cv::norm(StretchContrast(dark, 10.0, 40.0), map.Apply(dark), cv::NORM_INF), 0.0);
+  darker = dark - 1;  // the next frame, one grey level darker: still one level apart x the gain
+  EXPECT_NEAR(cv::mean(map.Apply(dark))[0] - cv::mean(map.Apply(darker))[0], map.gain, 0.05 * map.gain);
+
+  EXPECT_TRUE(ContrastStretchFor(day, 10.0, 40.0).IsIdentity());
+  EXPECT_TRUE(ContrastStretchFor(cv::Mat(48, 64, CV_8U, cv::Scalar(7)), 10.0, 40.0).IsIdentity());
+}
+
 }  // namespace
 }  // namespace tenax

@@ -206,9 +206,10 @@ std::optional<std::pair<double, int>> FrontEnd::FloorMotionScale(const std::vect
   return std::make_pair(ratios[ratios.size() / 2], static_cast<int>(ratios.size()));
 }
 
-void FrontEnd::TrackKlt(const std::vector<cv::Mat>& pyr, const cv::Mat& gray, StageTimes* times) {
+void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyr, const cv::Mat& gray,
+                        StageTimes* times) {
   const auto t0 = Clock::now();
-  if (tracks_.empty() || prev_pyramid_.empty()) return;
+  if (tracks_.empty() || prev_pyramid.empty()) return;
   std::vector<cv::Point2f> p0(tracks_.size()), p1(tracks_.size()), back;
   // The constant-velocity motion model predicts where each map point will be: KLT starts there,
   // which keeps fast turns within its search window. Candidates start where they were.
@@ -226,9 +227,9 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& pyr, const cv::Mat& gray, St
   std::vector<float> err;
   const cv::Size win(o_.klt_window, o_.klt_window);
   const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
-  cv::calcOpticalFlowPyrLK(prev_pyramid_, pyr, p0, p1, st, err, win, o_.klt_levels, crit, cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(prev_pyramid, pyr, p0, p1, st, err, win, o_.klt_levels, crit, cv::OPTFLOW_USE_INITIAL_FLOW);
   back = p0;
-  cv::calcOpticalFlowPyrLK(pyr, prev_pyramid_, p1, back, st_back, err, win, o_.klt_levels, crit,
+  cv::calcOpticalFlowPyrLK(pyr, prev_pyramid, p1, back, st_back, err, win, o_.klt_levels, crit,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
   std::vector<FeatureTrack> kept;
   kept.reserve(tracks_.size());
@@ -1479,15 +1480,24 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
     return r;
   }
   last_t_ = t;
-  feature_image_ = StretchContrast(input, o_.stretch_below_stddev, o_.stretch_target_stddev);
+  stretch_ = ContrastStretchFor(input, o_.stretch_below_stddev, o_.stretch_target_stddev);
+  feature_image_ = stretch_.Apply(input);
   return TrackUsable(input, t, ground_mask, r);
 }
 
 TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r) {
-  std::vector<cv::Mat> pyramid;
-  cv::buildOpticalFlowPyramid(gray, pyramid, cv::Size(o_.klt_window, o_.klt_window), o_.klt_levels);
-  TrackKlt(pyramid, gray, &r.times);
+  // KLT compares this frame with the previous one through one grey map (this frame's stretch),
+  // so that their brightness agrees; the previous pyramid is rebuilt when its map was another.
+  const cv::Size window(o_.klt_window, o_.klt_window);
+  const GreyMap klt_map = o_.klt_stretch ? stretch_ : GreyMap{};
+  std::vector<cv::Mat> pyramid, prev_rebuilt;
+  cv::buildOpticalFlowPyramid(klt_map.Apply(gray), pyramid, window, o_.klt_levels);
+  const bool rebuild = !(klt_map == prev_klt_map_) && !prev_gray_.empty() && !prev_pyramid_.empty();
+  if (rebuild) cv::buildOpticalFlowPyramid(klt_map.Apply(prev_gray_), prev_rebuilt, window, o_.klt_levels);
+  TrackKlt(rebuild ? prev_rebuilt : prev_pyramid_, pyramid, gray, &r.times);
   prev_pyramid_ = std::move(pyramid);
+  prev_klt_map_ = klt_map;
+  gray.copyTo(prev_gray_);  // the caller may reuse its buffer
   if (!initialized_) {
     r = Initialize(gray, t, ground_mask, r);
     ++frame_index_;

@@ -164,11 +164,20 @@ struct FrontEndOptions {
   double max_scale_correction = 2.0;
   double repeated_correction_tolerance = 1.25;  // 1: a large correction is never applied
   // Frames darker / brighter than these means, or with less texture (grey-level standard
-  // deviation), are marked lost at once. Of the others, those whose spread is below
+  // deviation), are marked lost at once: below 1 grey level of spread, +-2 sigma spans fewer than
+  // four of the 8-bit image's levels. Of the others, those whose spread is below
   // stretch_below_stddev (night, under-exposure) are stretched linearly to stretch_target_stddev
-  // for the ORB features: dim light keeps its structure at a low contrast.
-  double min_mean = 3.0, max_mean = 252.0, min_stddev = 2.0;
+  // for the ORB features — dim light keeps its structure at a low contrast — and, with
+  // klt_stretch, for KLT too: the previous frame goes through this frame's stretch as well, so
+  // that the pair's brightness still agrees (a stretch of each frame by its own gain would break
+  // KLT's brightness constancy). KLT's solution does not change with a gain common to both
+  // frames, but OpenCV's pyramidal LK works on 8-bit pyramids and drops windows whose gradient
+  // matrix is weak: a generated room at night has a third of its frames at a spread of 1-2 and
+  // nearly all below 10, and KLT on the frames as they are followed almost nothing below a spread
+  // of 3 (docs/BENCHMARKS.md, session 19).
+  double min_mean = 3.0, max_mean = 252.0, min_stddev = 1.0;
   double stretch_below_stddev = 10.0, stretch_target_stddev = 40.0;
+  bool klt_stretch = true;
   // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.
   bool relocalize_only = false;
@@ -306,9 +315,10 @@ class FrontEnd {
   };
 
   std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
-  // Track after the frame check (KLT on `gray`, features on feature_image_).
+  // Track after the frame check (KLT on `gray` through stretch_, features on feature_image_).
   TrackResult TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r);
-  void TrackKlt(const std::vector<cv::Mat>& pyramid, const cv::Mat& gray, StageTimes* times);
+  void TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
+                StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
   void StartInitialization(const cv::Mat& gray, double t);
   bool EstimatePose(double t, SE3* T_C_W, int* inliers, std::string* reason);
@@ -395,6 +405,9 @@ class FrontEnd {
   FrontEndStats stats_;
   std::vector<FeatureTrack> tracks_;
   std::vector<cv::Mat> prev_pyramid_;
+  cv::Mat prev_gray_;  // the previous usable frame as it came, and the map its pyramid was built with
+  GreyMap prev_klt_map_;
+  GreyMap stretch_;        // this frame's contrast stretch (the identity unless dim)
   cv::Mat feature_image_;  // this frame for ORB (contrast-stretched when dim)
   double last_t_ = -1e300;
   bool initialized_ = false;

@@ -15,16 +15,21 @@
 namespace tenax {
 namespace {
 
-// Feeds every frame of `source` to `fe` (grey, with its ground mask); `each` sees the frame and
-// its result. False if the source failed.
+// Turns a rendered grey frame into the one the front-end is given (a camera's view of it).
+using ImageChange = std::function<cv::Mat(const cv::Mat&)>;
+
+// Feeds every frame of `source` to `fe` (grey, through `change` if given, with its ground mask);
+// `each` sees the frame and its result. False if the source failed.
 bool TrackAll(SimulatorFrameSource& source, FrontEnd& fe,
-              const std::function<void(const Frame&, const TrackResult&)>& each = nullptr) {
+              const std::function<void(const Frame&, const TrackResult&)>& each = nullptr,
+              const ImageChange& change = nullptr) {
   while (true) {
     auto f = source.Next();
     if (!f) return false;
     if (!*f) return true;
     cv::Mat gray;
     cv::cvtColor((*f)->image, gray, cv::COLOR_BGR2GRAY);
+    if (change) gray = change(gray);
     const TrackResult r = fe.Track(gray, (*f)->t, (*f)->ground_mask);
     if (each) each(**f, r);
   }
@@ -39,18 +44,22 @@ struct Tracked {
   double path = 0.0;
   int ok = 0, lost = 0;
 };
-std::optional<Tracked> TrackAgainstTruth(SimulatorFrameSource& source, FrontEnd& fe, bool first_segment_only) {
+std::optional<Tracked> TrackAgainstTruth(SimulatorFrameSource& source, FrontEnd& fe, bool first_segment_only,
+                                         const ImageChange& change = nullptr) {
   Tracked t;
-  const bool read = TrackAll(source, fe, [&](const Frame& f, const TrackResult& r) {
-    t.lost += r.state == TrackingState::kLost;
-    t.ok += r.state == TrackingState::kOk;
-    if (r.T_W_C && fe.metric() && (!first_segment_only || r.segment == 0)) {
-      if (!t.truth.empty()) t.path += (f.T_W_C->translation() - t.truth.back()).norm();
-      t.est.push_back(r.T_W_C->translation());
-      t.truth.push_back(f.T_W_C->translation());
-      t.T_C_W.push_back(r.T_W_C->Inverse());
-    }
-  });
+  const bool read = TrackAll(
+      source, fe,
+      [&](const Frame& f, const TrackResult& r) {
+        t.lost += r.state == TrackingState::kLost;
+        t.ok += r.state == TrackingState::kOk;
+        if (r.T_W_C && fe.metric() && (!first_segment_only || r.segment == 0)) {
+          if (!t.truth.empty()) t.path += (f.T_W_C->translation() - t.truth.back()).norm();
+          t.est.push_back(r.T_W_C->translation());
+          t.truth.push_back(f.T_W_C->translation());
+          t.T_C_W.push_back(r.T_W_C->Inverse());
+        }
+      },
+      change);
   if (!read) return std::nullopt;
   return t;
 }
@@ -88,6 +97,39 @@ TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
   const double ate = AlignedRmse(t->est, t->truth, *S);
   EXPECT_LT(ate, 0.02 * t->path) << "ATE " << ate << " m over " << t->path << " m";
   EXPECT_NEAR(S->scale(), 1.0, 0.05);  // the map is metric from the floor
+}
+
+// The drive above at night: each frame at 1/25 of its contrast in the dark (mean grey ~8, spread
+// ~1-2 grey levels, as a third of a generated room's frames at night; the frame check is relaxed
+// to take them all). With each pair of frames stretched alike for KLT the drive is tracked
+// through; KLT on the frames as they are follows too little to keep the map.
+TEST(FrontEnd, ADimDriveIsTrackedWhenKltSeesThePairStretched) {
+  const ImageChange dim = [](const cv::Mat& gray) {
+    cv::Mat out;
+    gray.convertTo(out, CV_8U, 1.0 / 25.0, 4.0);
+    return out;
+  };
+  std::optional<Tracked> stretched, plain;
+  for (const bool stretch : {true, false}) {
+    auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
+    ASSERT_TRUE(source);
+    FrontEndOptions fo;
+    fo.camera_height_m = SimOptions().camera.height_m;
+    fo.klt_stretch = stretch;
+    fo.min_stddev = 0.3;
+    FrontEnd fe(source->camera(), fo);
+    (stretch ? stretched : plain) = TrackAgainstTruth(*source, fe, false, dim);
+    EXPECT_EQ(fe.stats().bad_frames, 0);
+  }
+  ASSERT_TRUE(stretched && plain);
+  EXPECT_EQ(stretched->lost, 0);
+  EXPECT_GT(stretched->ok, 120);
+  ASSERT_GT(stretched->est.size(), 50u);  // once metric (the dim floor takes longer to give the scale)
+  auto S = AlignUmeyama(stretched->est, stretched->truth, true);
+  ASSERT_TRUE(S);
+  // At 1-2 grey levels the poses are noisier than by day (2 % there).
+  EXPECT_LT(AlignedRmse(stretched->est, stretched->truth, *S), 0.05 * stretched->path);
+  EXPECT_LT(plain->ok, stretched->ok / 3) << plain->lost << " lost without the stretch";
 }
 
 // The drive above with and without the triangulation between keyframes (epipolar search plus a
@@ -305,8 +347,8 @@ TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
   EXPECT_NE(reason(cv::Mat(100, 100, CV_8UC1, cv::Scalar(9)), 0.4).find("calibration"), std::string::npos);
   EXPECT_NE(reason(cv::Mat(), 0.5).find("empty"), std::string::npos);
   cv::Mat blurred;
-  cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 25);
-  const TrackResult b = fe.Track(blurred, 0.6);  // blurred to a smooth grey: no texture left
+  cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 60);
+  const TrackResult b = fe.Track(blurred, 0.6);  // blurred to a smooth grey (spread 0.5): no texture left
   EXPECT_EQ(b.state, TrackingState::kLost);
   EXPECT_NE(b.reason.find("textureless"), std::string::npos) << b.reason;
   EXPECT_EQ(fe.stats().bad_frames, 7);
