@@ -405,7 +405,7 @@ class FrontEnd {
   FrontEndStats stats_;
   std::vector<FeatureTrack> tracks_;
   std::vector<cv::Mat> prev_pyramid_;
-  cv::Mat prev_gray_;  // the previous usable frame as it came, and the map its pyramid was built with
+  cv::Mat prev_gray_;  // the previous usable frame as it came, and the grey map of prev_pyramid_
   GreyMap prev_klt_map_;
   GreyMap stretch_;        // this frame's contrast stretch (the identity unless dim)
   cv::Mat feature_image_;  // this frame for ORB (contrast-stretched when dim)

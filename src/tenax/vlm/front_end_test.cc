@@ -124,7 +124,7 @@ TEST(FrontEnd, ADimDriveIsTrackedWhenKltSeesThePairStretched) {
   ASSERT_TRUE(stretched && plain);
   EXPECT_EQ(stretched->lost, 0);
   EXPECT_GT(stretched->ok, 120);
-  ASSERT_GT(stretched->est.size(), 50u);  // once metric (the dim floor takes longer to give the scale)
+  ASSERT_GT(stretched->est.size(), 50u);  // once metric, which comes later than by day
   auto S = AlignUmeyama(stretched->est, stretched->truth, true);
   ASSERT_TRUE(S);
   // At 1-2 grey levels the poses are noisier than by day (2 % there).
