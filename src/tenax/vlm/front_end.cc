@@ -1491,7 +1491,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   const cv::Size window(o_.klt_window, o_.klt_window);
   const GreyMap klt_map = o_.klt_stretch ? stretch_ : GreyMap{};
   std::vector<cv::Mat> pyramid, prev_rebuilt;
-  cv::buildOpticalFlowPyramid(klt_map.Apply(gray), pyramid, window, o_.klt_levels);
+  cv::buildOpticalFlowPyramid(o_.klt_stretch ? feature_image_ : gray, pyramid, window, o_.klt_levels);
   const bool rebuild = !(klt_map == prev_klt_map_) && !prev_gray_.empty() && !prev_pyramid_.empty();
   if (rebuild) cv::buildOpticalFlowPyramid(klt_map.Apply(prev_gray_), prev_rebuilt, window, o_.klt_levels);
   TrackKlt(rebuild ? prev_rebuilt : prev_pyramid_, pyramid, gray, &r.times);
