@@ -20,6 +20,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     double camera_height = -1.0, false_loops = 0.0;
     std::optional<double> camera_forward, camera_pitch;
     int max_features = 0, threads = 0, triangulation_neighbours = -1;
+    int merge_off_plane_points = BackEndOptions{}.merge_min_off_plane_points;
     uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
@@ -79,6 +80,12 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--loop-robustness", a->loops, "loop edges in the pose graph: switchable, cauchy or none")
       ->check(CLI::IsMember({"switchable", "cauchy", "none"}))
       ->capture_default_str();
+  cmd->add_option("--merge-off-plane-points", a->merge_off_plane_points,
+                  "matched points off their dominant plane (the floor) that one of two submaps' agreeing loops "
+                  "must have before they merge: a periodic floor fits a shifted pose as well as the true one "
+                  "(0: no such test)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--plant-false-loops", a->false_loops,
                   "robustness experiment: plant wrong loop constraints as this fraction of all loops (0 to 0.9)")
       ->check(CLI::Range(0.0, 0.9));
@@ -98,6 +105,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.submaps = a->submaps == "on";
       o.front_end.search_local_map = a->local_map_search == "on";
       o.back_end.graph.loops = *ParseLoopRobustness(a->loops);
+      o.back_end.merge_min_off_plane_points = a->merge_off_plane_points;
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;

@@ -692,6 +692,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["loops_switched_off"] = bs.loops_switched_off;
   m["merge_candidates"] = bs.merge_candidates;
   m["merge_disagreements"] = bs.merge_disagreements;
+  m["merges_waiting_off_plane"] = bs.merges_waiting_off_plane;
   m["pose_graph_optimisations"] = bs.optimisations;
   m["pose_graph_ms_mean"] = bs.optimisations > 0 ? bs.optimise_ms_total / bs.optimisations : 0.0;
   m["pose_graph_ms_max"] = bs.optimise_ms_max;

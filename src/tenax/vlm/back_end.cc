@@ -8,6 +8,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "tenax/vlm/plane_support.h"
+
 namespace tenax {
 namespace {
 
@@ -260,8 +262,13 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
       agreeing.insert(agreeing.end(), p.loops.begin(), p.loops.end());
     }
   }
+  // One loop's matches must leave the plane (points off the floor accumulated over many loops of
+  // one wrong place would be its outliers).
+  int off_plane = 0;
+  for (const Edge& x : agreeing) off_plane = std::max(off_plane, OffPlanePoints(x));
   Emit(k.t, "merge_candidate",
        {{"from", c.from},
+        {"off_plane_points", off_plane},
         {"to", c.to},
         {"submaps", {root, other}},
         {"agreeing", agreeing.size()},
@@ -275,10 +282,14 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   std::set<int> sources;
   for (const Edge& x : agreeing) sources.insert(x.edge.j);
   if (static_cast<int>(sources.size()) >= o_.merge_confirmations) {
-    Merge(root, other, S_root_other, agreeing, k.id, k.t);
-    return;
+    if (off_plane >= o_.merge_min_off_plane_points) {
+      Merge(root, other, S_root_other, agreeing, k.id, k.t);
+      return;
+    }
+    ++stats_.merges_waiting_off_plane;
+  } else if (!list.empty()) {
+    ++stats_.merge_disagreements;
   }
-  if (!list.empty()) ++stats_.merge_disagreements;
   list.push_back({S_root_other, {loop}});
 }
 
@@ -330,6 +341,21 @@ int BackEnd::Resolve(int point) const {
     it = points_.find(point);
   }
   return point;
+}
+
+int BackEnd::OffPlanePoints(const Edge& loop) const {
+  std::vector<Eigen::Vector3d> p_K;
+  std::vector<double> depths;
+  const Sim3& S_K_M = vertices_.at(loop.edge.i).S_K_M;
+  for (const auto& pair : loop.point_pairs) {
+    auto it = points_.find(Resolve(pair.second));
+    if (it == points_.end() || !vertices_.count(it->second.anchor)) continue;
+    p_K.push_back(S_K_M * (vertices_.at(it->second.anchor).S_K_M.Inverse() * it->second.p_K));
+    depths.push_back(p_K.back().z());
+  }
+  if (p_K.size() < 4) return 0;
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  return PointsOffDominantPlane(p_K, o_.merge_plane_band * depths[depths.size() / 2]);
 }
 
 void BackEnd::FusePoints(const Edge& loop) {

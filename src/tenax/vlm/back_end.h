@@ -57,6 +57,14 @@ struct BackEndOptions {
   // (0.3: ±35 %); a merge that rescaled one metric map by 2.9 was seen to put a whole
   // exploration's map 9 times too large.
   double merge_metric_log_scale = 0.3;
+  // ... and one of the agreeing loops must have this many matched points off the plane that holds
+  // most of its points (within merge_plane_band × their median depth). A
+  // periodic floor fits a pose shifted by its period or turned by its symmetry as well as the true
+  // one, and several keyframes of one place then make agreeing wrong loops: session 19's night
+  // fault run merged a submap 2.9 m off on such loops, none with more than 2 points off the floor
+  // (the right merges' best loops: 6–12). Until then the merge waits for more loops. 0: no test.
+  int merge_min_off_plane_points = 4;
+  double merge_plane_band = 0.03;
   // Edge uncertainties. The front-end's information (JᵀJ of 1-px residuals of independent points)
   // is the precision of one PnP fit, far tighter than the odometry's real error, which is drift
   // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its
@@ -127,6 +135,7 @@ struct BackEndStats {
   int loops_in_graph = 0;      // loop edges in the submaps' graphs
   int loops_switched_off = 0;  // of those, switched off (switch < 0.5) after the last solve
   int merge_candidates = 0, merge_disagreements = 0;
+  int merges_waiting_off_plane = 0;  // confirmed alignments left waiting: too few points off the plane
   int optimisations = 0;
   double optimise_ms_total = 0.0, optimise_ms_max = 0.0;
   int max_queue = 0;  // the most keyframes ever waiting for the back-end's thread
@@ -213,6 +222,9 @@ class BackEnd {
   // becomes one point (the newer id points at the older one).
   void FusePoints(const Edge& loop);
   int Resolve(int point) const;
+  // How many of a loop's matched points (the older keyframe's, in its frame) lie off their
+  // dominant plane.
+  int OffPlanePoints(const Edge& loop) const;
   void Optimise(int submap, int gauge, double t);
   int Find(int submap) const;
   double Extent(int submap) const;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -114,10 +115,28 @@ std::map<int, BackEndKeyframeState> RunAll(const Scenario& s, BackEndOptions o, 
   return be.keyframes();
 }
 
+// Each keyframe sees 8 more points at fixed places in its camera frame (the laps repeat the same
+// poses, so a keyframe and the one a lap before see the same points there), all on the plane 3 m
+// ahead, or with every other one 0.5 m nearer; the loops match them.
+void AddLoopPoints(bool off_the_plane, Scenario* s) {
+  const auto id = [](int k, int j) { return 100000 + 100 * k + j; };
+  for (BackEndKeyframe& b : s->inputs) {
+    for (int j = 0; j < 8; ++j) {
+      const double depth = off_the_plane && j % 2 ? 2.5 : 3.0;
+      b.points.emplace_back(id(b.id, j), Eigen::Vector3d(0.4 * (j % 4) - 0.6, j < 4 ? -0.5 : 0.5, depth));
+    }
+    for (Constraint& c : b.constraints) {
+      if (c.kind != ConstraintKind::kLoop) continue;
+      for (int j = 0; j < 8; ++j) c.inlier_points.emplace_back(id(c.from, j), id(c.to, j));
+    }
+  }
+}
+
 TEST(BackEnd, ANewSubmapAtTheLossMergesAfterTheRevisit) {
   const Scenario s = MakeScenario(/*loops_from=*/45, /*yaw_drift=*/0.004, 0, 1);
   BackEndOptions o;
   o.asynchronous = false;
+  o.merge_min_off_plane_points = 0;  // the scenario's loops match one point each
   BackEnd be(o);
   for (int k = 0; k < 45; ++k) be.AddKeyframe(s.inputs[k]);
   EXPECT_EQ(be.stats().submaps_created, 2);
@@ -139,6 +158,31 @@ TEST(BackEnd, ANewSubmapAtTheLossMergesAfterTheRevisit) {
   EXPECT_TRUE(merged_event);
 }
 
+// Loops whose matches all lie on one plane (a periodic floor fits a shifted pose as well) do not
+// merge two submaps however many agree; with points off the plane they do.
+TEST(BackEnd, LoopsThatRestOnOnePlaneDoNotMergeSubmaps) {
+  BackEndOptions o;
+  o.asynchronous = false;
+  for (const bool off : {false, true}) {
+    Scenario s = MakeScenario(45, 0.004, 0, 1);
+    AddLoopPoints(off, &s);
+    BackEndStats st;
+    const auto kfs = RunAll(s, o, &st);
+    std::set<int> submaps;
+    for (const auto& [id, k] : kfs) submaps.insert(k.submap);
+    if (off) {
+      EXPECT_EQ(st.submaps_merged, 1);
+      EXPECT_EQ(submaps.size(), 1u);
+      EXPECT_EQ(st.merges_waiting_off_plane, 0);
+      EXPECT_LT(AlignedRmseOf(kfs, s.truth), 0.1);
+    } else {
+      EXPECT_EQ(st.submaps_merged, 0);
+      EXPECT_EQ(submaps.size(), 2u);
+      EXPECT_GT(st.merges_waiting_off_plane, 10);  // every loop from the third on waited
+    }
+  }
+}
+
 // The live pose is the newest keyframe's pose (the front-end's relative pose placed on it): it must
 // follow the odometry through every optimisation, and through a merge up to the announced frame
 // change S_into_from.
@@ -146,6 +190,7 @@ TEST(BackEnd, TheNewestKeyframeNeverJumps) {
   const Scenario s = MakeScenario(45, 0.004, 0, 1);
   BackEndOptions o;
   o.asynchronous = false;
+  o.merge_min_off_plane_points = 0;  // the scenario's loops match one point each
   BackEnd be(o);
   Sim3 S_M_prev;
   int merges = 0;
@@ -180,6 +225,7 @@ TEST(BackEnd, TheNewestKeyframeNeverJumps) {
 TEST(BackEnd, SwitchesTurnOffPlantedFalseLoopsAndTheMapSurvives) {
   BackEndOptions o;
   o.asynchronous = false;
+  o.merge_min_off_plane_points = 0;  // the scenario's loops match one point each
   BackEndStats clean_stats, with_false;
   const Scenario clean = MakeScenario(45, 0.004, 0, 3);
   const double clean_rmse = AlignedRmseOf(RunAll(clean, o, &clean_stats), clean.truth);
@@ -200,7 +246,8 @@ TEST(BackEnd, SwitchesTurnOffPlantedFalseLoopsAndTheMapSurvives) {
 }
 
 TEST(BackEnd, IsDeterministicOnItsOwnThread) {
-  const Scenario s = MakeScenario(45, 0.004, 2, 5);
+  Scenario s = MakeScenario(45, 0.004, 2, 5);
+  AddLoopPoints(true, &s);
   BackEndOptions o;  // asynchronous
   const auto a = RunAll(s, o), b = RunAll(s, o);
   ASSERT_EQ(a.size(), b.size());
