@@ -82,8 +82,8 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       ->capture_default_str();
   cmd->add_option("--merge-off-plane-points", a->merge_off_plane_points,
                   "matched points off their dominant plane (the floor) that one of two submaps' agreeing loops "
-                  "must have before they merge: a periodic floor fits a shifted pose as well as the true one "
-                  "(0: no such test)")
+                  "must have before they merge, unless the loops come from two visits: a periodic floor fits a "
+                  "shifted pose as well as the true one (0: no such test)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--plant-false-loops", a->false_loops,

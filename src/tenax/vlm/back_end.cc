@@ -262,6 +262,12 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
       agreeing.insert(agreeing.end(), p.loops.begin(), p.loops.end());
     }
   }
+  // Confirmations come from different keyframes of the current submap (one keyframe's loops to
+  // neighbouring places share its errors).
+  std::set<int> sources;
+  for (const Edge& x : agreeing) sources.insert(x.edge.j);
+  // Sources this many keyframes apart (ids grow with time) saw the place on two visits.
+  const int sources_span = *sources.rbegin() - *sources.begin();
   // One loop's matches must leave the plane (points off the floor accumulated over many loops of
   // one wrong place would be its outliers).
   int off_plane = 0;
@@ -269,6 +275,7 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   Emit(k.t, "merge_candidate",
        {{"from", c.from},
         {"off_plane_points", off_plane},
+        {"sources_span", sources_span},
         {"to", c.to},
         {"submaps", {root, other}},
         {"agreeing", agreeing.size()},
@@ -277,12 +284,8 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
         {"closest_translation", list.empty() ? 0.0 : closest_t},
         {"closest_log_scale", list.empty() ? 0.0 : closest_log_s},
         {"tolerance", tol}});
-  // Confirmations come from different keyframes of the current submap (one keyframe's loops to
-  // neighbouring places share its errors).
-  std::set<int> sources;
-  for (const Edge& x : agreeing) sources.insert(x.edge.j);
   if (static_cast<int>(sources.size()) >= o_.merge_confirmations) {
-    if (off_plane >= o_.merge_min_off_plane_points) {
+    if (off_plane >= o_.merge_min_off_plane_points || sources_span >= o_.merge_revisit_keyframes) {
       Merge(root, other, S_root_other, agreeing, k.id, k.t);
       return;
     }

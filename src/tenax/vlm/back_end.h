@@ -62,9 +62,12 @@ struct BackEndOptions {
   // periodic floor fits a pose shifted by its period or turned by its symmetry as well as the true
   // one, and several keyframes of one place then make agreeing wrong loops: session 19's night
   // fault run merged a submap 2.9 m off on such loops, none with more than 2 points off the floor
-  // (the right merges' best loops: 6–12). Until then the merge waits for more loops. 0: no test.
+  // (the right merges' best loops: 6–12). Without such a loop, agreeing loops from two visits do:
+  // sources at least merge_revisit_keyframes keyframes apart (a floor without a period — a carpet
+  // — gives right loops that rest on it alone). Until then the merge waits. 0: no test.
   int merge_min_off_plane_points = 4;
   double merge_plane_band = 0.03;
+  int merge_revisit_keyframes = 20;
   // Edge uncertainties. The front-end's information (JᵀJ of 1-px residuals of independent points)
   // is the precision of one PnP fit, far tighter than the odometry's real error, which is drift
   // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its

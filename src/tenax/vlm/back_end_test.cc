@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <random>
-#include <set>
 
 #include <gtest/gtest.h>
 
@@ -158,27 +157,39 @@ TEST(BackEnd, ANewSubmapAtTheLossMergesAfterTheRevisit) {
   EXPECT_TRUE(merged_event);
 }
 
-// Loops whose matches all lie on one plane (a periodic floor fits a shifted pose as well) do not
-// merge two submaps however many agree; with points off the plane they do.
-TEST(BackEnd, LoopsThatRestOnOnePlaneDoNotMergeSubmaps) {
-  BackEndOptions o;
-  o.asynchronous = false;
-  for (const bool off : {false, true}) {
+// Loops whose matched points all lie on one plane (a periodic floor fits a shifted pose as well)
+// do not merge two submaps however many agree, until they come from two visits (sources 20
+// keyframes apart); with points off the plane they merge at the third source.
+TEST(BackEnd, LoopsThatRestOnOnePlaneMergeSubmapsOnlyOnASecondVisit) {
+  struct Case {
+    bool off_plane;
+    int revisit_keyframes;
+    int merges;
+    double merged_at;  // the keyframe (its t) whose loop merged the submaps
+  };
+  // Loops come from keyframe 45 on, one per keyframe.
+  for (const Case& x : {Case{true, 20, 1, 47.0}, Case{false, 20, 1, 65.0}, Case{false, 1000, 0, -1.0}}) {
     Scenario s = MakeScenario(45, 0.004, 0, 1);
-    AddLoopPoints(off, &s);
-    BackEndStats st;
-    const auto kfs = RunAll(s, o, &st);
-    std::set<int> submaps;
-    for (const auto& [id, k] : kfs) submaps.insert(k.submap);
-    if (off) {
-      EXPECT_EQ(st.submaps_merged, 1);
-      EXPECT_EQ(submaps.size(), 1u);
+    AddLoopPoints(x.off_plane, &s);
+    BackEndOptions o;
+    o.asynchronous = false;
+    o.merge_revisit_keyframes = x.revisit_keyframes;
+    BackEnd be(o);
+    for (const auto& k : s.inputs) be.AddKeyframe(k);
+    be.Finish();
+    const BackEndStats st = be.stats();
+    EXPECT_EQ(st.submaps_merged, x.merges) << x.off_plane << " " << x.revisit_keyframes;
+    EXPECT_EQ(be.submaps().size(), x.merges == 1 ? 1u : 2u);
+    double merged_at = -1.0;
+    for (const auto& e : be.TakeEvents()) {
+      if (e.type == "submaps_merged") merged_at = e.t;
+    }
+    EXPECT_EQ(merged_at, x.merged_at) << x.off_plane << " " << x.revisit_keyframes;
+    if (x.off_plane) {
       EXPECT_EQ(st.merges_waiting_off_plane, 0);
-      EXPECT_LT(AlignedRmseOf(kfs, s.truth), 0.1);
+      EXPECT_LT(AlignedRmseOf(be.keyframes(), s.truth), 0.1);
     } else {
-      EXPECT_EQ(st.submaps_merged, 0);
-      EXPECT_EQ(submaps.size(), 2u);
-      EXPECT_GT(st.merges_waiting_off_plane, 10);  // every loop from the third on waited
+      EXPECT_GT(st.merges_waiting_off_plane, 10);  // every loop from the third source on waited
     }
   }
 }
