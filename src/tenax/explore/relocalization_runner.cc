@@ -36,6 +36,7 @@ struct QueryRecord {
   bool localized = false, scored = false, near = false;
   bool retrieved_near = false;            // place recognition proposed a keyframe near the query
   bool near_verified = false;             // diagnosis: verification against the near keyframes located it
+  bool some_candidate_right = false;      // some verified candidate's pose was within success_m
   double error_m = 0.0, error_deg = 0.0;  // the submap placed locally
   double error_global_m = -1.0;           // the submap placed by all its keyframes (-1: not placed)
   Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero();
@@ -204,8 +205,22 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     nlohmann::json j = {
         {"t", f.t}, {"localized", r.localized}, {"reason", r.reason}, {"candidates", r.candidates}, {"ms", r.ms}};
     nlohmann::json tried = nlohmann::json::array();
-    for (const auto& c : r.tried) tried.push_back({c.keyframe, c.score, c.matches, c.inliers, c.reason, c.off_plane});
-    j["tried"] = tried;  // [keyframe, place score, matches, inliers, why not verified, inliers off their plane]
+    bool some_candidate_right = false;
+    for (const auto& c : r.tried) {
+      // The pose a verified candidate gave, placed as the winner's is (below), against the truth.
+      nlohmann::json error = nullptr;
+      if (c.off_plane >= 0 && f.T_W_C && !f.gt_position_only) {
+        if (auto S_local = place_locally(c.submap, c.S_M_C.translation())) {
+          const double e = ((*S_local * c.S_M_C).translation() - f.T_W_C->translation()).norm();
+          error = e;
+          some_candidate_right = some_candidate_right || e < o.success_m;
+        }
+      }
+      tried.push_back({c.keyframe, c.score, c.matches, c.inliers, c.reason, c.off_plane, error});
+    }
+    // [keyframe, place score, matches, inliers, why not verified, inliers off their plane, position error m]
+    j["tried"] = tried;
+    q.some_candidate_right = some_candidate_right;
     if (f.T_W_C && !f.gt_position_only) {
       q.truth = f.T_W_C->translation();
       j["truth_W"] = {q.truth.x(), q.truth.y(), q.truth.z()};
@@ -286,7 +301,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     if (o.progress) progress.Update(cv::format("query %d/%d", static_cast<int>(records.size()), total));
   }
   int localized = 0, success = 0, strict = 0, near = 0, near_success = 0, near_strict = 0, scored = 0, global = 0;
-  int retrieved_near = 0, near_verified = 0;
+  int retrieved_near = 0, near_verified = 0, some_right = 0, some_right_near = 0;
   std::vector<double> errors;
   for (const QueryRecord& q : records) {
     localized += q.localized;
@@ -300,6 +315,8 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
     near_strict += q.near && ok_strict;
     retrieved_near += q.retrieved_near;
     near_verified += q.near_verified;
+    some_right += q.some_candidate_right;
+    some_right_near += q.near && q.some_candidate_right;
     if (q.scored) errors.push_back(q.error_m);
     global += q.error_global_m >= 0.0 && q.error_global_m < o.success_m;
   }
@@ -340,6 +357,10 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
                       {"success_rate_near", rate(near_success, near)},
                       {"strict_success_rate_near", rate(near_strict, near)},
                       {"near_retrieval_rate", rate(retrieved_near, near)},
+                      // Queries where some verified candidate (set aside, outvoted or refused as
+                      // ambiguous included) was right: the most a better choice among them could reach.
+                      {"some_candidate_right_rate", rate(some_right, n)},
+                      {"some_candidate_right_rate_near", rate(some_right_near, near)},
                       {"success_m", o.success_m},
                       {"near_distance_m", o.near_distance_m},
                       {"near_angle_deg", o.near_angle_deg},

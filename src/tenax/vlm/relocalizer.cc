@@ -270,6 +270,10 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
       }
     }
     out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason, off_plane});
+    if (off_plane >= 0) {
+      out.tried.back().S_M_C = map_.keyframes[i].S_M_K * Sim3(c.T_to_from);
+      out.tried.back().submap = map_.keyframes[i].submap;
+    }
     if (c.verified) verified.push_back({i, std::move(c), off_plane, out.tried.size() - 1});
   }
   // Poses that rest on one plane give way to one that does not: they neither win nor make it

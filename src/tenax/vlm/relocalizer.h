@@ -97,6 +97,8 @@ struct RelocalizationResult {
     int matches = 0, inliers = 0;
     std::string reason;  // the verification's, when it failed
     int off_plane = -1;  // verified inliers off their dominant plane (-1: not verified)
+    Sim3 S_M_C;          // the pose it verified (off_plane >= 0), in the keyframe's submap
+    int submap = -1;
   };
   std::vector<Tried> tried;  // each candidate, in place recognition's order
   int off_plane = -1;        // the winner's inliers off their dominant plane
