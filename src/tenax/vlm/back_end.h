@@ -58,9 +58,9 @@ struct BackEndOptions {
   // exploration's map 9 times too large.
   double merge_metric_log_scale = 0.3;
   // ... and one of the agreeing loops must have this many matched points off the plane that holds
-  // most of its points (within merge_plane_band × their median depth). A
-  // periodic floor fits a pose shifted by its period or turned by its symmetry as well as the true
-  // one, and several keyframes of one place then make agreeing wrong loops: session 19's night
+  // most of its points (within merge_plane_band × their median depth). A periodic floor fits a
+  // pose shifted by its period or turned by its symmetry as well as the true one, and several
+  // keyframes of one place then make agreeing wrong loops: session 19's night
   // fault run merged a submap 2.9 m off on such loops, none with more than 2 points off the floor
   // (the right merges' best loops: 6–12). Without such a loop, agreeing loops from two visits do:
   // sources at least merge_revisit_keyframes keyframes apart (a floor without a period — a carpet
@@ -138,7 +138,8 @@ struct BackEndStats {
   int loops_in_graph = 0;      // loop edges in the submaps' graphs
   int loops_switched_off = 0;  // of those, switched off (switch < 0.5) after the last solve
   int merge_candidates = 0, merge_disagreements = 0;
-  int merges_waiting_off_plane = 0;  // confirmed alignments left waiting: too few points off the plane
+  // Confirmed alignments left waiting: no loop with points off its plane, and one visit only.
+  int merges_waiting_off_plane = 0;
   int optimisations = 0;
   double optimise_ms_total = 0.0, optimise_ms_max = 0.0;
   int max_queue = 0;  // the most keyframes ever waiting for the back-end's thread
