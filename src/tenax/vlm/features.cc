@@ -80,12 +80,16 @@ Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points,
   return out;
 }
 
+GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev) {
+  if (!(stddev < below_stddev) || !(stddev > 0)) return {};
+  const double gain = target_stddev / stddev;
+  return {gain, 128.0 - gain * mean};
+}
+
 GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev) {
   cv::Scalar mean, stddev;
   cv::meanStdDev(gray, mean, stddev);
-  if (!(stddev[0] < below_stddev) || !(stddev[0] > 0)) return {};
-  const double gain = target_stddev / stddev[0];
-  return {gain, 128.0 - gain * mean[0]};
+  return ContrastStretchFor(mean[0], stddev[0], below_stddev, target_stddev);
 }
 
 cv::Mat GreyMap::Apply(const cv::Mat& gray) const {

@@ -47,6 +47,8 @@ struct GreyMap {
 
 // StretchContrast's map for `gray` (the identity when it is not stretched).
 GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev);
+// The same from the image's grey mean and standard deviation, when they are known already.
+GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev);
 
 // Detects and describes up to max_features (scaled to the image size) corners of a grayscale
 // image, at most max/cells + a share of the left-over per grid cell. `mask`, when given, is 8-bit

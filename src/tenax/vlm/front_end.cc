@@ -111,7 +111,8 @@ bool FrontEnd::IsGround(const cv::Mat& mask, const cv::Point2f& uv) const {
   return x >= 0 && y >= 0 && x < mask.cols && y < mask.rows && mask.at<uint8_t>(y, x) != 0;
 }
 
-std::optional<std::string> FrontEnd::CheckFrame(const cv::Mat& gray, double t) const {
+std::optional<std::string> FrontEnd::CheckFrame(const cv::Mat& gray, double t, double* mean_out,
+                                                double* stddev_out) const {
   if (gray.empty()) return std::string("empty image");
   if (gray.type() != CV_8UC1) return std::string("not an 8-bit gray image");
   if (camera_.width > 0 && (gray.cols != camera_.width || gray.rows != camera_.height)) {
@@ -121,6 +122,8 @@ std::optional<std::string> FrontEnd::CheckFrame(const cv::Mat& gray, double t) c
   if (!(t > last_t_)) return "timestamp " + std::to_string(t) + " not after the previous " + std::to_string(last_t_);
   cv::Scalar mean, stddev;
   cv::meanStdDev(gray, mean, stddev);
+  *mean_out = mean[0];
+  *stddev_out = stddev[0];
   if (mean[0] < o_.min_mean) return "too dark (mean grey " + std::to_string(mean[0]) + ")";
   if (mean[0] > o_.max_mean) return "saturated (mean grey " + std::to_string(mean[0]) + ")";
   if (stddev[0] < o_.min_stddev) return "textureless (grey stddev " + std::to_string(stddev[0]) + ")";
@@ -1469,7 +1472,8 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
   r.segment = segment_;
   ++stats_.frames;
   const cv::Mat& gray = input;
-  if (auto bad = CheckFrame(gray, t)) {
+  double mean = 0.0, stddev = 0.0;
+  if (auto bad = CheckFrame(gray, t, &mean, &stddev)) {
     // A bad frame is skipped: the tracks wait for the next good one.
     ++stats_.bad_frames;
     r.state = TrackingState::kLost;
@@ -1480,7 +1484,7 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
     return r;
   }
   last_t_ = t;
-  stretch_ = ContrastStretchFor(input, o_.stretch_below_stddev, o_.stretch_target_stddev);
+  stretch_ = ContrastStretchFor(mean, stddev, o_.stretch_below_stddev, o_.stretch_target_stddev);
   feature_image_ = stretch_.Apply(input);
   return TrackUsable(input, t, ground_mask, r);
 }

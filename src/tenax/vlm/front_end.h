@@ -314,7 +314,9 @@ class FrontEnd {
     std::optional<FloorTask> floor;
   };
 
-  std::optional<std::string> CheckFrame(const cv::Mat& gray, double t) const;
+  // Why the frame cannot be used, or nothing; its grey mean and standard deviation go to
+  // mean/stddev once measured.
+  std::optional<std::string> CheckFrame(const cv::Mat& gray, double t, double* mean, double* stddev) const;
   // Track after the frame check (KLT on `gray` through stretch_, features on feature_image_).
   TrackResult TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r);
   void TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
