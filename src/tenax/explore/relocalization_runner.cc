@@ -216,9 +216,11 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
           some_candidate_right = some_candidate_right || e < o.success_m;
         }
       }
-      tried.push_back({c.keyframe, c.score, c.matches, c.inliers, c.reason, c.off_plane, error});
+      tried.push_back(
+          {c.keyframe, c.score, c.matches, c.inliers, c.reason, c.off_plane, error, c.projected, c.rmse_px});
     }
-    // [keyframe, place score, matches, inliers, why not verified, inliers off their plane, position error m]
+    // [keyframe, place score, matches, inliers, why not verified, inliers off their plane, position error m,
+    //  local-map observations projected, reprojection RMSE px]
     j["tried"] = tried;
     q.some_candidate_right = some_candidate_right;
     if (f.T_W_C && !f.gt_position_only) {
@@ -236,6 +238,7 @@ Result<nlohmann::json> RunRelocalization(FrameSource& source, const Relocalizati
       j["near"] = q.near;
       if (q.near) {
         j["nearest_keyframe"] = near_keyframes.front().second;
+        j["nearest_offset"] = near_keyframes.front().first;  // metres / near_distance_m + degrees / near_angle_deg
         for (const auto& c : r.tried) {
           for (const auto& [score, id] : near_keyframes) q.retrieved_near = q.retrieved_near || c.keyframe == id;
         }

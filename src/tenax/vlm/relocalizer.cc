@@ -269,10 +269,18 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
                               o_.min_off_plane_inliers);
       }
     }
-    out.tried.push_back({h.keyframe, h.score, c.matches, c.verified ? c.inliers : 0, c.reason, off_plane});
+    RelocalizationResult::Tried& t = out.tried.emplace_back();
+    t.keyframe = h.keyframe;
+    t.score = h.score;
+    t.matches = c.matches;
+    t.inliers = c.verified ? c.inliers : 0;
+    t.reason = c.reason;
+    t.off_plane = off_plane;
     if (off_plane >= 0) {
-      out.tried.back().S_M_C = map_.keyframes[i].S_M_K * Sim3(c.T_to_from);
-      out.tried.back().submap = map_.keyframes[i].submap;
+      t.S_M_C = map_.keyframes[i].S_M_K * Sim3(c.T_to_from);
+      t.submap = map_.keyframes[i].submap;
+      t.projected = c.projected;
+      t.rmse_px = c.rmse_px;
     }
     if (c.verified) verified.push_back({i, std::move(c), off_plane, out.tried.size() - 1});
   }

@@ -99,6 +99,8 @@ struct RelocalizationResult {
     int off_plane = -1;  // verified inliers off their dominant plane (-1: not verified)
     Sim3 S_M_C;          // the pose it verified (off_plane >= 0), in the keyframe's submap
     int submap = -1;
+    int projected = 0;     // local-map observations the verified pose put in the image
+    double rmse_px = 0.0;  // the verified pose's reprojection error over its inliers
   };
   std::vector<Tried> tried;  // each candidate, in place recognition's order
   int off_plane = -1;        // the winner's inliers off their dominant plane
