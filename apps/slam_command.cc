@@ -21,6 +21,9 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     std::optional<double> camera_forward, camera_pitch;
     int max_features = 0, threads = 0, triangulation_neighbours = -1;
     int merge_off_plane_points = BackEndOptions{}.merge_min_off_plane_points;
+    int merge_hold_keyframes = BackEndOptions{}.merge_hold_keyframes;
+    int merge_hold_confirmations = BackEndOptions{}.merge_hold_confirmations;
+    std::string metric_loop_scale = BackEndOptions{}.metric_loops_unit_scale ? "one" : "measured";
     uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
@@ -80,6 +83,20 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--loop-robustness", a->loops, "loop edges in the pose graph: switchable, cauchy or none")
       ->check(CLI::IsMember({"switchable", "cauchy", "none"}))
       ->capture_default_str();
+  cmd->add_option("--metric-loop-scale", a->metric_loop_scale,
+                  "a loop between two metric keyframes: scale ratio one (the floor scales both), or the ratio the "
+                  "constraint measured from its points' depths")
+      ->check(CLI::IsMember({"one", "measured"}))
+      ->capture_default_str();
+  cmd->add_option("--merge-hold-keyframes", a->merge_hold_keyframes,
+                  "keyframes a ready merge waits while loop candidates keep coming; it happens only if its alignment "
+                  "still leads then (0: merge as soon as ready)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--merge-hold-confirmations", a->merge_hold_confirmations,
+                  "keyframes that must support a held merge's alignment after its hold began (0: no such test)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--merge-off-plane-points", a->merge_off_plane_points,
                   "matched points off their dominant plane (the floor) that one of two submaps' agreeing loops "
                   "must have before they merge, unless the loops come from two visits: a periodic floor fits a "
@@ -106,6 +123,9 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.front_end.search_local_map = a->local_map_search == "on";
       o.back_end.graph.loops = *ParseLoopRobustness(a->loops);
       o.back_end.merge_min_off_plane_points = a->merge_off_plane_points;
+      o.back_end.merge_hold_keyframes = a->merge_hold_keyframes;
+      o.back_end.merge_hold_confirmations = a->merge_hold_confirmations;
+      o.back_end.metric_loops_unit_scale = a->metric_loop_scale == "one";
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;
       if (a->max_features > 0) o.front_end.features.max_features = a->max_features;

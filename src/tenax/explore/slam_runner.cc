@@ -628,13 +628,25 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   }
   m["loop_constraints_checked"] = loops_checked;
   // How well the switches judged the loops the ground truth could check.
+  // loops.jsonl: every loop edge of the final graph, its switch's verdict and (when the ground
+  // truth could check it) whether it was right.
   int correct_off = 0, wrong_on = 0;
+  std::string loop_lines;
   for (const BackEnd::LoopEdge& e : be.loop_edges()) {
-    if (planted.count({e.from, e.to}) || !checked_loops.count({e.from, e.to})) continue;
-    const bool correct = correct_loops.count({e.from, e.to}) > 0;
-    correct_off += correct && e.switched_off;
-    wrong_on += !correct && !e.switched_off;
+    nlohmann::json line = {{"from", e.from},
+                           {"to", e.to},
+                           {"switched_off", e.switched_off},
+                           {"planted", planted.count({e.from, e.to}) > 0},
+                           {"correct", nullptr}};
+    if (!planted.count({e.from, e.to}) && checked_loops.count({e.from, e.to})) {
+      const bool correct = correct_loops.count({e.from, e.to}) > 0;
+      line["correct"] = correct;
+      correct_off += correct && e.switched_off;
+      wrong_on += !correct && !e.switched_off;
+    }
+    loop_lines += line.dump() + "\n";
   }
+  if (auto s = WriteFileAtomically(out / "loops.jsonl", loop_lines); !s) return s.error();
   m["correct_loops_switched_off"] = correct_off;
   m["wrong_loops_kept"] = wrong_on;
   m["loop_constraints_correct"] = loops_correct;
@@ -693,6 +705,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["merge_candidates"] = bs.merge_candidates;
   m["merge_disagreements"] = bs.merge_disagreements;
   m["merges_waiting_off_plane"] = bs.merges_waiting_off_plane;
+  m["merges_held_by_rival"] = bs.merges_held_by_rival;
+  m["merges_held_unconfirmed"] = bs.merges_held_unconfirmed;
   m["pose_graph_optimisations"] = bs.optimisations;
   m["pose_graph_ms_mean"] = bs.optimisations > 0 ? bs.optimise_ms_total / bs.optimisations : 0.0;
   m["pose_graph_ms_max"] = bs.optimise_ms_max;

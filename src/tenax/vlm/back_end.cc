@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <set>
 
 #include <Eigen/Cholesky>
@@ -197,6 +198,19 @@ void BackEnd::Process(const BackEndKeyframe& k) {
   for (const Constraint& c : k.constraints) {
     if (c.kind == ConstraintKind::kLoop && c.verified) AddLoop(k, c);
   }
+  // The pairs this keyframe brought candidates to, then the held merges (which go ahead once
+  // their hold is over, whether or not this keyframe brought candidates).
+  std::vector<std::pair<int, int>> pairs(touched_.begin(), touched_.end());
+  touched_.clear();
+  const size_t fresh = pairs.size();
+  for (const auto& [pair, hold] : holds_) {
+    if (hold.since >= 0 && std::find(pairs.begin(), pairs.begin() + fresh, pair) == pairs.begin() + fresh) {
+      pairs.push_back(pair);
+    }
+  }
+  for (size_t n = 0; n < pairs.size(); ++n) {
+    if (pending_.count(pairs[n])) DecideMerge(pairs[n], k, n < fresh);
+  }
 }
 
 void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
@@ -205,11 +219,12 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
   // The scale ratio: measured, or 1 between two metric maps, or unknown.
   const bool both_metric = vertices_.at(c.to).metric && vertices_.at(c.from).metric;
   const bool scale_known = c.scale_known || both_metric;
-  const double log_scale_sigma = c.scale_known ? o_.loop_log_scale : both_metric ? o_.metric_log_scale : 1.0;
+  const bool measured = c.scale_known && !(both_metric && o_.metric_loops_unit_scale);
+  const double log_scale_sigma = measured ? o_.loop_log_scale : both_metric ? o_.metric_log_scale : 1.0;
   PoseGraphEdge e;
   e.i = c.to;
   e.j = c.from;
-  e.S_i_j = Sim3(c.T_to_from.rotation(), c.T_to_from.translation(), c.scale_known ? c.scale : 1.0);
+  e.S_i_j = Sim3(c.T_to_from.rotation(), c.T_to_from.translation(), measured ? c.scale : 1.0);
   e.information =
       CalibratedInformation(o_.front_end_shape ? &c.information : nullptr, o_.loop_translation * k.median_depth,
                             o_.loop_rotation_deg * M_PI / 180.0, log_scale_sigma);
@@ -220,7 +235,19 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
     edges_.push_back(loop);
     FusePoints(loop);
     ++stats_.loops_in_graph;
-    Emit(k.t, "loop_accepted", {{"from", c.from}, {"to", c.to}, {"submap", a}, {"inliers", c.inliers}});
+    // How far the loop is from what the graph holds now (translation in the older keyframe's frame,
+    // as a fraction of this keyframe's median scene depth), and how many of its points leave
+    // their dominant plane: for diagnosis of loops the switches keep or turn off.
+    const Sim3 S_i_j_now = vertices_.at(c.to).S_K_M * vertices_.at(c.from).S_K_M.Inverse();
+    const Sim3 d = e.S_i_j.Inverse() * S_i_j_now;
+    Emit(k.t, "loop_accepted",
+         {{"from", c.from},
+          {"to", c.to},
+          {"submap", a},
+          {"inliers", c.inliers},
+          {"off_plane_points", OffPlanePoints(loop)},
+          {"disagreement_depths", (S_i_j_now.translation() - e.S_i_j.translation()).norm() / k.median_depth},
+          {"disagreement_deg", RotationAngle(d.rotation()) * 180.0 / M_PI}});
     auto last = last_optimised_.find(a);
     if (last == last_optimised_.end() || k.id - last->second >= o_.loop_optimise_every) {
       Optimise(a, k.id, k.t);
@@ -250,50 +277,120 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
     return;
   }
   auto& list = pending_[{root, other}];
-  const double tol = std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
-  std::vector<Edge> agreeing{loop};
-  double closest_deg = 1e9, closest_t = 1e9, closest_log_s = 1e9;
-  for (const PendingMerge& p : list) {
-    const Sim3 d = p.S_A_B.Inverse() * S_root_other;
-    const double dt = (p.S_A_B.translation() - S_root_other.translation()).norm();
-    const double deg = RotationAngle(d.rotation()) * 180.0 / M_PI, log_s = std::abs(std::log(d.scale()));
-    if (deg < closest_deg) closest_deg = deg, closest_t = dt, closest_log_s = log_s;
-    if (deg < o_.merge_rotation_deg && dt < tol && log_s < o_.merge_log_scale) {
-      agreeing.insert(agreeing.end(), p.loops.begin(), p.loops.end());
+  list.push_back({S_root_other, {loop}});
+  touched_.insert({root, other});  // decided once this keyframe's loops are all in (Process)
+}
+
+bool BackEnd::Agree(const Sim3& a, const Sim3& b, double tolerance) const {
+  const Sim3 d = a.Inverse() * b;
+  return RotationAngle(d.rotation()) * 180.0 / M_PI < o_.merge_rotation_deg &&
+         (a.translation() - b.translation()).norm() < tolerance && std::abs(std::log(d.scale())) < o_.merge_log_scale;
+}
+
+BackEnd::MergeLead BackEnd::Lead(const std::vector<PendingMerge>& list, double tolerance) const {
+  // Candidates whose alignments agree, directly or through others, form one group (single
+  // linkage): the right alignments of one place drift a little as the robot drives on (each
+  // submap's own drift between the keyframes they join), while a periodic texture's wrong one
+  // sits a whole period away. The group supported by the most keyframes leads (ties: the earlier).
+  std::vector<size_t> group(list.size());
+  std::iota(group.begin(), group.end(), 0);
+  const auto root_of = [&](size_t a) {
+    while (group[a] != a) a = group[a] = group[group[a]];
+    return a;
+  };
+  for (size_t a = 0; a < list.size(); ++a) {
+    for (size_t b = a + 1; b < list.size(); ++b) {
+      if (Agree(list[a].S_A_B, list[b].S_A_B, tolerance))
+        group[std::max(root_of(a), root_of(b))] = std::min(root_of(a), root_of(b));
     }
   }
-  // Confirmations come from different keyframes of the current submap (one keyframe's loops to
-  // neighbouring places share its errors).
-  std::set<int> sources;
-  for (const Edge& x : agreeing) sources.insert(x.edge.j);
+  std::map<size_t, std::set<int>> sources;  // group -> its supporting keyframes
+  for (size_t a = 0; a < list.size(); ++a) {
+    for (const Edge& x : list[a].loops) sources[root_of(a)].insert(x.edge.j);
+  }
+  size_t best = root_of(0);
+  for (const auto& [g, s] : sources) {
+    if (s.size() > sources[best].size()) best = g;
+  }
+  MergeLead lead;
+  lead.group = best;
+  // The group's alignment: that of its member most of the group agrees with directly.
+  size_t centre = best;
+  int most = -1;
+  for (size_t a = 0; a < list.size(); ++a) {
+    if (root_of(a) != best) continue;
+    int agree = 0;
+    for (size_t b = 0; b < list.size(); ++b)
+      agree += root_of(b) == best && Agree(list[a].S_A_B, list[b].S_A_B, tolerance);
+    if (agree > most) most = agree, centre = a;
+  }
+  lead.S_A_B = list[centre].S_A_B;
+  for (size_t a = 0; a < list.size(); ++a) {
+    if (root_of(a) == best) lead.loops.insert(lead.loops.end(), list[a].loops.begin(), list[a].loops.end());
+  }
+  for (const auto& [g, s] : sources) {
+    if (g != best) lead.rival_sources = std::max(lead.rival_sources, static_cast<int>(s.size()));
+  }
+  const std::set<int>& own = sources[best];
+  lead.sources = static_cast<int>(own.size());
   // Sources this many keyframes apart (ids grow with time) saw the place on two visits.
-  const int sources_span = *sources.rbegin() - *sources.begin();
+  lead.sources_span = *own.rbegin() - *own.begin();
   // One loop's matches must leave the plane (points off the floor accumulated over many loops of
   // one wrong place would be its outliers).
-  int off_plane = 0;
-  for (const Edge& x : agreeing) off_plane = std::max(off_plane, OffPlanePoints(x));
-  Emit(k.t, "merge_candidate",
-       {{"from", c.from},
-        {"off_plane_points", off_plane},
-        {"sources_span", sources_span},
-        {"to", c.to},
-        {"submaps", {root, other}},
-        {"agreeing", agreeing.size()},
-        {"pending", list.size()},
-        {"closest_rotation_deg", list.empty() ? 0.0 : closest_deg},
-        {"closest_translation", list.empty() ? 0.0 : closest_t},
-        {"closest_log_scale", list.empty() ? 0.0 : closest_log_s},
-        {"tolerance", tol}});
-  if (static_cast<int>(sources.size()) >= o_.merge_confirmations) {
-    if (off_plane >= o_.merge_min_off_plane_points || sources_span >= o_.merge_revisit_keyframes) {
-      Merge(root, other, S_root_other, agreeing, k.id, k.t);
+  for (const Edge& x : lead.loops) lead.off_plane = std::max(lead.off_plane, OffPlanePoints(x));
+  return lead;
+}
+
+void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bool fresh) {
+  auto it = pending_.find(pair);
+  if (it == pending_.end() || it->second.empty()) return;
+  const auto [root, other] = pair;
+  const double tol = std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
+  const MergeLead lead = Lead(it->second, tol);
+  const bool confirmed = lead.sources >= o_.merge_confirmations;
+  const bool ready =
+      confirmed && (lead.off_plane >= o_.merge_min_off_plane_points || lead.sources_span >= o_.merge_revisit_keyframes);
+  MergeHold& hold = holds_[pair];
+  if (fresh) {
+    Emit(k.t, "merge_candidate",
+         {{"from", k.id},
+          {"to", it->second.back().loops.front().edge.i},
+          {"submaps", {root, other}},
+          {"pending", it->second.size()},
+          {"leader_sources", lead.sources},
+          {"rival_sources", lead.rival_sources},
+          {"off_plane_points", lead.off_plane},
+          {"sources_span", lead.sources_span},
+          {"ready", ready},
+          {"held_since", hold.since},
+          {"tolerance", tol}});
+    if (confirmed && !ready) ++stats_.merges_waiting_off_plane;
+    if (!confirmed && it->second.size() > 1) ++stats_.merge_disagreements;
+  }
+  if (!ready) {
+    hold.since = -1;
+    return;
+  }
+  if (hold.since < 0 || hold.group != lead.group) {
+    hold = {k.id, lead.group};  // a new leader: its hold begins
+  }
+  if (k.id - hold.since < o_.merge_hold_keyframes) return;
+  if (lead.rival_sources >= o_.merge_rival_ratio * lead.sources && lead.rival_sources > 0) {
+    if (fresh) ++stats_.merges_held_by_rival;
+    return;
+  }
+  if (o_.merge_hold_keyframes > 0 && o_.merge_hold_confirmations > 0) {
+    std::set<int> since;  // the leader's supporting keyframes after its hold began
+    for (const Edge& x : lead.loops) {
+      if (x.edge.j > hold.since) since.insert(x.edge.j);
+    }
+    if (static_cast<int>(since.size()) < o_.merge_hold_confirmations) {
+      if (fresh) ++stats_.merges_held_unconfirmed;
       return;
     }
-    ++stats_.merges_waiting_off_plane;
-  } else if (!list.empty()) {
-    ++stats_.merge_disagreements;
   }
-  list.push_back({S_root_other, {loop}});
+  holds_.erase(pair);
+  Merge(root, other, lead.S_A_B, lead.loops, k.id, k.t);
 }
 
 void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::vector<Edge>& loops, int gauge,
@@ -316,6 +413,7 @@ void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::ve
   // Alignments pending against the absorbed submap are stale (its frame changed).
   for (auto it = pending_.begin(); it != pending_.end();) {
     if (it->first.first == other || it->first.second == other || it->first == std::make_pair(root, other)) {
+      holds_.erase(it->first);
       it = pending_.erase(it);
     } else {
       ++it;

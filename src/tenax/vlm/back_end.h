@@ -30,6 +30,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -68,6 +69,21 @@ struct BackEndOptions {
   int merge_min_off_plane_points = 4;
   double merge_plane_band = 0.03;
   int merge_revisit_keyframes = 20;
+  // A merge that is ready waits merge_hold_keyframes keyframes more while loop candidates keep
+  // coming, and happens only if its alignment then still leads: candidates are grouped by
+  // agreement (single linkage), and the group the most keyframes support must have no rival group
+  // with merge_rival_ratio × as many. A periodic floor gives a run of agreeing wrong loops from a
+  // few keyframes; the right ones follow as the robot drives on (the default world's exploration,
+  // seed 0: 4 keyframes' loops 2.9 m off, then one right loop per keyframe from the next one on).
+  // 0: merge as soon as ready.
+  int merge_hold_keyframes = 10;
+  double merge_rival_ratio = 0.5;
+  // ... and the leading group must have gained this many supporting keyframes since its hold
+  // began (0: no such test). A wrong alignment from a few keyframes of a periodic floor is not
+  // recognised again once the robot drives on; a right one usually is: in a night fault run
+  // (seed 12) 3 keyframes' loops 2.9 m off and then none; over six fault runs this refused that
+  // merge and delayed one right merge past the run's end (docs/BENCHMARKS.md, session 21).
+  int merge_hold_confirmations = 2;
   // Edge uncertainties. The front-end's information (JᵀJ of 1-px residuals of independent points)
   // is the precision of one PnP fit, far tighter than the odometry's real error, which is drift
   // (systematic, growing with the motion). Each edge keeps the front-end matrix's shape (its
@@ -89,6 +105,12 @@ struct BackEndOptions {
                                   // depths of triangulated points: good to ~10 %)
   double metric_log_scale = 0.1;  // no ratio measured, both maps metric: ratio 1 with this
                                   // (neither: unknown, log-scale sigma 1)
+  // Both ends metric (the floor scales each keyframe): the loop's scale ratio is 1 with
+  // metric_log_scale, whatever the constraint measured. The measured ratio (median of the matched
+  // points' depth ratios) of right loops was 0.5-2 often enough to switch them off: in the
+  // default world's exploration the right loops the switches turned off had a median |log ratio|
+  // of 0.19, those they kept 0.05. false: the measured ratio, as between non-metric maps.
+  bool metric_loops_unit_scale = true;
   bool front_end_shape = true;    // false: diagonal information with the sigmas above
   // A loop within a submap re-optimises it at once only when this many keyframes have come since
   // its last optimisation; otherwise the optimisation waits for the next loop that far on (or for
@@ -140,6 +162,10 @@ struct BackEndStats {
   int merge_candidates = 0, merge_disagreements = 0;
   // Confirmed alignments left waiting: no loop with points off its plane, and one visit only.
   int merges_waiting_off_plane = 0;
+  // Ready merges held back at the end of their hold (counted per keyframe that brought a
+  // candidate): a rival group of alignments had merge_rival_ratio × the leader's support, or the
+  // leader gained fewer than merge_hold_confirmations supporting keyframes during its hold.
+  int merges_held_by_rival = 0, merges_held_unconfirmed = 0;
   int optimisations = 0;
   double optimise_ms_total = 0.0, optimise_ms_max = 0.0;
   int max_queue = 0;  // the most keyframes ever waiting for the back-end's thread
@@ -217,11 +243,29 @@ class BackEnd {
     Sim3 S_A_B;
     std::vector<Edge> loops;
   };
+  // The alignment that leads a pair's candidates: its agreeing loops, their sources (distinct
+  // keyframes of the newer submap) and the most sources of an alignment that disagrees with it.
+  struct MergeLead {
+    size_t group = 0;  // its first candidate's index in the pair's list
+    Sim3 S_A_B;
+    std::vector<Edge> loops;
+    int sources = 0, sources_span = 0, off_plane = 0, rival_sources = 0;
+  };
+  // Where a ready merge's hold began: the keyframe id, and the group that led then.
+  struct MergeHold {
+    int since = -1;
+    size_t group = 0;
+  };
 
   void Run();
   void Process(const BackEndKeyframe& k);
   void AddLoop(const BackEndKeyframe& k, const Constraint& c);
   void Merge(int root, int other, const Sim3& S_root_other, const std::vector<Edge>& loops, int gauge, double t);
+  bool Agree(const Sim3& a, const Sim3& b, double tolerance) const;
+  MergeLead Lead(const std::vector<PendingMerge>& list, double tolerance) const;
+  // Merges the pair when its leading alignment is ready and has held (k: the newest keyframe).
+  // fresh: k brought candidates to the pair (a merge_candidate event is written).
+  void DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bool fresh);
   // Loop edges whose keyframes came from different segments tie two maps' points: each pair
   // becomes one point (the newer id points at the older one).
   void FusePoints(const Edge& loop);
@@ -245,6 +289,8 @@ class BackEnd {
   std::vector<int> parent_;  // union-find over submaps
   std::map<int, int> submap_of_segment_;
   std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap
+  std::map<std::pair<int, int>, MergeHold> holds_;
+  std::set<std::pair<int, int>> touched_;  // pairs the keyframe being processed brought candidates to
   BackEndStats stats_;
   // Events have their own lock: the tracking thread takes them every frame and must not wait for
   // an optimisation (which holds mutex_).

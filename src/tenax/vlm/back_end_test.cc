@@ -167,13 +167,14 @@ TEST(BackEnd, LoopsThatRestOnOnePlaneMergeSubmapsOnlyOnASecondVisit) {
     int merges;
     double merged_at;  // the keyframe (its t) whose loop merged the submaps
   };
-  // Loops come from keyframe 45 on, one per keyframe.
-  for (const Case& x : {Case{true, 20, 1, 47.0}, Case{false, 20, 1, 65.0}, Case{false, 1000, 0, -1.0}}) {
+  // Loops come from keyframe 45 on, one per keyframe; a ready merge waits 10 keyframes more.
+  for (const Case& x : {Case{true, 20, 1, 57.0}, Case{false, 20, 1, 75.0}, Case{false, 1000, 0, -1.0}}) {
     Scenario s = MakeScenario(45, 0.004, 0, 1);
     AddLoopPoints(x.off_plane, &s);
     BackEndOptions o;
     o.asynchronous = false;
     o.merge_revisit_keyframes = x.revisit_keyframes;
+    o.merge_hold_keyframes = 10;
     BackEnd be(o);
     for (const auto& k : s.inputs) be.AddKeyframe(k);
     be.Finish();
@@ -233,10 +234,120 @@ TEST(BackEnd, TheNewestKeyframeNeverJumps) {
   EXPECT_EQ(merges, 1);
 }
 
+// Wrong loops that agree with each other (a periodic floor): keyframes first..last each take the
+// place 4 keyframes further along the first lap for the one they see.
+void AddAliasedLoops(int first, int last, Scenario* s) {
+  for (int k = first; k <= last; ++k) {
+    Constraint wrong = TrueLoop(k, k - 40 + 4, s->truth[k], s->truth[k - 40]);
+    wrong.inlier_points = {{1000 + k, 1000 + k - 40 + 4}};
+    s->inputs[k].constraints.push_back(wrong);
+  }
+}
+
+struct MergeOutcome {
+  double merged_at = -1.0;               // the keyframe (its t) at which the submaps merged
+  double frame_change_error_deg = -1.0;  // the merge's S_into_from against the truth's
+  double rmse = 0.0;
+  size_t submaps = 0;
+};
+
+MergeOutcome RunMerge(const Scenario& s, const BackEndOptions& options) {
+  BackEndOptions o = options;
+  o.asynchronous = false;
+  BackEnd be(o);
+  for (const auto& k : s.inputs) be.AddKeyframe(k);
+  be.Finish();
+  // The submaps' frames are their first keyframes' (0 and 30).
+  const SE3 T_0_30 = s.truth[0].Inverse() * s.truth[30];
+  MergeOutcome r;
+  for (const auto& e : be.TakeEvents()) {
+    if (e.type != "submaps_merged") continue;
+    r.merged_at = e.t;
+    const auto& v = e.fields["S_into_from"];
+    const Eigen::Quaterniond q(v[6].get<double>(), v[3].get<double>(), v[4].get<double>(), v[5].get<double>());
+    r.frame_change_error_deg = Eigen::AngleAxisd(T_0_30.rotation().inverse() * q).angle() * 180.0 / M_PI;
+  }
+  r.submaps = be.submaps().size();
+  r.rmse = AlignedRmseOf(be.keyframes(), s.truth);
+  return r;
+}
+
+// Aliased loops from keyframes 45-48, then the right loops from 49 on. Merged as soon as ready,
+// the wrong alignment wins; held 10 keyframes, the right one overtakes it (5 sources against 4 at
+// keyframe 53), holds in turn, and merges at 63 when the wrong one has fewer than half its support.
+TEST(BackEnd, AMergeWaitsUntilItsAlignmentLeads) {
+  Scenario s = MakeScenario(49, 0.004, 0, 1);
+  AddAliasedLoops(45, 48, &s);
+  AddLoopPoints(true, &s);  // both runs' loops have points off the plane: ready at the third source
+  BackEndOptions o;
+  o.merge_hold_keyframes = 0;
+  const MergeOutcome at_once = RunMerge(s, o);
+  o.merge_hold_keyframes = 10;
+  const MergeOutcome held = RunMerge(s, o);
+  EXPECT_EQ(at_once.submaps, 1u);
+  EXPECT_EQ(at_once.merged_at, 47.0);
+  EXPECT_GT(at_once.frame_change_error_deg, 25.0);  // 4 keyframes of 40 along the lap: 36 degrees
+  EXPECT_EQ(held.submaps, 1u);
+  EXPECT_EQ(held.merged_at, 63.0);
+  EXPECT_LT(held.frame_change_error_deg, 10.0);  // the odometry's drift
+  EXPECT_LT(held.rmse, 0.1);
+}
+
+// Aliased loops from keyframes 45-47 and then none until the right ones from 60 on (the robot
+// drove away from the aliased place): with nothing to contradict it, the held wrong merge goes
+// ahead at the end of its hold, unless the hold asks for 2 more supporting keyframes; then the
+// right group overtakes it and merges.
+TEST(BackEnd, AHeldMergeThatNothingConfirmsWaits) {
+  Scenario s = MakeScenario(60, 0.004, 0, 1);
+  AddAliasedLoops(45, 47, &s);
+  AddLoopPoints(true, &s);
+  BackEndOptions o;
+  o.merge_hold_keyframes = 10;
+  o.merge_hold_confirmations = 0;
+  const MergeOutcome plain = RunMerge(s, o);
+  o.merge_hold_confirmations = 2;
+  const MergeOutcome confirmed = RunMerge(s, o);
+  EXPECT_EQ(plain.merged_at, 57.0);
+  EXPECT_GT(plain.frame_change_error_deg, 25.0);  // the wrong alignment
+  EXPECT_GT(confirmed.merged_at, 60.0);           // after the right loops began
+  EXPECT_GE(confirmed.frame_change_error_deg, 0.0);
+  EXPECT_LT(confirmed.frame_change_error_deg, 10.0);
+}
+
+// Right loops between metric keyframes whose measured scale ratios are off (every other one by
+// a factor 1.6, as the matched points' depths give): taken as measured, the switches turn such
+// loops off; with the ratio 1 that two metric maps imply, none.
+TEST(BackEnd, LoopsBetweenMetricKeyframesKeepTheirSwitchesOnWhateverRatioTheyMeasured) {
+  Scenario s = MakeScenario(45, 0.004, 0, 1);
+  bool odd = false;
+  for (BackEndKeyframe& b : s.inputs) {
+    for (Constraint& c : b.constraints) {
+      if (c.kind == ConstraintKind::kLoop && (odd = !odd)) c.scale = 1.6;
+    }
+  }
+  auto run = [&](bool unit_scale) {
+    BackEndOptions o;
+    o.asynchronous = false;
+    o.merge_min_off_plane_points = 0;  // the scenario's loops match one point each
+    o.metric_loops_unit_scale = unit_scale;
+    BackEndStats st;
+    const double rmse = AlignedRmseOf(RunAll(s, o, &st), s.truth);
+    EXPECT_EQ(st.submaps_merged, 1) << unit_scale;
+    return std::make_pair(st.loops_switched_off, rmse);
+  };
+  const auto [off_unit, rmse_unit] = run(true);
+  const auto [off_measured, rmse_measured] = run(false);
+  EXPECT_EQ(off_unit, 0);
+  EXPECT_GT(off_measured, 5);
+  EXPECT_LT(rmse_unit, 0.1);
+  EXPECT_LT(rmse_unit, rmse_measured);
+}
+
 TEST(BackEnd, SwitchesTurnOffPlantedFalseLoopsAndTheMapSurvives) {
   BackEndOptions o;
   o.asynchronous = false;
   o.merge_min_off_plane_points = 0;  // the scenario's loops match one point each
+  o.merge_hold_keyframes = 0;        // the false loops come after the merge, into its graph
   BackEndStats clean_stats, with_false;
   const Scenario clean = MakeScenario(45, 0.004, 0, 3);
   const double clean_rmse = AlignedRmseOf(RunAll(clean, o, &clean_stats), clean.truth);
