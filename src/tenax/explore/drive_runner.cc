@@ -138,8 +138,8 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   const double distance = source.DrivenDistance();
   if (Status st = WriteTumTrajectory(out / "trajectory.txt", source.BaseTrajectory()); !st) return st.error();
   if (o.write_plots) {
-    const std::vector<PlanCells> layers = {{coverage.cell(), coverage.Centres(0), cv::Scalar(245, 245, 245)},
-                                           {coverage.cell(), coverage.Centres(1), cv::Scalar(200, 235, 200)}};
+    const std::vector<PlanCells> layers = {{coverage.cell(), coverage.Centres(0), cv::Scalar(245, 245, 245), ""},
+                                           {coverage.cell(), coverage.Centres(1), cv::Scalar(200, 235, 200), ""}};
     cv::imwrite((out / "plots" / "topdown.png").string(), DrawFloorPlan(s.world(), path, markers, 80.0, layers));
     if (!overlays.empty()) {
       cv::Mat strip;

@@ -63,8 +63,9 @@ std::vector<PlanCells> KeyframeLayers(const VisualMap& map) {
   for (const auto& k : map.keyframes) {
     if (k.T_W_C_truth) by_submap[k.submap].emplace_back(k.S_M_K.translation(), k.T_W_C_truth->translation());
   }
-  // Not the path's blue.
-  const cv::Scalar colours[] = {{0, 140, 255}, {170, 50, 170}, {40, 160, 110}, {60, 60, 210}, {120, 120, 120}};
+  // Not the path's blue nor a marker's colour; the largest submap first.
+  const cv::Scalar colours[] = {{0, 140, 255}, {170, 50, 170}, {150, 150, 0}, {0, 170, 170}, {120, 120, 120}};
+  const char* names[] = {"orange", "purple", "teal", "olive", "grey"};
   std::vector<std::pair<size_t, int>> order;
   for (const auto& [s, list] : by_submap) order.emplace_back(list.size(), s);
   std::sort(order.rbegin(), order.rend());
@@ -76,7 +77,12 @@ std::vector<PlanCells> KeyframeLayers(const VisualMap& map) {
     for (const auto& [e, t] : list) est.push_back(e), truth.push_back(t);
     auto S = AlignUmeyama(est, truth, true);
     if (!S) continue;
-    PlanCells c{0.06, {}, colours[std::min<size_t>(i, 4)]};
+    PlanCells c{0.06, {}, colours[std::min<size_t>(i, 4)], ""};
+    if (i < 4) {
+      c.label = std::string(names[i]) + ": submap " + std::to_string(order[i].second) + "'s keyframes";
+    } else if (i == 4) {
+      c.label = "grey: the other submaps' keyframes";
+    }
     for (const auto& e : est) c.centres.push_back((*S * e).head<2>());
     layers.push_back(std::move(c));
   }
@@ -298,8 +304,8 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   }
 
   // Pictures: the true path with the map's keyframes per submap over the floor plan, coverage.
-  std::vector<PlanCells> layers = {{coverage.cell(), coverage.Centres(0), cv::Scalar(245, 245, 245)},
-                                   {coverage.cell(), coverage.Centres(1), cv::Scalar(200, 235, 200)}};
+  std::vector<PlanCells> layers = {{coverage.cell(), coverage.Centres(0), cv::Scalar(245, 245, 245), ""},
+                                   {coverage.cell(), coverage.Centres(1), cv::Scalar(200, 235, 200), ""}};
   for (PlanCells& l : KeyframeLayers(*saved)) layers.push_back(std::move(l));
   for (const PlanMarker& mk : source.PlanMarkers()) markers.push_back(mk);
   if (auto st =

@@ -59,7 +59,7 @@ cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>
         cv::drawMarker(img, p, cv::Scalar(30, 30, 220), cv::MARKER_TILTED_CROSS, 14, 3);
         break;
       case PlanMarker::Kind::kFault:
-        cv::drawMarker(img, p, cv::Scalar(0, 140, 255), cv::MARKER_DIAMOND, 12, 2);
+        cv::drawMarker(img, p, cv::Scalar(30, 60, 120), cv::MARKER_DIAMOND, 12, 2);
         break;
       case PlanMarker::Kind::kRecovery:
         cv::circle(img, p, 6, cv::Scalar(200, 180, 0), 2, cv::LINE_AA);
@@ -69,8 +69,17 @@ cv::Mat DrawFloorPlan(const WorldInfo& world, const std::vector<Eigen::Vector2d>
         break;
     }
   }
-  cv::putText(img, "1 m grid; blue: path; red x: collision; orange: fault; magenta: kidnap; cyan: recovery", cv::Point(6, h - 8),
-              cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  cv::putText(img, "1 m grid; blue: path; red x: collision; brown: fault; magenta: kidnap; cyan: recovery",
+              cv::Point(6, h - 8), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  std::string labels;
+  for (const auto& layer : layers) {
+    if (!layer.label.empty()) labels += (labels.empty() ? "" : "; ") + layer.label;
+  }
+  if (!labels.empty()) {
+    cv::copyMakeBorder(img, img, 0, 18, 0, 0, cv::BORDER_CONSTANT, cv::Scalar(235, 235, 235));
+    cv::putText(img, labels, cv::Point(6, h + 10), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1,
+                cv::LINE_AA);
+  }
   return img;
 }
 
