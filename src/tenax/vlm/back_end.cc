@@ -277,7 +277,7 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
     return;
   }
   auto& list = pending_[{root, other}];
-  list.push_back({S_root_other, {loop}});
+  list.push_back({S_root_other, {loop}, OffPlanePoints(loop)});
   touched_.insert({root, other});  // decided once this keyframe's loops are all in (Process)
 }
 
@@ -326,7 +326,11 @@ BackEnd::MergeLead BackEnd::Lead(const std::vector<PendingMerge>& list, double t
   }
   lead.S_A_B = list[centre].S_A_B;
   for (size_t a = 0; a < list.size(); ++a) {
-    if (root_of(a) == best) lead.loops.insert(lead.loops.end(), list[a].loops.begin(), list[a].loops.end());
+    if (root_of(a) != best) continue;
+    lead.loops.insert(lead.loops.end(), list[a].loops.begin(), list[a].loops.end());
+    // One loop's matches must leave the plane (points off the floor accumulated over many loops
+    // of one wrong place would be its outliers).
+    lead.off_plane = std::max(lead.off_plane, list[a].off_plane);
   }
   for (const auto& [g, s] : sources) {
     if (g != best) lead.rival_sources = std::max(lead.rival_sources, static_cast<int>(s.size()));
@@ -335,9 +339,6 @@ BackEnd::MergeLead BackEnd::Lead(const std::vector<PendingMerge>& list, double t
   lead.sources = static_cast<int>(own.size());
   // Sources this many keyframes apart (ids grow with time) saw the place on two visits.
   lead.sources_span = *own.rbegin() - *own.begin();
-  // One loop's matches must leave the plane (points off the floor accumulated over many loops of
-  // one wrong place would be its outliers).
-  for (const Edge& x : lead.loops) lead.off_plane = std::max(lead.off_plane, OffPlanePoints(x));
   return lead;
 }
 

@@ -242,6 +242,7 @@ class BackEnd {
   struct PendingMerge {
     Sim3 S_A_B;
     std::vector<Edge> loops;
+    int off_plane = 0;  // the most matched points off their dominant plane among its loops
   };
   // The alignment that leads a pair's candidates: its agreeing loops, their sources (distinct
   // keyframes of the newer submap) and the most sources of an alignment that disagrees with it.
