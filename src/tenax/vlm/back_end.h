@@ -15,8 +15,10 @@
 // rescaled to drift-sized sigmas; loop edges are the verified loop constraints, switchable (or
 // Cauchy), with their scale ratio. A loop within a submap re-optimises that submap. Loops between
 // two submaps are merge candidates: each gives an alignment S_A_B (A the older submap); when
-// `merge_confirmations` of them from different keyframes agree, B's keyframes are re-expressed in
-// A's frame (the "submaps_merged" event carries that frame change), the loops become edges and
+// `merge_confirmations` of them from different keyframes agree (and pass the off-plane test), the
+// merge is held `merge_hold_keyframes` more while candidates keep coming, and the group of
+// agreeing alignments that then leads clearly merges: B's keyframes are re-expressed in A's
+// frame (the "submaps_merged" event carries that frame change), the group's loops become edges and
 // the merged graph is optimised (scale included: the vertices are Sim(3)). The map points the
 // keyframes saw are kept, each anchored at its first keyframe, and the loops' inlier pairs fuse
 // the points two submaps share. The newest keyframe is the gauge of every optimisation, so the
