@@ -78,10 +78,11 @@ std::vector<PlanCells> KeyframeLayers(const VisualMap& map) {
     auto S = AlignUmeyama(est, truth, true);
     if (!S) continue;
     PlanCells c{0.06, {}, colours[std::min<size_t>(i, 4)], ""};
+    // The legend line (floor_plan.h): "keyframes by submap: orange 0; purple 3; ...; grey the rest".
     if (i < 4) {
-      c.label = std::string(names[i]) + ": submap " + std::to_string(order[i].second) + "'s keyframes";
+      c.label = std::string(i == 0 ? "keyframes by submap: " : "") + names[i] + " " + std::to_string(order[i].second);
     } else if (i == 4) {
-      c.label = "grey: the other submaps' keyframes";
+      c.label = "grey the rest";
     }
     for (const auto& e : est) c.centres.push_back((*S * e).head<2>());
     layers.push_back(std::move(c));

@@ -20,7 +20,7 @@ struct PlanCells {
   double size = 0.1;
   std::vector<Eigen::Vector2d> centres;
   cv::Scalar colour{200, 235, 200};
-  std::string label;  // when set, named in a legend line below the plan ("orange: submap 0 keyframes")
+  std::string label;  // when set, in a legend line below the plan (labels joined by "; ")
 };
 
 // A BGR image of the floor plan at `px_per_m`, with `path_xy` (world x, y) drawn in blue, its
