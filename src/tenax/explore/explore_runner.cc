@@ -64,8 +64,14 @@ std::vector<PlanCells> KeyframeLayers(const VisualMap& map) {
     if (k.T_W_C_truth) by_submap[k.submap].emplace_back(k.S_M_K.translation(), k.T_W_C_truth->translation());
   }
   // Not the path's blue nor a marker's colour; the largest submap first.
-  const cv::Scalar colours[] = {{0, 140, 255}, {170, 50, 170}, {150, 150, 0}, {0, 170, 170}, {120, 120, 120}};
-  const char* names[] = {"orange", "purple", "teal", "olive", "grey"};
+  const struct {
+    cv::Scalar colour;
+    const char* name;
+  } palette[] = {{{0, 140, 255}, "orange"},
+                 {{170, 50, 170}, "purple"},
+                 {{150, 150, 0}, "teal"},
+                 {{0, 170, 170}, "olive"},
+                 {{120, 120, 120}, "grey"}};
   std::vector<std::pair<size_t, int>> order;
   for (const auto& [s, list] : by_submap) order.emplace_back(list.size(), s);
   std::sort(order.rbegin(), order.rend());
@@ -77,10 +83,11 @@ std::vector<PlanCells> KeyframeLayers(const VisualMap& map) {
     for (const auto& [e, t] : list) est.push_back(e), truth.push_back(t);
     auto S = AlignUmeyama(est, truth, true);
     if (!S) continue;
-    PlanCells c{0.06, {}, colours[std::min<size_t>(i, 4)], ""};
+    PlanCells c{0.06, {}, palette[std::min<size_t>(i, 4)].colour, ""};
     // The legend line (floor_plan.h): "keyframes by submap: orange 0; purple 3; ...; grey the rest".
     if (i < 4) {
-      c.label = std::string(i == 0 ? "keyframes by submap: " : "") + names[i] + " " + std::to_string(order[i].second);
+      c.label =
+          std::string(i == 0 ? "keyframes by submap: " : "") + palette[i].name + " " + std::to_string(order[i].second);
     } else if (i == 4) {
       c.label = "grey the rest";
     }

@@ -627,9 +627,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (ok) correct_loops.insert({c.from, c.to});
   }
   m["loop_constraints_checked"] = loops_checked;
-  // How well the switches judged the loops the ground truth could check.
-  // loops.jsonl: every loop edge of the final graph, its switch's verdict and (when the ground
-  // truth could check it) whether it was right.
+  // How well the switches judged the loops the ground truth could check; loops.jsonl: every loop
+  // edge of the final graph, its switch's verdict and (when the truth could check it) whether it
+  // was right.
   int correct_off = 0, wrong_on = 0;
   std::string loop_lines;
   for (const BackEnd::LoopEdge& e : be.loop_edges()) {

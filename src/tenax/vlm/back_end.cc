@@ -200,16 +200,14 @@ void BackEnd::Process(const BackEndKeyframe& k) {
   }
   // The pairs this keyframe brought candidates to, then the held merges (which go ahead once
   // their hold is over, whether or not this keyframe brought candidates).
-  std::vector<std::pair<int, int>> pairs(touched_.begin(), touched_.end());
+  const std::set<std::pair<int, int>> fresh = std::move(touched_);
   touched_.clear();
-  const size_t fresh = pairs.size();
+  std::vector<std::pair<int, int>> pairs(fresh.begin(), fresh.end());
   for (const auto& [pair, hold] : holds_) {
-    if (hold.since >= 0 && std::find(pairs.begin(), pairs.begin() + fresh, pair) == pairs.begin() + fresh) {
-      pairs.push_back(pair);
-    }
+    if (hold.since >= 0 && !fresh.count(pair)) pairs.push_back(pair);
   }
-  for (size_t n = 0; n < pairs.size(); ++n) {
-    if (pending_.count(pairs[n])) DecideMerge(pairs[n], k, n < fresh);
+  for (const auto& pair : pairs) {
+    if (pending_.count(pair)) DecideMerge(pair, k, fresh.count(pair) > 0);
   }
 }
 
@@ -298,10 +296,12 @@ BackEnd::MergeLead BackEnd::Lead(const std::vector<PendingMerge>& list, double t
     while (group[a] != a) a = group[a] = group[group[a]];
     return a;
   };
+  std::vector<int> agreeing(list.size(), 0);  // per candidate: the others that agree with it directly
   for (size_t a = 0; a < list.size(); ++a) {
     for (size_t b = a + 1; b < list.size(); ++b) {
-      if (Agree(list[a].S_A_B, list[b].S_A_B, tolerance))
-        group[std::max(root_of(a), root_of(b))] = std::min(root_of(a), root_of(b));
+      if (!Agree(list[a].S_A_B, list[b].S_A_B, tolerance)) continue;
+      ++agreeing[a], ++agreeing[b];
+      group[std::max(root_of(a), root_of(b))] = std::min(root_of(a), root_of(b));
     }
   }
   std::map<size_t, std::set<int>> sources;  // group -> its supporting keyframes
@@ -314,24 +314,18 @@ BackEnd::MergeLead BackEnd::Lead(const std::vector<PendingMerge>& list, double t
   }
   MergeLead lead;
   lead.group = best;
-  // The group's alignment: that of its member most of the group agrees with directly.
+  // The group's alignment: that of its member most of the group agrees with directly (whoever
+  // agrees with a member directly is in its group).
   size_t centre = best;
-  int most = -1;
   for (size_t a = 0; a < list.size(); ++a) {
     if (root_of(a) != best) continue;
-    int agree = 0;
-    for (size_t b = 0; b < list.size(); ++b)
-      agree += root_of(b) == best && Agree(list[a].S_A_B, list[b].S_A_B, tolerance);
-    if (agree > most) most = agree, centre = a;
-  }
-  lead.S_A_B = list[centre].S_A_B;
-  for (size_t a = 0; a < list.size(); ++a) {
-    if (root_of(a) != best) continue;
+    if (agreeing[a] > agreeing[centre]) centre = a;
     lead.loops.insert(lead.loops.end(), list[a].loops.begin(), list[a].loops.end());
     // One loop's matches must leave the plane (points off the floor accumulated over many loops
     // of one wrong place would be its outliers).
     lead.off_plane = std::max(lead.off_plane, list[a].off_plane);
   }
+  lead.S_A_B = list[centre].S_A_B;
   for (const auto& [g, s] : sources) {
     if (g != best) lead.rival_sources = std::max(lead.rival_sources, static_cast<int>(s.size()));
   }
