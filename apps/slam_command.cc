@@ -23,6 +23,8 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     int merge_off_plane_points = BackEndOptions{}.merge_min_off_plane_points;
     int merge_hold_keyframes = BackEndOptions{}.merge_hold_keyframes;
     int merge_hold_confirmations = BackEndOptions{}.merge_hold_confirmations;
+    int merge_local_map_keyframes = BackEndOptions{}.merge_local_map_keyframes;
+    double merge_plane_band = BackEndOptions{}.merge_plane_band;
     std::string metric_loop_scale = BackEndOptions{}.metric_loops_unit_scale ? "one" : "measured";
     uint64_t seed = 1;
   };
@@ -97,6 +99,17 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "keyframes that must support a held merge's alignment after its hold began (0: no such test)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--merge-local-map-keyframes", a->merge_local_map_keyframes,
+                  "a merge candidate is verified again against the older keyframe's local map (its submap's "
+                  "keyframes within this many ids), whose matches off the floor count for the off-plane test "
+                  "(0: the loop's own matches only)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--merge-plane-band", a->merge_plane_band,
+                  "how far from the plane that holds most of a loop's matched points, as a fraction of their "
+                  "median depth, a point must lie to count as off the plane")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--merge-off-plane-points", a->merge_off_plane_points,
                   "matched points off their dominant plane (the floor) that one of two submaps' agreeing loops "
                   "must have before they merge, unless the loops come from two visits: a periodic floor fits a "
@@ -125,6 +138,8 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.back_end.merge_min_off_plane_points = a->merge_off_plane_points;
       o.back_end.merge_hold_keyframes = a->merge_hold_keyframes;
       o.back_end.merge_hold_confirmations = a->merge_hold_confirmations;
+      o.back_end.merge_local_map_keyframes = a->merge_local_map_keyframes;
+      o.back_end.merge_plane_band = a->merge_plane_band;
       o.back_end.metric_loops_unit_scale = a->metric_loop_scale == "one";
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;

@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -126,7 +128,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  int on_runs = 0, one_submap = 0;
+  int on_runs = 0, one_submap = 0, one_reachable = 0, missed_pairs = 0;
   double avail = 0, avail_off = 0, ate = 0;
   for (const Row& r : rows) {
     if (!r.on) {
@@ -135,6 +137,24 @@ int main(int argc, char** argv) {
     }
     ++on_runs;
     one_submap += r.m["submaps_final"].get<int>() == 1;
+    // Could recognition have merged the run into one submap? Its final submaps joined by the
+    // pairs the truth says were seen again from nearly one pose (at least 3 keyframes near, as a
+    // merge needs 3 agreeing loops): one component or not. Each such pair is a recognition miss.
+    std::map<int, int> parent;
+    const std::function<int(int)> find = [&](int a) {
+      if (!parent.count(a)) parent[a] = a;
+      return parent[a] == a ? a : parent[a] = find(parent[a]);
+    };
+    int components = r.m["submaps_final"].get<int>();
+    if (r.m.contains("submap_revisits")) {
+      for (const auto& v : r.m["submap_revisits"]) {
+        if (v["keyframes_near"].get<int>() < 3) continue;
+        ++missed_pairs;
+        const int a = find(v["submaps"][0].get<int>()), b = find(v["submaps"][1].get<int>());
+        if (a != b) parent[a] = b, --components;
+      }
+    }
+    one_reachable += components == 1;
     avail += Num(r.m, "mapping_availability");
     ate += Num(r.m, "ate_percent_of_path");
   }
@@ -144,6 +164,10 @@ int main(int argc, char** argv) {
         "%.4f (target >= 0.99; off: %.4f), mean ATE after merging %.2f %% (target <= 2 %%)\n",
         on_runs, one_submap, 100.0 * one_submap / on_runs, avail / on_runs,
         avail_off / std::max<size_t>(1, rows.size() - on_runs), ate / on_runs);
+    std::printf(
+        "recognition: pairs of final submaps seen again from nearly one pose (truth: >= 3 keyframes within 1 m + "
+        "30 deg / 4) and not merged: %d; runs whose final submaps such revisits join into one: %d of %d\n",
+        missed_pairs, one_reachable, on_runs);
   }
   if (false_loops && !recordings.empty()) {
     // Robustness: the first recording with 20 % of its loops planted wrong.

@@ -17,6 +17,7 @@
 #include "tenax/common/progress.h"
 #include "tenax/common/shipped_file.h"
 #include "tenax/common/yaml_fields.h"
+#include "tenax/explore/submap_revisits.h"
 #include "tenax/geometry/alignment.h"
 #include "tenax/geometry/trajectory.h"
 #include "tenax/report/plot.h"
@@ -266,7 +267,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   FrontEndOptions fo = o.front_end;
   fo.relocalize_only = !o.submaps;
   FrontEnd fe(source.camera(), fo, vocabulary);
-  BackEnd be(o.back_end);
+  BackEnd be(o.back_end, source.camera());
   events.Write(0.0, hooks.events ? "vlm_start" : "run_start",
                {{"command", "slam"},
                 {"dataset", o.dataset_name},
@@ -687,6 +688,22 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["frames_largest_submap"] = 0;
   for (const auto& [id, n] : frames_per_submap)
     m["frames_largest_submap"] = std::max(m["frames_largest_submap"].get<int>(), n);
+  // Final submaps the truth says the camera saw from nearly the same pose (submap_revisits.h):
+  // a pair that is here and not merged is a place-recognition miss; a pair that is not was never
+  // seen again from a pose recognition could bridge.
+  {
+    std::vector<KeyframeTruth> truths;
+    for (const auto& [id, kf] : final_keyframes) {
+      auto it = truth_at.find(kf.t);
+      if (it != truth_at.end() && !truth_position_only.count(kf.t)) truths.push_back({kf.submap, it->second});
+    }
+    nlohmann::json revisits = nlohmann::json::array();
+    for (const SubmapRevisit& r : SubmapRevisits(truths, RevisitOptions{})) {
+      revisits.push_back({{"submaps", {r.a, r.b}}, {"keyframes_near", r.keyframes}, {"closest_offset", r.closest}});
+    }
+    m["submap_pairs_revisited"] = revisits.size();
+    m["submap_revisits"] = revisits;
+  }
   m["akf"] = static_cast<double>(st.keyframes) / (st.losses + 1);  // keyframes per stretch between failures
   m["frames_after_first_init"] = frames_after_init;
   m["mapping_availability"] =

@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <opencv2/core.hpp>
 
 #include "tenax/vlm/plane_support.h"
 
@@ -56,7 +57,8 @@ Matrix7d CalibratedInformation(const Eigen::Matrix<double, 6, 6>* info, double s
   return out;
 }
 
-BackEnd::BackEnd(BackEndOptions options) : o_(std::move(options)) {
+BackEnd::BackEnd(BackEndOptions options, std::optional<PinholeCamera> camera)
+    : o_(std::move(options)), camera_(std::move(camera)) {
   if (o_.asynchronous) worker_ = std::thread([this] { Run(); });
 }
 
@@ -275,7 +277,9 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
     return;
   }
   auto& list = pending_[{root, other}];
-  list.push_back({S_root_other, {loop}, OffPlanePoints(loop)});
+  const auto [local_inliers, local_off_plane] = LocalMapSupport(k, c);
+  list.push_back(
+      {S_root_other, {loop}, std::max(OffPlanePoints(loop), local_off_plane), local_inliers, local_off_plane});
   touched_.insert({root, other});  // decided once this keyframe's loops are all in (Process)
 }
 
@@ -355,6 +359,8 @@ void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bo
           {"leader_sources", lead.sources},
           {"rival_sources", lead.rival_sources},
           {"off_plane_points", lead.off_plane},
+          {"local_map_inliers", it->second.back().local_inliers},
+          {"local_map_off_plane", it->second.back().local_off_plane},
           {"sources_span", lead.sources_span},
           {"ready", ready},
           {"held_since", hold.since},
@@ -451,7 +457,64 @@ int BackEnd::OffPlanePoints(const Edge& loop) const {
   }
   if (p_K.size() < 4) return 0;
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-  return PointsOffDominantPlane(p_K, o_.merge_plane_band * depths[depths.size() / 2]);
+  return PointsInFrontOfDominantPlane(p_K, Eigen::Vector3d::Zero(), o_.merge_plane_band * depths[depths.size() / 2]);
+}
+
+std::pair<int, int> BackEnd::LocalMapSupport(const BackEndKeyframe& k, const Constraint& c) const {
+  if (!camera_ || o_.merge_local_map_keyframes <= 0) return {-1, 0};
+  const Vertex& to = vertices_.at(c.to);
+  const int submap = Find(to.submap);
+  // The local map as one view from c.to: each point once (fused ones resolved), in c.to's camera
+  // frame, with the descriptor of the first keyframe of the window that sees it.
+  KeyframeView local;
+  local.id = c.to;
+  local.segment = to.segment;
+  std::vector<cv::Mat> rows;
+  std::set<int> seen;
+  const int w = o_.merge_local_map_keyframes;
+  for (auto v = vertices_.lower_bound(c.to - w); v != vertices_.end() && v->first <= c.to + w; ++v) {
+    auto f = features_.find(v->first);
+    if (Find(v->second.submap) != submap || f == features_.end()) continue;
+    for (size_t i = 0; i < f->second.point_of_feature.size(); ++i) {
+      if (f->second.point_of_feature[i] < 0) continue;
+      const int id = Resolve(f->second.point_of_feature[i]);
+      auto p = points_.find(id);
+      if (p == points_.end() || !seen.insert(id).second) continue;
+      auto anchor = vertices_.find(p->second.anchor);
+      if (anchor == vertices_.end() || Find(anchor->second.submap) != submap) continue;
+      local.p_C.push_back(to.S_K_M * (anchor->second.S_K_M.Inverse() * p->second.p_K));
+      local.point_of_feature.push_back(id);
+      rows.push_back(f->second.descriptors.row(static_cast<int>(i)));
+    }
+  }
+  if (rows.empty()) return {0, 0};
+  cv::vconcat(rows, local.descriptors);
+  local.keypoints.resize(rows.size());
+  // The new keyframe as the constraint builder sees it (its points in its camera frame).
+  KeyframeView cur;
+  cur.id = k.id;
+  cur.segment = k.segment;
+  cur.keypoints = k.keypoints;
+  cur.descriptors = k.descriptors;
+  cur.point_of_feature = k.point_of_feature;
+  std::map<int, Eigen::Vector3d> p_C_of;
+  for (const auto& [id, p_C] : k.points) p_C_of[id] = p_C;
+  cur.p_C.assign(cur.keypoints.size(), Eigen::Vector3d::Zero());
+  for (size_t i = 0; i < cur.point_of_feature.size() && i < cur.p_C.size(); ++i) {
+    auto it = p_C_of.find(cur.point_of_feature[i]);
+    if (it != p_C_of.end()) cur.p_C[i] = it->second;
+  }
+  const Constraint v = BuildConstraintFromSeed(*camera_, cur, local, c.T_to_from.Inverse(), o_.local_map_matching);
+  if (!v.verified) return {0, 0};
+  std::vector<Eigen::Vector3d> inliers;
+  std::vector<double> depths;
+  for (const auto& [fc, fr] : v.inlier_features) {
+    inliers.push_back(local.p_C[fr]);
+    depths.push_back(inliers.back().z());
+  }
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  return {v.inliers, PointsInFrontOfDominantPlane(inliers, Eigen::Vector3d::Zero(),
+                                                  o_.merge_plane_band * depths[depths.size() / 2])};
 }
 
 void BackEnd::FusePoints(const Edge& loop) {

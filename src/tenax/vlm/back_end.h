@@ -32,6 +32,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -39,6 +40,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tenax/camera/pinhole_camera.h"
 #include "tenax/geometry/se3.h"
 #include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/pose_graph.h"
@@ -71,6 +73,17 @@ struct BackEndOptions {
   int merge_min_off_plane_points = 4;
   double merge_plane_band = 0.03;
   int merge_revisit_keyframes = 20;
+  // The off-plane test counts, besides the loop's own matches, those of the older keyframe's local
+  // map: the points its submap's keyframes within merge_local_map_keyframes ids of it see,
+  // projected into the new keyframe with the loop's pose and verified as a loop is (projection
+  // matching, PnP RANSAC, refinement: BuildConstraintFromSeed). One keyframe's ~60 points that
+  // match are mostly floor (a camera pitched at the floor sees the walls at the top of the image,
+  // where other keyframes of the place saw them better); its neighbours' wall points land where
+  // the walls are only if the pose is right, and a floor period's shift puts them elsewhere
+  // (ORB-SLAM's loop closing searches its candidate's covisible keyframes' points the same way).
+  // Needs the camera (BackEnd's constructor); 0 or no camera: the loop's own points only.
+  int merge_local_map_keyframes = 10;
+  ConstraintOptions local_map_matching;  // the local map's matching and verification
   // A merge that is ready waits merge_hold_keyframes keyframes more while loop candidates keep
   // coming, and happens only if its alignment then still leads: candidates are grouped by
   // agreement (single linkage), and the group the most keyframes support must have no rival group
@@ -182,7 +195,9 @@ struct BackEndKeyframeState {
 
 class BackEnd {
  public:
-  explicit BackEnd(BackEndOptions options);
+  // `camera`: the keyframes' intrinsics, for matching a merge candidate against the older
+  // keyframe's local map (merge_local_map_keyframes); without it the candidates' loops alone count.
+  explicit BackEnd(BackEndOptions options, std::optional<PinholeCamera> camera = std::nullopt);
   ~BackEnd();
   BackEnd(const BackEnd&) = delete;
   BackEnd& operator=(const BackEnd&) = delete;
@@ -245,6 +260,7 @@ class BackEnd {
     Sim3 S_A_B;
     std::vector<Edge> loops;
     int off_plane = 0;  // the most matched points off their dominant plane among its loops
+    int local_inliers = -1, local_off_plane = 0;  // against the older keyframe's local map (-1: not tried)
   };
   // The alignment that leads a pair's candidates: its agreeing loops, their sources (distinct
   // keyframes of the newer submap) and the most sources of an alignment that disagrees with it.
@@ -276,12 +292,16 @@ class BackEnd {
   // How many of a loop's matched points (the older keyframe's, in its frame) lie off their
   // dominant plane.
   int OffPlanePoints(const Edge& loop) const;
+  // A merge candidate's loop c (from keyframe k) verified again against c.to's local map: the
+  // inliers (-1 when not tried) and how many of them lie off their dominant plane.
+  std::pair<int, int> LocalMapSupport(const BackEndKeyframe& k, const Constraint& c) const;
   void Optimise(int submap, int gauge, double t);
   int Find(int submap) const;
   double Extent(int submap) const;
   void Emit(double t, const std::string& type, nlohmann::json fields);
 
   BackEndOptions o_;
+  std::optional<PinholeCamera> camera_;
   mutable std::mutex mutex_;  // guards everything below the queue's own lock
   std::map<int, Vertex> vertices_;
   std::vector<Edge> edges_;

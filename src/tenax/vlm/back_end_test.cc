@@ -1,6 +1,8 @@
 #include "tenax/vlm/back_end.h"
 
+#include <array>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -28,6 +30,17 @@ Constraint TrueLoop(int from, int to, const SE3& T_W_from, const SE3& T_W_to) {
   c.scale_known = true;
   c.information = 1e4 * Eigen::Matrix<double, 6, 6>::Identity();
   return c;
+}
+
+// The odometry constraint from keyframe `from` to the one before it.
+Constraint SequentialConstraint(int from) {
+  Constraint seq;
+  seq.kind = ConstraintKind::kSequential;
+  seq.from = from;
+  seq.to = from - 1;
+  seq.verified = true;
+  seq.information = 1e4 * Eigen::Matrix<double, 6, 6>::Identity();
+  return seq;
 }
 
 // Two laps of the circle with a tracking loss after 30 keyframes: segment 1 starts in its own
@@ -64,13 +77,7 @@ Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_
       T_C_W = (step * drift).Inverse() * T_prev_W;
       b.previous = k - 1;
       b.T_Cprev_W = T_prev_W;
-      Constraint seq;
-      seq.kind = ConstraintKind::kSequential;
-      seq.from = k;
-      seq.to = k - 1;
-      seq.verified = true;
-      seq.information = 1e4 * Eigen::Matrix<double, 6, 6>::Identity();
-      b.constraints.push_back(seq);
+      b.constraints.push_back(SequentialConstraint(k));
     }
     b.T_C_W = T_C_W;
     b.points.emplace_back(1000 + k, Eigen::Vector3d(0.0, 0.0, 3.0));  // one point 3 m ahead
@@ -365,6 +372,143 @@ TEST(BackEnd, SwitchesTurnOffPlantedFalseLoopsAndTheMapSurvives) {
   plain.graph.loops = LoopRobustness::kNone;
   const double unprotected = AlignedRmseOf(RunAll(dirty, plain), dirty.truth);
   EXPECT_GT(unprotected, 3.0 * dirty_rmse);
+}
+
+// A rendered corridor for the local-map check: a floor whose texture repeats every 1.5 m along x
+// (its points' descriptors repeat with it) and a wall 2 m ahead with unique texture. The camera
+// (0.35 m high, pitched 17° down, 640 × 480, 60° vertical view) looks at the wall from y = 0.
+struct Corridor {
+  static constexpr double kPeriod = 1.5;
+  PinholeCamera camera = PinholeCamera::FromFovY(640, 480, 60.0 * M_PI / 180.0);
+  std::vector<Eigen::Vector3d> p_W;
+  std::vector<std::array<uint8_t, 32>> descriptor;
+  std::vector<bool> on_floor;
+  Corridor() {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::uniform_int_distribution<int> byte(0, 255);
+    auto random_descriptor = [&] {
+      std::array<uint8_t, 32> d;
+      for (auto& b : d) b = static_cast<uint8_t>(byte(rng));
+      return d;
+    };
+    for (int i = 0; i < 250; ++i) {  // one period of the floor's texture, repeated
+      const double x = kPeriod * u(rng), y = 0.3 + 1.6 * u(rng);
+      const auto d = random_descriptor();
+      for (int n = -1; n <= 3; ++n) {
+        p_W.emplace_back(x + n * kPeriod, y, 0.0);
+        descriptor.push_back(d);
+        on_floor.push_back(true);
+      }
+    }
+    for (int i = 0; i < 600; ++i) {
+      p_W.emplace_back(-1.5 + 7.0 * u(rng), 2.0, 0.05 + 0.9 * u(rng));
+      descriptor.push_back(random_descriptor());
+      on_floor.push_back(false);
+    }
+  }
+  // The camera at x along the corridor, T_W_C.
+  static SE3 CameraAt(double x) {
+    const double pitch = 17.0 * M_PI / 180.0;
+    Eigen::Matrix3d R;
+    const Eigen::Vector3d right(1, 0, 0), forward(0, std::cos(pitch), -std::sin(pitch));
+    R << right, forward.cross(right), forward;  // columns: x right, y down, z forward
+    return SE3(Eigen::Quaterniond(R), Eigen::Vector3d(x, 0.0, 0.35));
+  }
+  // A keyframe at T_W_C of `segment` (whose map frame is T_W_S; its point ids are its own): every
+  // visible point a feature (0.5-px noise, 4 descriptor bits flipped) carrying a map point.
+  BackEndKeyframe View(int id, int segment, const SE3& T_W_C, const SE3& T_W_S, uint64_t seed) const {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> px(0.0, 0.5);
+    std::uniform_int_distribution<int> bit(0, 255);
+    BackEndKeyframe k;
+    k.id = id;
+    k.segment = segment;
+    k.t = id;
+    k.metric = true;
+    k.T_C_W = T_W_C.Inverse() * T_W_S;
+    std::vector<double> depths;
+    for (size_t i = 0; i < p_W.size(); ++i) {
+      const Eigen::Vector3d p_C = T_W_C.Inverse() * p_W[i];
+      const auto uv = camera.Project(p_C);
+      if (p_C.z() < 0.2 || !uv || !camera.InImage(*uv)) continue;
+      k.keypoints.emplace_back(static_cast<float>(uv->x() + px(rng)), static_cast<float>(uv->y() + px(rng)), 8.0f);
+      std::array<uint8_t, 32> d = descriptor[i];
+      for (int f = 0; f < 4; ++f) {
+        const int b = bit(rng);
+        d[b / 8] ^= static_cast<uint8_t>(1 << (b % 8));
+      }
+      k.descriptors.push_back(cv::Mat(1, 32, CV_8U, d.data()).clone());
+      const int point = PointId(segment, i);
+      k.point_of_feature.push_back(point);
+      k.points.emplace_back(point, p_C);
+      depths.push_back(p_C.z());
+    }
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    k.median_depth = depths[depths.size() / 2];
+    return k;
+  }
+  static int PointId(int segment, size_t i) { return 100000 * (segment + 1) + static_cast<int>(i); }
+};
+
+// Two passes along the corridor (30 keyframes each, 0.1 m apart; the second a new segment, after
+// a loss) and loops from the second pass's keyframes 45-59 to the first's that the front-end would
+// have found on the floor alone: right (the keyframe 30 before, the same place) or aliased (the
+// keyframe 45 before, one floor period back, with the pose the periodic floor fits). Returns
+// whether the submaps merged, and the merged second pass's worst position error.
+std::pair<bool, double> MergeInTheCorridor(bool aliased, bool with_camera) {
+  const Corridor world;
+  const SE3 T_W_S1(Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 2, 0));
+  std::vector<SE3> T_W_C;
+  BackEndOptions o;
+  o.asynchronous = false;
+  BackEnd be(o, with_camera ? std::optional<PinholeCamera>(world.camera) : std::nullopt);
+  std::vector<BackEndKeyframe> kfs;
+  for (int id = 0; id < 60; ++id) {
+    const int segment = id < 30 ? 0 : 1;
+    T_W_C.push_back(Corridor::CameraAt(0.1 * (id % 30) + (segment ? 0.02 : 0.0)));
+    const SE3 T_W_S = segment ? T_W_S1 : SE3();
+    BackEndKeyframe k = world.View(id, segment, T_W_C.back(), T_W_S, id);
+    if (id % 30 != 0) {
+      k.previous = id - 1;
+      k.T_Cprev_W = kfs.back().T_C_W;
+      k.constraints.push_back(SequentialConstraint(id));
+    }
+    if (id >= 45) {
+      const int to = aliased ? id - 45 : id - 30;
+      // Where the loop claims the camera is: aliased, one period back along the floor.
+      const SE3 T_W_claimed =
+          aliased ? SE3(T_W_C[id].rotation(), T_W_C[id].translation() - Eigen::Vector3d(Corridor::kPeriod, 0, 0))
+                  : T_W_C[id];
+      Constraint loop = TrueLoop(id, to, T_W_claimed, T_W_C[to]);
+      for (size_t i = 0; i < world.p_W.size(); i += 25) {  // floor points, as the loop matched them
+        if (world.on_floor[i]) loop.inlier_points.emplace_back(Corridor::PointId(1, i), Corridor::PointId(0, i));
+      }
+      k.constraints.push_back(loop);
+    }
+    kfs.push_back(k);
+    be.AddKeyframe(k);
+  }
+  be.Finish();
+  const auto states = be.keyframes();
+  const bool merged = be.submaps().size() == 1;
+  double worst = 0.0;
+  for (int id = 30; merged && id < 60; ++id) {
+    worst = std::max(worst, (states.at(id).S_M_K.translation() - T_W_C[id].translation()).norm());
+  }
+  return {merged, worst};
+}
+
+// The floor-only loops alone (no camera) wait for a second visit that never comes. Verified again
+// against the older keyframe's local map, the right loops gain the wall's points and merge the
+// submaps where they belong; the aliased ones (their floor matches again, the wall does not) still
+// wait.
+TEST(BackEnd, AMergeCandidateIsVerifiedAgainstTheOlderKeyframesLocalMap) {
+  EXPECT_FALSE(MergeInTheCorridor(/*aliased=*/false, /*with_camera=*/false).first);
+  const auto [merged, worst] = MergeInTheCorridor(false, true);
+  EXPECT_TRUE(merged);
+  EXPECT_LT(worst, 0.05);
+  EXPECT_FALSE(MergeInTheCorridor(true, true).first);
 }
 
 TEST(BackEnd, IsDeterministicOnItsOwnThread) {
