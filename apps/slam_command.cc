@@ -25,6 +25,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     int merge_hold_confirmations = BackEndOptions{}.merge_hold_confirmations;
     int merge_local_map_keyframes = BackEndOptions{}.merge_local_map_keyframes;
     double merge_plane_band = BackEndOptions{}.merge_plane_band;
+    int loop_local_map_keyframes = FrontEndOptions{}.loop_local_map_keyframes;
     std::string metric_loop_scale = BackEndOptions{}.metric_loops_unit_scale ? "one" : "measured";
     uint64_t seed = 1;
   };
@@ -99,6 +100,11 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "keyframes that must support a held merge's alignment after its hold began (0: no such test)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--loop-local-map-keyframes", a->loop_local_map_keyframes,
+                  "a loop candidate is verified against its local map: the points of its map's keyframes within "
+                  "this many ids of it (0: its own points only)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--merge-local-map-keyframes", a->merge_local_map_keyframes,
                   "a merge candidate is verified again against the older keyframe's local map (its submap's "
                   "keyframes within this many ids), whose matches off the floor count for the off-plane test "
@@ -140,6 +146,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.back_end.merge_hold_confirmations = a->merge_hold_confirmations;
       o.back_end.merge_local_map_keyframes = a->merge_local_map_keyframes;
       o.back_end.merge_plane_band = a->merge_plane_band;
+      o.front_end.loop_local_map_keyframes = a->loop_local_map_keyframes;
       o.back_end.metric_loops_unit_scale = a->metric_loop_scale == "one";
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <set>
 #include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
@@ -256,6 +257,29 @@ Constraint Finish(const PinholeCamera& camera, const KeyframeView& cur, const Ke
 }
 
 }  // namespace
+
+KeyframeView WithNeighbourPoints(const KeyframeView& reference,
+                                 const std::vector<std::shared_ptr<const KeyframeView>>& neighbours) {
+  KeyframeView local = reference;
+  std::set<int> have(reference.point_of_feature.begin(), reference.point_of_feature.end());
+  std::vector<cv::Mat> rows = {reference.descriptors};
+  for (const auto& n : neighbours) {
+    if (!n || n->segment != reference.segment || n->id == reference.id) continue;
+    const SE3 T_ref_n = reference.T_C_W * n->T_C_W.Inverse();
+    for (size_t k = 0; k < n->point_of_feature.size() && k < n->p_C.size(); ++k) {
+      const int p = n->point_of_feature[k];
+      if (p < 0 || !have.insert(p).second) continue;
+      const Eigen::Vector3d p_C = T_ref_n * n->p_C[k];
+      if (p_C.z() <= 0) continue;
+      local.keypoints.push_back(n->keypoints[k]);
+      rows.push_back(n->descriptors.row(static_cast<int>(k)));
+      local.point_of_feature.push_back(p);
+      local.p_C.push_back(p_C);
+    }
+  }
+  cv::vconcat(rows, local.descriptors);
+  return local;
+}
 
 Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& cur, const KeyframeView& ref,
                            ConstraintKind kind, const ConstraintOptions& o) {

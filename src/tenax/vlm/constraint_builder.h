@@ -87,6 +87,14 @@ struct ConstraintOptions {
   int min_scale_pairs = 10;
 };
 
+// `reference` with its local map: its own features first (their indices unchanged), then each
+// point of `neighbours` (keyframes of the same map, T_C_W in its frame) that it does not hold, put
+// in its camera frame with that neighbour's keypoint and descriptor. A loop verified against it
+// has more of the place's points than one keyframe holds (the relocaliser's local maps,
+// ORB-SLAM's loop closing over the candidate's covisible keyframes).
+KeyframeView WithNeighbourPoints(const KeyframeView& reference,
+                                 const std::vector<std::shared_ptr<const KeyframeView>>& neighbours);
+
 // One constraint from `current` to `reference`.
 Constraint BuildConstraint(const PinholeCamera& camera, const KeyframeView& current, const KeyframeView& reference,
                            ConstraintKind kind, const ConstraintOptions& options);

@@ -89,6 +89,44 @@ TEST(ConstraintBuilder, UnrelatedKeyframesAreNotVerified) {
   EXPECT_FALSE(c.reason.empty());
 }
 
+// A reference keyframe that holds 15 of the place's points (the last keyframe before a loss) and
+// a neighbour 0.3 m to its side that holds the rest: against the keyframe alone the loop has too
+// few matches; against its local map it is verified, with the right pose.
+TEST(ConstraintBuilder, ALoopAgainstTheReferencesLocalMapHasThePointsItsNeighboursHold) {
+  Pair s = MakePair(1.0, 11);
+  auto neighbour = std::make_shared<KeyframeView>();
+  neighbour->id = s.ref.id + 1;
+  const SE3 T_n_ref(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.3, 0, 0));
+  s.ref.T_C_W = SE3();
+  neighbour->T_C_W = T_n_ref * s.ref.T_C_W;
+  KeyframeView own = s.ref;
+  for (size_t i = 15; i < own.point_of_feature.size(); ++i) {
+    neighbour->keypoints.push_back(s.ref.keypoints[i]);  // (pixels are not used for the reference's points)
+    neighbour->descriptors.push_back(s.ref.descriptors.row(static_cast<int>(i)));
+    neighbour->point_of_feature.push_back(s.ref.point_of_feature[i]);
+    neighbour->p_C.push_back(T_n_ref * s.ref.p_C[i]);
+    own.point_of_feature[i] = -1;  // a feature without a point
+  }
+  neighbour->point_of_feature.push_back(s.ref.point_of_feature[0]);  // seen by both: kept once
+  neighbour->p_C.push_back(T_n_ref * s.ref.p_C[0]);
+  neighbour->keypoints.push_back(s.ref.keypoints[0]);
+  neighbour->descriptors.push_back(s.ref.descriptors.row(0));
+  auto elsewhere = std::make_shared<KeyframeView>(*neighbour);
+  elsewhere->segment = 5;  // another map's keyframe: not part of the local map
+
+  const Constraint alone = BuildConstraint(s.camera, s.cur, own, ConstraintKind::kLoop, ConstraintOptions{});
+  EXPECT_FALSE(alone.verified) << alone.reason;
+  const KeyframeView local = WithNeighbourPoints(own, {neighbour, elsewhere});
+  ASSERT_EQ(local.point_of_feature.size(), own.point_of_feature.size() + (s.ref.point_of_feature.size() - 15));
+  for (size_t i = 0; i < own.point_of_feature.size(); ++i)
+    EXPECT_EQ(local.point_of_feature[i], own.point_of_feature[i]);
+  EXPECT_LT((local.p_C.back() - s.ref.p_C.back()).norm(), 1e-9);  // back in the reference's frame
+  const Constraint c = BuildConstraint(s.camera, s.cur, local, ConstraintKind::kLoop, ConstraintOptions{});
+  ASSERT_TRUE(c.verified) << c.reason;
+  EXPECT_GT(c.inliers, 100);
+  ExpectClose(c.T_to_from, s.T_ref_cur, 0.01, 0.02);
+}
+
 TEST(ConstraintBuilder, SerialAndParallelBuildsGiveTheSameConstraints) {
   const Pair s = MakePair(1.0, 4);
   std::vector<std::shared_ptr<const KeyframeView>> refs;

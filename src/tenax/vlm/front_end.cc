@@ -900,6 +900,17 @@ std::shared_ptr<const KeyframeView> FrontEnd::MakeView(const Keyframe& kf) const
   return v;
 }
 
+std::shared_ptr<const KeyframeView> FrontEnd::LoopReferenceView(int keyframe) const {
+  std::shared_ptr<const KeyframeView> own = view(keyframe);
+  const int w = o_.loop_local_map_keyframes;
+  if (!own || w <= 0) return own;
+  std::vector<std::shared_ptr<const KeyframeView>> neighbours;
+  for (auto it = views_.lower_bound(keyframe - w); it != views_.end() && it->first <= keyframe + w; ++it) {
+    neighbours.push_back(it->second);
+  }
+  return std::make_shared<const KeyframeView>(WithNeighbourPoints(*own, neighbours));
+}
+
 std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(int keyframe, const BowVector& bow) const {
   std::vector<std::shared_ptr<const KeyframeView>> refs;
   if (!vocabulary_ || bow.empty() || o_.reference_keyframes <= 0) return refs;
@@ -924,7 +935,13 @@ std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(in
       places_.Query(bow, o_.reference_keyframes, [&](int k) { return !neighbours.count(k) && k != keyframe; });
   for (const PlaceMatch& h : hits) {
     if (h.score < min_score) continue;
-    if (auto v = view(h.keyframe)) refs.push_back(v);
+    // Another map's keyframe (a merge candidate) with its local map; one of this map as it is.
+    const auto v = view(h.keyframe);
+    if (v && v->segment != segment_) {
+      refs.push_back(LoopReferenceView(h.keyframe));
+    } else if (v) {
+      refs.push_back(v);
+    }
   }
   return refs;
 }

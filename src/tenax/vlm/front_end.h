@@ -118,6 +118,16 @@ struct FrontEndOptions {
   EpipolarSearchOptions epipolar;
   int reference_keyframes = 3;         // K: loop candidates per keyframe from place recognition
   int loop_min_shared_points = 15;     // keyframes sharing this many map points are neighbours, not loops
+  // A loop candidate of another map (a merge candidate) is verified against its local map, not
+  // its own points alone: the points of the keyframes of its map within this many ids of it, put
+  // in its camera frame (as the relocaliser and ORB-SLAM's loop closing do). The last keyframes
+  // before a loss hold few points: in a fault run, place recognition found such keyframes when the
+  // robot came back and 1 of 38 loops to them verified (10-18 ratio-test matches against 20; with
+  // the local map 8 of 38).
+  // Candidates of the current map keep their own points: with local maps there too the 2-minute
+  // walks verified more right loops and lost accuracy (ATE up by 0.04-0.07 points in four of
+  // nine, one walk's scale error past 3 %; docs/BENCHMARKS.md, session 22). 0: own points only.
+  int loop_local_map_keyframes = 10;
   ConstraintOptions constraints;
   ExecutionMode mode = ExecutionMode::kSerial;
   // A keyframe's mapping job is applied this many frames after it (after that frame's KLT, before
@@ -363,6 +373,8 @@ class FrontEnd {
   FeatureTrack TrackFrom(const Keyframe& kf, int feature, int point) const;
   void AddNewTracks(const Keyframe& kf);
   std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
+  // A loop candidate's view with its local map (loop_local_map_keyframes; WithNeighbourPoints).
+  std::shared_ptr<const KeyframeView> LoopReferenceView(int keyframe) const;
   // A new keyframe's snapshot and place-recognition entry; returns the views its mapping job
   // builds constraints to: `previous` (if it exists) first, then the place-recognition candidates.
   std::vector<std::shared_ptr<const KeyframeView>> EnterKeyframe(int keyframe, int previous, BowVector bow);
