@@ -465,7 +465,9 @@ std::pair<int, int> BackEnd::LocalMapSupport(const BackEndKeyframe& k, const Con
   const Vertex& to = vertices_.at(c.to);
   const int submap = Find(to.submap);
   // The local map as one view from c.to: each point once (fused ones resolved), in c.to's camera
-  // frame, with the descriptor of the first keyframe of the window that sees it.
+  // frame, with the descriptor of the first keyframe of the window that sees it. The vertices'
+  // relative Sim(3)s keep each keyframe's own units, so the points are in c.to's units, as the
+  // loop's pose is.
   KeyframeView local;
   local.id = c.to;
   local.segment = to.segment;

@@ -125,7 +125,7 @@ struct FrontEndOptions {
   // robot came back and 1 of 38 loops to them verified (10-18 ratio-test matches against 20; with
   // the local map 8 of 38).
   // Candidates of the current map keep their own points: with local maps there too the 2-minute
-  // walks verified more right loops and lost accuracy (ATE up by 0.04-0.07 points in four of
+  // walks verified more right loops and lost accuracy (ATE up by 0.03-0.07 points in four of
   // nine, one walk's scale error past 3 %; docs/BENCHMARKS.md, session 22). 0: own points only.
   int loop_local_map_keyframes = 10;
   ConstraintOptions constraints;
