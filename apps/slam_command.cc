@@ -101,8 +101,8 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--loop-local-map-keyframes", a->loop_local_map_keyframes,
-                  "a loop candidate is verified against its local map: the points of its map's keyframes within "
-                  "this many ids of it (0: its own points only)")
+                  "a loop candidate of another map is verified against its local map: the points of its map's "
+                  "keyframes within this many ids of it (0: its own points only)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--merge-local-map-keyframes", a->merge_local_map_keyframes,
