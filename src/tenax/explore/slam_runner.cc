@@ -689,8 +689,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   for (const auto& [id, n] : frames_per_submap)
     m["frames_largest_submap"] = std::max(m["frames_largest_submap"].get<int>(), n);
   // Final submaps the truth says the camera saw from nearly the same pose (submap_revisits.h):
-  // a pair that is here and not merged is a place-recognition miss; a pair that is not was never
-  // seen again from a pose recognition could bridge.
+  // a pair that is here was seen again and not merged (recognition or the merge rules missed it);
+  // a pair that is not was never seen again from a pose recognition could bridge.
   {
     std::vector<KeyframeTruth> truths;
     for (const auto& [id, kf] : final_keyframes) {

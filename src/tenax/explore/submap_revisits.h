@@ -1,8 +1,8 @@
 #pragma once
 // Which of a run's final submaps the camera saw from (nearly) the same pose — by the ground
-// truth. Two submaps that never merged are either a place-recognition miss (the camera stood where
-// the other submap's keyframes stood, and nothing was recognised) or a place never seen again from
-// a pose recognition could bridge; this tells the two apart.
+// truth. Two submaps that never merged either were seen again (the camera stood where the other
+// submap's keyframes stood) and recognition or the merge rules missed it, or were never seen
+// again from a pose recognition could bridge; this tells the two apart.
 //
 //   std::vector<SubmapRevisit> r = SubmapRevisits(keyframes, RevisitOptions{});
 //   // r[i]: submaps a < b, how many keyframes of one stand near a keyframe of the other
