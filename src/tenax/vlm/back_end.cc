@@ -492,20 +492,15 @@ std::pair<int, int> BackEnd::LocalMapSupport(const BackEndKeyframe& k, const Con
   if (rows.empty()) return {0, 0};
   cv::vconcat(rows, local.descriptors);
   local.keypoints.resize(rows.size());
-  // The new keyframe as the constraint builder sees it (its points in its camera frame).
+  // The new keyframe as the constraint builder sees it. Its points' positions only feed the scale
+  // ratio, which is not used here: left at zero (the builder then measures none).
   KeyframeView cur;
   cur.id = k.id;
   cur.segment = k.segment;
   cur.keypoints = k.keypoints;
   cur.descriptors = k.descriptors;
   cur.point_of_feature = k.point_of_feature;
-  std::map<int, Eigen::Vector3d> p_C_of;
-  for (const auto& [id, p_C] : k.points) p_C_of[id] = p_C;
-  cur.p_C.assign(cur.keypoints.size(), Eigen::Vector3d::Zero());
-  for (size_t i = 0; i < cur.point_of_feature.size() && i < cur.p_C.size(); ++i) {
-    auto it = p_C_of.find(cur.point_of_feature[i]);
-    if (it != p_C_of.end()) cur.p_C[i] = it->second;
-  }
+  cur.p_C.assign(std::max(cur.keypoints.size(), cur.point_of_feature.size()), Eigen::Vector3d::Zero());
   const Constraint v = BuildConstraintFromSeed(*camera_, cur, local, c.T_to_from.Inverse(), o_.local_map_matching);
   if (!v.verified) return {0, 0};
   std::vector<Eigen::Vector3d> inliers;

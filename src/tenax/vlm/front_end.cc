@@ -900,12 +900,11 @@ std::shared_ptr<const KeyframeView> FrontEnd::MakeView(const Keyframe& kf) const
   return v;
 }
 
-std::shared_ptr<const KeyframeView> FrontEnd::LoopReferenceView(int keyframe) const {
-  std::shared_ptr<const KeyframeView> own = view(keyframe);
+std::shared_ptr<const KeyframeView> FrontEnd::LoopReferenceView(std::shared_ptr<const KeyframeView> own) const {
   const int w = o_.loop_local_map_keyframes;
-  if (!own || w <= 0) return own;
+  if (w <= 0) return own;
   std::vector<std::shared_ptr<const KeyframeView>> neighbours;
-  for (auto it = views_.lower_bound(keyframe - w); it != views_.end() && it->first <= keyframe + w; ++it) {
+  for (auto it = views_.lower_bound(own->id - w); it != views_.end() && it->first <= own->id + w; ++it) {
     neighbours.push_back(it->second);
   }
   return std::make_shared<const KeyframeView>(WithNeighbourPoints(*own, neighbours));
@@ -936,12 +935,7 @@ std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(in
   for (const PlaceMatch& h : hits) {
     if (h.score < min_score) continue;
     // Another map's keyframe (a merge candidate) with its local map; one of this map as it is.
-    const auto v = view(h.keyframe);
-    if (v && v->segment != segment_) {
-      refs.push_back(LoopReferenceView(h.keyframe));
-    } else if (v) {
-      refs.push_back(v);
-    }
+    if (auto v = view(h.keyframe)) refs.push_back(v->segment != segment_ ? LoopReferenceView(v) : v);
   }
   return refs;
 }

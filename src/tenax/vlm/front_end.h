@@ -374,7 +374,7 @@ class FrontEnd {
   void AddNewTracks(const Keyframe& kf);
   std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
   // A loop candidate's view with its local map (loop_local_map_keyframes; WithNeighbourPoints).
-  std::shared_ptr<const KeyframeView> LoopReferenceView(int keyframe) const;
+  std::shared_ptr<const KeyframeView> LoopReferenceView(std::shared_ptr<const KeyframeView> own) const;
   // A new keyframe's snapshot and place-recognition entry; returns the views its mapping job
   // builds constraints to: `previous` (if it exists) first, then the place-recognition candidates.
   std::vector<std::shared_ptr<const KeyframeView>> EnterKeyframe(int keyframe, int previous, BowVector bow);
