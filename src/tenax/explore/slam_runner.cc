@@ -450,6 +450,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       if (first_init_t < 0) first_init_t = f.t;
     }
     if (r.relocalized) events.Write(f.t, "relocalized", {{"reason", r.reason}, {"frame", f.index}});
+    if (r.reacquired)
+      events.Write(f.t, "tracking_reacquired", {{"reason", r.reason}, {"frame", f.index}, {"segment", r.segment}});
     if (r.rescaled)
       events.Write(f.t, "metric_scale", {{"factor", fe.stats().last_scale_factor}, {"segment", r.segment}});
     if (r.state != last_state && (r.state == TrackingState::kWeak || r.state == TrackingState::kLost)) {
@@ -712,6 +714,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       usable_after_init > 0 ? std::min(1.0, static_cast<double>(localized_after_init) / usable_after_init) : 0.0;
   m["frames_localized_late"] = st.late_frames;
   m["relocalizations"] = st.relocalizations;
+  m["reacquisitions"] = st.reacquisitions;
+  m["reacquisition_attempts"] = st.reacquisition_attempts;
   m["relocalization_attempts"] = st.relocalization_attempts;
   m["map_points"] = bs.points - bs.points_fused;
   m["points_fused"] = bs.points_fused;

@@ -1286,22 +1286,67 @@ bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
     r->reason = "lost; relocalisation needs a vocabulary";
     return false;
   }
-  // The frame as a keyframe view without points, matched by descriptor to the map's keyframes
-  // that place recognition proposes, each verified as a loop constraint is.
+  // The frame, matched by descriptor to the map's keyframes that place recognition proposes.
   Features f = DetectGridOrb(feature_image_, o_.features);
   const BowVector bow = vocabulary_->Transform(f.descriptors);
-  KeyframeView query;
-  query.keypoints = f.keypoints;
-  query.descriptors = f.descriptors;
-  query.point_of_feature.assign(f.keypoints.size(), -1);
-  query.p_C.assign(f.keypoints.size(), Eigen::Vector3d::Zero());
   const auto hits =
       places_.Query(bow, o_.relocalization_candidates, [&](int k) { return map_.keyframe(k) != nullptr; });
+  std::vector<std::shared_ptr<const KeyframeView>> candidates;
+  for (const PlaceMatch& h : hits) {
+    if (auto v = view(h.keyframe)) candidates.push_back(std::move(v));
+  }
+  std::string why;
+  int matched = -1;
+  if (!ResumeFromBestMatch(f, candidates, 0, r, &matched, &why)) {
+    r->reason = "lost; relocalisation: " + why;
+    return false;
+  }
+  ++stats_.relocalizations;
+  r->relocalized = true;
+  r->reason =
+      "relocalised against keyframe " + std::to_string(matched) + " (" + std::to_string(r->inliers) + " inliers)";
+  return true;
+}
+
+bool FrontEnd::Reacquire(TrackResult* r) {
+  // The camera is most likely still where the map's last keyframes saw it (a blackout lasts a
+  // second, a change of light leaves the view as it was): those keyframes are the candidates,
+  // and no place recognition is needed.
+  std::vector<std::shared_ptr<const KeyframeView>> candidates;
+  for (int k = map_.last_keyframe(); k >= 0 && static_cast<int>(candidates.size()) < o_.reacquire_keyframes; --k) {
+    if (!map_.keyframe(k)) continue;
+    if (auto v = view(k)) candidates.push_back(std::move(v));
+  }
+  if (candidates.empty()) return false;
+  ++stats_.reacquisition_attempts;
+  const Features f = DetectGridOrb(feature_image_, o_.features);
+  std::string why;
+  int matched = -1;
+  const std::string failure = r->reason;
+  if (!ResumeFromBestMatch(f, candidates, o_.reacquire_min_inliers, r, &matched, &why)) {
+    r->reason = failure + "; not found again in the map's last keyframes: " + why;
+    return false;
+  }
+  ++stats_.reacquisitions;
+  r->reacquired = true;
+  r->reason = failure + "; found again against keyframe " + std::to_string(matched) + " (" +
+              std::to_string(r->inliers) + " inliers)";
+  return true;
+}
+
+bool FrontEnd::ResumeFromBestMatch(const Features& frame,
+                                   const std::vector<std::shared_ptr<const KeyframeView>>& candidates, int min_inliers,
+                                   TrackResult* r, int* matched, std::string* why) {
+  // The frame as a keyframe view without points, verified against each candidate as a loop
+  // constraint is.
+  KeyframeView query;
+  query.keypoints = frame.keypoints;
+  query.descriptors = frame.descriptors;
+  query.point_of_feature.assign(frame.keypoints.size(), -1);
+  query.p_C.assign(frame.keypoints.size(), Eigen::Vector3d::Zero());
   Constraint best;
   std::shared_ptr<const KeyframeView> best_view;
-  for (const PlaceMatch& h : hits) {
-    auto v = view(h.keyframe);
-    if (!v) continue;
+  for (const auto& v : candidates) {
     Constraint c = BuildConstraint(camera_, query, *v, ConstraintKind::kLoop, o_.constraints);
     if (c.verified && c.inliers > best.inliers) {
       best = std::move(c);
@@ -1309,7 +1354,12 @@ bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
     }
   }
   if (!best_view) {
-    r->reason = "lost; relocalisation: none of " + std::to_string(hits.size()) + " candidate keyframes verified";
+    *why = "none of " + std::to_string(candidates.size()) + " candidate keyframes verified";
+    return false;
+  }
+  if (best.inliers < min_inliers) {
+    *why = "best keyframe " + std::to_string(best_view->id) + " verified with " + std::to_string(best.inliers) +
+           " inliers (< " + std::to_string(min_inliers) + ")";
     return false;
   }
   const Keyframe* ref = map_.keyframe(best_view->id);
@@ -1320,7 +1370,7 @@ bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
     const MapPoint* mp = pid >= 0 ? map_.point(pid) : nullptr;
     if (!mp || mp->bad) continue;
     FeatureTrack tr;
-    tr.uv = tr.uv_last_kf = f.keypoints[from].pt;
+    tr.uv = tr.uv_last_kf = frame.keypoints[from].pt;
     tr.point = pid;
     tracks_.push_back(tr);
   }
@@ -1329,15 +1379,12 @@ bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
   lost_ = false;
   relocalized_from_keyframe_ = map_.last_keyframe() + 1;
   tracked_at_last_kf_ = static_cast<int>(tracks_.size());
-  ++stats_.relocalizations;
   r->state = best.inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
-  r->relocalized = true;
   r->inliers = best.inliers;
   r->tracked = static_cast<int>(tracks_.size());
   r->T_W_C = T_C_W.Inverse();
-  r->reason = "relocalised against keyframe " + std::to_string(best_view->id) + " (" + std::to_string(best.inliers) +
-              " inliers)";
   SetReference(r);
+  *matched = best_view->id;
   return true;
 }
 
@@ -1536,6 +1583,11 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   if (!posed || inliers < o_.weak_inliers) {
     r.state = TrackingState::kLost;
     r.reason = posed ? std::to_string(inliers) + " inliers" : why;
+    if (o_.reacquire_keyframes > 0 && Reacquire(&r)) {
+      t_last_pose_ = t;
+      ++frame_index_;
+      return r;
+    }
     ++stats_.losses;
     if (o_.relocalize_only) {
       // One map: keep it and look for this place in it from the next frame on.

@@ -192,6 +192,14 @@ struct FrontEndOptions {
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.
   bool relocalize_only = false;
   int relocalization_candidates = 3;
+  // Before a loss: when KLT and PnP fail in a usable frame — a step of brightness (lights on or
+  // off), a gap of bad frames (a blackout), blur — the frame's ORB features are matched by
+  // descriptor to the current map's latest reacquire_keyframes keyframes, each verified as a loop
+  // is; with at least reacquire_min_inliers tracking goes on in the same map from that frame
+  // (ORB-SLAM's tracking against the reference keyframe), and only otherwise is the map given up
+  // for a new one. 0 keyframes: off (every such failure is a loss).
+  int reacquire_keyframes = 3;
+  int reacquire_min_inliers = 30;
 };
 
 struct StageTimes {
@@ -210,6 +218,7 @@ struct TrackResult {
   SE3 T_K_C;                    // ... and the camera's pose relative to it (for the back-end's frame)
   double unit_factor = 1.0;     // the keyframe's unit factor then (see FrontEnd::unit_factor)
   bool relocalized = false;     // relocalize_only: found again in the map at this frame
+  bool reacquired = false;      // KLT and PnP failed here; the frame was found again in the same map
   bool unusable = false;        // the frame check refused the image (black, saturated, flat, size)
   bool keyframe = false;
   bool initialized_now = false;
@@ -237,6 +246,7 @@ struct FrontEndStats {
   int points_from_neighbours = 0;  // of points_created: triangulated between keyframes (epipolar search)
   double neighbour_triangulation_ms_total = 0.0;
   int relocalizations = 0, relocalization_attempts = 0;
+  int reacquisitions = 0, reacquisition_attempts = 0;  // failures of KLT and PnP found again in the same map
   int late_frames = 0;  // frames localised afterwards in a map that was initialising
   int rescales = 0;
   int scale_checks_without_translation = 0;  // skipped: the keyframes had hardly moved
@@ -394,6 +404,14 @@ class FrontEnd {
   void LocaliseInitialisationFrames(int keyframe0);
   // relocalize_only: the frame matched to the map's keyframes; on success tracking resumes.
   bool Relocalize(const cv::Mat& gray, TrackResult* r);
+  // KLT and PnP failed in this frame: the frame matched to the map's latest keyframes; on success
+  // tracking goes on in this map (reacquire_keyframes).
+  bool Reacquire(TrackResult* r);
+  // The frame's features matched by descriptor to each candidate keyframe, each verified as a
+  // loop constraint is; the best with at least min_inliers sets the pose and the tracks (its
+  // inliers that are map points), and tracking resumes from it.
+  bool ResumeFromBestMatch(const Features& frame, const std::vector<std::shared_ptr<const KeyframeView>>& candidates,
+                           int min_inliers, TrackResult* r, int* matched, std::string* why);
   void SetReference(TrackResult* r) const;
   void DropBadTracks();
   int LinkedTracks() const;  // tracks that follow a map point

@@ -329,6 +329,49 @@ TEST(FrontEnd, Layer2TurnsAwayFramesThatRepeatAKeyframesView) {
   EXPECT_GT(with.sequential_verified, 0);
 }
 
+// The drive above with the light dimmed to a fifth from 5 s on (the fault schedule's exposure
+// fault is such a step): KLT cannot follow a step of brightness. With the re-acquisition, the
+// step's frame is found again by descriptor in the map's last keyframes and the drive stays in
+// one map, as accurate as by day; without it, the step is a loss and a new map.
+TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
+  struct Run {
+    std::optional<Tracked> tracked;
+    FrontEndStats stats;
+  };
+  Run with, without;
+  for (const bool reacquire : {true, false}) {
+    auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
+    ASSERT_TRUE(source);
+    FrontEndOptions fo;
+    fo.camera_height_m = SimOptions().camera.height_m;
+    fo.reacquire_keyframes = reacquire ? FrontEndOptions{}.reacquire_keyframes : 0;
+    FrontEnd fe(source->camera(), fo);
+    Run& run = reacquire ? with : without;
+    int frame = 0;
+    const ImageChange dimmed = [&frame](const cv::Mat& gray) {
+      const bool dark = frame >= 75;  // from 5 s on (15 fps)
+      ++frame;
+      if (!dark) return gray;
+      cv::Mat out;
+      gray.convertTo(out, CV_8U, 0.2);
+      return out;
+    };
+    run.tracked = TrackAgainstTruth(*source, fe, true, dimmed);
+    run.stats = fe.stats();
+  }
+  ASSERT_TRUE(with.tracked && without.tracked);
+  EXPECT_GE(without.stats.losses, 1);
+  EXPECT_GE(without.stats.initializations, 2);  // a new map after the loss
+  EXPECT_EQ(with.stats.losses, 0);
+  EXPECT_EQ(with.stats.initializations, 1);
+  EXPECT_GE(with.stats.reacquisitions, 1);
+  EXPECT_LE(with.stats.reacquisitions, with.stats.reacquisition_attempts);
+  ASSERT_GT(with.tracked->est.size(), 100u);
+  auto S = AlignUmeyama(with.tracked->est, with.tracked->truth, true);
+  ASSERT_TRUE(S);
+  EXPECT_LT(AlignedRmse(with.tracked->est, with.tracked->truth, *S), 0.02 * with.tracked->path);
+}
+
 TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
   const PinholeCamera cam = PinholeCamera::FromFovY(160, 120, M_PI / 3);
   FrontEnd fe(cam, FrontEndOptions{});
