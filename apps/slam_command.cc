@@ -26,6 +26,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     int merge_local_map_keyframes = BackEndOptions{}.merge_local_map_keyframes;
     double merge_plane_band = BackEndOptions{}.merge_plane_band;
     int loop_local_map_keyframes = FrontEndOptions{}.loop_local_map_keyframes;
+    int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
     std::string metric_loop_scale = BackEndOptions{}.metric_loops_unit_scale ? "one" : "measured";
     uint64_t seed = 1;
   };
@@ -105,6 +106,12 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "keyframes within this many ids of it (0: its own points only)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--reacquire-keyframes", a->reacquire_keyframes,
+                  "when KLT and PnP fail in a frame, it is first matched by descriptor to this many of the map's "
+                  "last keyframes, and tracking goes on in that map if one verifies (0: every such failure is a "
+                  "loss)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--merge-local-map-keyframes", a->merge_local_map_keyframes,
                   "a merge candidate is verified again against the older keyframe's local map (its submap's "
                   "keyframes within this many ids), whose matches off the floor count for the off-plane test "
@@ -147,6 +154,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.back_end.merge_local_map_keyframes = a->merge_local_map_keyframes;
       o.back_end.merge_plane_band = a->merge_plane_band;
       o.front_end.loop_local_map_keyframes = a->loop_local_map_keyframes;
+      o.front_end.reacquire_keyframes = a->reacquire_keyframes;
       o.back_end.metric_loops_unit_scale = a->metric_loop_scale == "one";
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
       one_submap += Num(*m, "submaps_final") == 1;
     }
   }
-  std::printf("one submap at the end: %d of %d runs (issue 5's target with faults: >= 90 %%)\n", one_submap, runs);
+  if (!faults.empty())
+    std::printf("one submap at the end: %d of %d runs (issue 5's target with faults: >= 90 %%)\n", one_submap, runs);
   return failures > 0 ? 1 : 0;
 }

@@ -193,7 +193,7 @@ struct FrontEndOptions {
   bool relocalize_only = false;
   int relocalization_candidates = 3;
   // Before a loss: when KLT and PnP fail in a usable frame — a step of brightness (lights on or
-  // off), a gap of bad frames (a blackout), blur — the frame's ORB features are matched by
+  // off), a gap of bad frames (a blackout) — the frame's ORB features are matched by
   // descriptor to the current map's latest reacquire_keyframes keyframes, each verified as a loop
   // is; with at least reacquire_min_inliers tracking goes on in the same map from that frame
   // (ORB-SLAM's tracking against the reference keyframe), and only otherwise is the map given up
