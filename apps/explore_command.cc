@@ -19,6 +19,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
     double seconds = 600.0;
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0, max_features = 0, triangulation_neighbours = -1;
+    int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
     bool realtime = false;
     CompletenessFlags completeness;
   };
@@ -68,6 +69,12 @@ void AddExploreCommand(CLI::App& app, Action* action) {
                   "VLM: covisible keyframes each keyframe also triangulates new points with (default 0: KLT tracks "
                   "only; 5 was measured)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--reacquire-keyframes", a->reacquire_keyframes,
+                  "VLM: when KLT and PnP fail in a frame, it is first matched by descriptor to this many of the "
+                  "map's last keyframes, and tracking goes on in that map if one verifies (0: every such failure is "
+                  "a loss)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--width", a->width, "camera width (default 640)");
   cmd->add_option("--height", a->height, "camera height (default 480)");
   cmd->add_option(
@@ -90,6 +97,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.slam.front_end.floor_scale = a->floor_scale == "on";
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
+      o.slam.front_end.reacquire_keyframes = a->reacquire_keyframes;
       if (auto error =
               ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options, &o.slam.completeness)) {
         return Fail(*error);
