@@ -1313,9 +1313,9 @@ bool FrontEnd::Reacquire(TrackResult* r) {
   // second, a change of light leaves the view as it was): those keyframes are the candidates,
   // and no place recognition is needed.
   std::vector<std::shared_ptr<const KeyframeView>> candidates;
-  for (int k = map_.last_keyframe(); k >= 0 && static_cast<int>(candidates.size()) < o_.reacquire_keyframes; --k) {
-    if (!map_.keyframe(k)) continue;
-    if (auto v = view(k)) candidates.push_back(std::move(v));
+  for (auto it = map_.keyframes().rbegin();
+       it != map_.keyframes().rend() && static_cast<int>(candidates.size()) < o_.reacquire_keyframes; ++it) {
+    if (auto v = view(it->first)) candidates.push_back(std::move(v));
   }
   if (candidates.empty()) return false;
   ++stats_.reacquisition_attempts;
