@@ -20,6 +20,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0, max_features = 0, triangulation_neighbours = -1;
     int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
+    int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
     bool realtime = false;
     CompletenessFlags completeness;
   };
@@ -69,6 +70,11 @@ void AddExploreCommand(CLI::App& app, Action* action) {
                   "VLM: covisible keyframes each keyframe also triangulates new points with (default 0: KLT tracks "
                   "only; 5 was measured)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--min-submap-keyframes", a->min_submap_keyframes,
+                  "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
+                  "next one begins (its frames count as not localised; 0: every submap is kept)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--reacquire-keyframes", a->reacquire_keyframes,
                   "VLM: when KLT and PnP fail in a frame, it is first matched by descriptor to this many of the "
                   "map's last keyframes, and tracking goes on in that map if one verifies (0: every such failure is "
@@ -98,6 +104,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
       o.slam.front_end.reacquire_keyframes = a->reacquire_keyframes;
+      o.slam.back_end.min_submap_keyframes = a->min_submap_keyframes;
       if (auto error =
               ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options, &o.slam.completeness)) {
         return Fail(*error);

@@ -24,6 +24,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     int merge_hold_keyframes = BackEndOptions{}.merge_hold_keyframes;
     int merge_hold_confirmations = BackEndOptions{}.merge_hold_confirmations;
     int merge_local_map_keyframes = BackEndOptions{}.merge_local_map_keyframes;
+    int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
     double merge_plane_band = BackEndOptions{}.merge_plane_band;
     int loop_local_map_keyframes = FrontEndOptions{}.loop_local_map_keyframes;
     int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
@@ -112,6 +113,11 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "loss)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--min-submap-keyframes", a->min_submap_keyframes,
+                  "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
+                  "next one begins (its frames count as not localised; 0: every submap is kept)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--merge-local-map-keyframes", a->merge_local_map_keyframes,
                   "a merge candidate is verified again against the older keyframe's local map (its submap's "
                   "keyframes within this many ids), whose matches off the floor count for the off-plane test "
@@ -152,6 +158,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.back_end.merge_hold_keyframes = a->merge_hold_keyframes;
       o.back_end.merge_hold_confirmations = a->merge_hold_confirmations;
       o.back_end.merge_local_map_keyframes = a->merge_local_map_keyframes;
+      o.back_end.min_submap_keyframes = a->min_submap_keyframes;
       o.back_end.merge_plane_band = a->merge_plane_band;
       o.front_end.loop_local_map_keyframes = a->loop_local_map_keyframes;
       o.front_end.reacquire_keyframes = a->reacquire_keyframes;

@@ -354,7 +354,9 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   std::vector<std::pair<std::string, std::string>> counts;
   const std::pair<const char*, const char*> table1[] = {{"tracking_lost", "VLM: tracking lost"},
                                                         {"submap_created", "VLM: new submap"},
+                                                        {"tracking_reacquired", "VLM: found again in the same map"},
                                                         {"submaps_merged", "VLM: submaps merged"},
+                                                        {"submap_discarded", "VLM: young submap discarded"},
                                                         {"loop_switched_off", "VLM: loop switched off"},
                                                         {"relocalized", "VLM: relocalised"},
                                                         {"recovery_start", "A-C: no ground, recovery rotation"},

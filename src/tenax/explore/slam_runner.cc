@@ -44,6 +44,7 @@ struct FrameRecord {
   double unit_factor = 1.0;  // the reference keyframe's unit factor when the frame was tracked
   std::optional<SE3> truth;
   bool metric = false;
+  bool after_init = false;  // counted in mapping_availability (after the first initialisation)
 };
 
 struct Evaluation {
@@ -396,9 +397,10 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       FrameRecord rec{lf.t,     lf.segment,     lf.reference_keyframe, lf.T_K_C,
                       lf.T_W_C, lf.unit_factor, std::nullopt,          fe.metric()};
       if (auto it = truth_at.find(lf.t); it != truth_at.end()) rec.truth = it->second;
+      rec.after_init = first_init_t >= 0 && lf.t > first_init_t;
       records.push_back(rec);
       ++localized;
-      if (first_init_t >= 0 && lf.t > first_init_t) ++localized_after_init;
+      localized_after_init += rec.after_init;
     }
   };
   while (true) {
@@ -467,7 +469,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (r.T_W_C) {
       ++localized;
       if (first_init_t >= 0) ++localized_after_init;
-      records.push_back({f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, r.unit_factor, f.T_W_C, fe.metric()});
+      records.push_back(
+          {f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, r.unit_factor, f.T_W_C, fe.metric(), first_init_t >= 0});
       with_truth += f.T_W_C.has_value();
     }
     add_late_frames();
@@ -494,11 +497,17 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   Trajectory trajectory, front_end_trajectory;
   std::vector<Sample> samples, samples_merged;
   std::map<int, int> frames_per_submap;
+  int frames_discarded = 0, discarded_after_init = 0;
   for (const FrameRecord& rec : records) {
     front_end_trajectory.push_back({rec.t, rec.T_W_C});
     if (rec.truth) samples.push_back({rec.t, rec.segment, rec.metric, rec.T_W_C, *rec.truth});
     auto it = final_keyframes.find(rec.reference_keyframe);
-    if (it == final_keyframes.end()) continue;
+    if (it == final_keyframes.end()) {
+      // Its keyframe's submap was discarded (BackEndOptions::min_submap_keyframes): not in the map.
+      ++frames_discarded;
+      discarded_after_init += rec.after_init;
+      continue;
+    }
     // The relative pose in the keyframe's units of today (a scale correction since may have
     // changed them: the first metric scaling of a young map, or a local correction).
     const SE3 T_K_C(rec.T_K_C.rotation(),
@@ -686,6 +695,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["loop_robustness"] = LoopRobustnessName(o.back_end.graph.loops);
   m["submaps_created"] = bs.submaps_created;
   m["submaps_merged"] = bs.submaps_merged;
+  m["submaps_discarded"] = bs.submaps_discarded;
+  m["keyframes_discarded"] = bs.keyframes_discarded;
   m["submaps_final"] = static_cast<int>(be.submaps().size());
   m["frames_largest_submap"] = 0;
   for (const auto& [id, n] : frames_per_submap)
@@ -708,10 +719,12 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   }
   m["akf"] = static_cast<double>(st.keyframes) / (st.losses + 1);  // keyframes per stretch between failures
   m["frames_after_first_init"] = frames_after_init;
-  m["mapping_availability"] =
-      frames_after_init > 0 ? static_cast<double>(localized_after_init) / frames_after_init : 0.0;
+  // Localised in a submap of the final map: frames of a discarded submap do not count.
+  const int in_map_after_init = localized_after_init - discarded_after_init;
+  m["mapping_availability"] = frames_after_init > 0 ? static_cast<double>(in_map_after_init) / frames_after_init : 0.0;
   m["mapping_availability_usable_frames"] =
-      usable_after_init > 0 ? std::min(1.0, static_cast<double>(localized_after_init) / usable_after_init) : 0.0;
+      usable_after_init > 0 ? std::min(1.0, static_cast<double>(in_map_after_init) / usable_after_init) : 0.0;
+  m["frames_in_discarded_submaps"] = frames_discarded;
   m["frames_localized_late"] = st.late_frames;
   m["relocalizations"] = st.relocalizations;
   m["reacquisitions"] = st.reacquisitions;

@@ -156,6 +156,7 @@ void BackEnd::Process(const BackEndKeyframe& k) {
   auto seg = submap_of_segment_.find(k.segment);
   const bool chained = seg != submap_of_segment_.end() && k.previous >= 0 && vertices_.count(k.previous);
   if (seg == submap_of_segment_.end()) {
+    if (!submap_of_segment_.empty()) DiscardIfYoung(submap_of_segment_.rbegin()->first, k.t);
     // A new front-end map: a new submap, in the segment's own frame, at once.
     const int id = static_cast<int>(parent_.size());
     parent_.push_back(id);
@@ -434,6 +435,61 @@ void BackEnd::Merge(int root, int other, const Sim3& S_root_other, const std::ve
         {"S_into_from", {t_ro.x(), t_ro.y(), t_ro.z(), q_ro.x(), q_ro.y(), q_ro.z(), q_ro.w()}},
         {"points_fused", stats_.points_fused - fused_before}});
   Optimise(root, gauge, t);
+}
+
+void BackEnd::DiscardIfYoung(int segment, double t) {
+  if (o_.min_submap_keyframes <= 0) return;
+  const int submap = submap_of_segment_.at(segment);
+  // Kept when it merged into another submap or another merged into it.
+  if (Find(submap) != submap) return;
+  for (size_t s = 0; s < parent_.size(); ++s) {
+    if (static_cast<int>(s) != submap && Find(static_cast<int>(s)) == submap) return;
+  }
+  std::set<int> gone;
+  for (const auto& [id, v] : vertices_) {
+    if (v.submap == submap) gone.insert(id);
+  }
+  if (static_cast<int>(gone.size()) >= o_.min_submap_keyframes) return;
+  for (int id : gone) {
+    vertices_.erase(id);
+    features_.erase(id);
+  }
+  edges_.erase(std::remove_if(edges_.begin(), edges_.end(),
+                              [&](const Edge& e) { return gone.count(e.edge.i) || gone.count(e.edge.j); }),
+               edges_.end());
+  std::set<int> gone_points;
+  for (auto it = points_.begin(); it != points_.end();) {
+    if (gone.count(it->second.anchor)) {
+      gone_points.insert(it->first);
+      it = points_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (auto& [id, p] : points_) {
+    if (gone_points.count(p.fused_into)) p.fused_into = -1;
+  }
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->first.first == submap || it->first.second == submap) {
+      holds_.erase(it->first);
+      it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  last_optimised_.erase(submap);
+  waiting_.erase(submap);
+  stats_.points = static_cast<int>(points_.size());
+  stats_.loops_in_graph = 0;
+  for (const Edge& e : edges_) stats_.loops_in_graph += e.edge.kind == PoseGraphEdge::kLoop;
+  ++stats_.submaps_discarded;
+  stats_.keyframes_discarded += static_cast<int>(gone.size());
+  Emit(t, "submap_discarded",
+       {{"submap", submap},
+        {"segment", segment},
+        {"keyframes", static_cast<int>(gone.size())},
+        {"reason", "lost with " + std::to_string(gone.size()) + " keyframes (< " +
+                       std::to_string(o_.min_submap_keyframes) + ")"}});
 }
 
 int BackEnd::Resolve(int point) const {

@@ -9,7 +9,8 @@
 //   Sim3 S_M_K = be.keyframes().at(id).S_M_K;   // keyframe in its (merged) submap's frame
 //
 // Each front-end segment (a new map after a tracking loss) starts a new submap at its first
-// keyframe: mapping goes on at once in the new submap's frame M. Vertices are the keyframes'
+// keyframe: mapping goes on at once in the new submap's frame M (and the submap before it, when
+// it was lost with fewer than min_submap_keyframes keyframes and merged with none, is discarded). Vertices are the keyframes'
 // poses S_K_M; sequential edges are the front-end's relative poses between consecutive keyframes
 // (as refined by its local bundle adjustment), with the sequential constraint's information
 // rescaled to drift-sized sigmas; loop edges are the verified loop constraints, switchable (or
@@ -132,6 +133,14 @@ struct BackEndOptions {
   // Finish). Exploring robots close loops at almost every keyframe; optimising the whole submap
   // each time costs O(keyframes²) over a run. 1: every loop at once.
   int loop_optimise_every = 10;
+  // A submap whose tracking was lost before it held this many keyframes, and that merged with no
+  // other, is discarded when the next submap begins (ORB-SLAM3's atlas resets a map lost with
+  // fewer than 10 keyframes the same way): a map begun in a fast spin or at the edge of the dark
+  // and lost within a second holds a few keyframes' worth of poor poses in a frame of its own; it
+  // is seldom seen again from near enough to merge (the fault runs' 3–7-keyframe submaps never
+  // were), and a relocalisation into it gives a pose no other submap can use. Its frames count as
+  // not localised. 0: every submap is kept.
+  int min_submap_keyframes = 10;
   bool asynchronous = true;       // false: work inline in AddKeyframe (tests)
 };
 
@@ -159,7 +168,7 @@ struct BackEndKeyframe {
 };
 
 // What the back-end did, for events.jsonl: "submap_created", "loop_accepted",
-// "loop_switched_off", "submaps_merged", "merge_rejected".
+// "loop_switched_off", "submaps_merged", "merge_rejected", "submap_discarded".
 struct BackEndEvent {
   double t = 0.0;
   std::string type;
@@ -171,6 +180,7 @@ struct BackEndStats {
   int points = 0;        // map points held (each anchored at the first keyframe seeing it)
   int points_fused = 0;  // points of a newer submap found to be an older submap's points
   int submaps_created = 0, submaps_merged = 0;
+  int submaps_discarded = 0, keyframes_discarded = 0;  // min_submap_keyframes
   int loops_received = 0;      // verified loop constraints handed in
   int loops_in_graph = 0;      // loop edges in the submaps' graphs
   int loops_switched_off = 0;  // of those, switched off (switch < 0.5) after the last solve
@@ -296,6 +306,9 @@ class BackEnd {
   // inliers (-1 when not tried) and how many of them lie off their dominant plane.
   std::pair<int, int> LocalMapSupport(const BackEndKeyframe& k, const Constraint& c) const;
   void Optimise(int submap, int gauge, double t);
+  // A new segment begins: the segment before it, when its submap is too small to keep
+  // (min_submap_keyframes), is removed with its keyframes, edges, points and pending merges.
+  void DiscardIfYoung(int segment, double t);
   int Find(int submap) const;
   double Extent(int submap) const;
   void Emit(double t, const std::string& type, nlohmann::json fields);

@@ -1,5 +1,6 @@
 #include "tenax/vlm/back_end.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -53,21 +54,25 @@ struct Scenario {
   std::vector<SE3> truth;  // T_W_K by keyframe id
 };
 
-Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_t seed) {
+// `segment_starts`: the keyframes where tracking starts again after a loss (each a new segment).
+Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_t seed,
+                      const std::vector<int>& segment_starts = {0, 30}) {
   Scenario s;
-  const int per_lap = 40, n = 80, loss_at = 30;
+  const int per_lap = 40, n = 80;
   for (int k = 0; k < n; ++k) s.truth.push_back(OnCircle(2.0 * M_PI * k / per_lap));
   std::mt19937_64 rng(seed);
   SE3 T_C_W;  // odometry of the current segment
   for (int k = 0; k < n; ++k) {
-    const int segment = k < loss_at ? 0 : 1;
+    const int segment =
+        static_cast<int>(std::upper_bound(segment_starts.begin(), segment_starts.end(), k) - segment_starts.begin()) - 1;
+    const bool starts = std::find(segment_starts.begin(), segment_starts.end(), k) != segment_starts.end();
     BackEndKeyframe b;
     b.id = k;
     b.segment = segment;
     b.t = k;
     b.metric = true;
     b.median_depth = 3.0;
-    if (k == 0 || k == loss_at) {
+    if (starts) {
       T_C_W = SE3();  // a new segment's frame is its first keyframe
     } else {
       const SE3 step = s.truth[k - 1].Inverse() * s.truth[k];  // T_prev_K
@@ -162,6 +167,48 @@ TEST(BackEnd, ANewSubmapAtTheLossMergesAfterTheRevisit) {
   bool merged_event = false;
   for (const auto& e : be.TakeEvents()) merged_event |= e.type == "submaps_merged";
   EXPECT_TRUE(merged_event);
+}
+
+// A segment lost after 4 keyframes (a map begun in a spin) is discarded once the next begins:
+// its keyframes, points and edges leave the map, later loops to it are ignored, and the submaps
+// before and after it still merge. With min_submap_keyframes 0 it stays.
+TEST(BackEnd, ASubmapLostYoungIsDiscardedWhenTheNextBegins) {
+  const Scenario s = MakeScenario(/*loops_from=*/45, /*yaw_drift=*/0.004, 0, 1, {0, 30, 34});
+  BackEndOptions o;
+  o.asynchronous = false;
+  o.merge_min_off_plane_points = 0;  // the scenario's loops match one point each
+  BackEnd be(o);
+  for (int k = 0; k < 34; ++k) be.AddKeyframe(s.inputs[k]);
+  EXPECT_EQ(be.submaps().size(), 2u);  // the young submap is still tracking
+  be.AddKeyframe(s.inputs[34]);
+  BackEndStats st = be.stats();
+  EXPECT_EQ(st.submaps_discarded, 1);
+  EXPECT_EQ(st.keyframes_discarded, 4);
+  EXPECT_EQ(be.submaps(), (std::vector<int>{0, 2}));
+  for (int k = 30; k < 34; ++k) EXPECT_EQ(be.keyframes().count(k), 0u) << k;
+  int discarded_events = 0;
+  for (const auto& e : be.TakeEvents()) {
+    if (e.type != "submap_discarded") continue;
+    ++discarded_events;
+    EXPECT_EQ(e.fields.at("keyframes").get<int>(), 4);
+    EXPECT_EQ(e.fields.at("submap").get<int>(), 1);
+  }
+  EXPECT_EQ(discarded_events, 1);
+  for (size_t k = 35; k < s.inputs.size(); ++k) be.AddKeyframe(s.inputs[k]);  // loops 70..73 -> 30..33 too
+  be.Finish();
+  st = be.stats();
+  EXPECT_EQ(st.submaps_merged, 1);
+  ASSERT_EQ(be.submaps().size(), 1u);
+  EXPECT_EQ(be.keyframes().size(), 76u);
+  EXPECT_EQ(be.ExportMap().keyframes.size(), 76u);
+  EXPECT_EQ(be.points().size(), static_cast<size_t>(st.points - st.points_fused));
+  EXPECT_LT(AlignedRmseOf(be.keyframes(), s.truth), 0.1);
+
+  o.min_submap_keyframes = 0;
+  BackEndStats kept;
+  const auto all = RunAll(s, o, &kept);
+  EXPECT_EQ(kept.submaps_discarded, 0);
+  EXPECT_EQ(all.size(), 80u);
 }
 
 // Loops whose matched points all lie on one plane (a periodic floor fits a shifted pose as well)
