@@ -83,6 +83,20 @@ std::string ReadText(const fs::path& file) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// A camera that stands still (the EuRoC excerpt: the MAV waits on the ground) gives no parallax,
+// so no first map: the run still ends cleanly, writes its outputs and says why there is no pose.
+TEST(Cli, SlamOnAStillCameraSaysWhyItNeverInitialised) {
+  const fs::path data = fs::path(TENAX_SOURCE_DIR) / ".." / "shared" / "data" / "euroc_v101_first30";
+  if (!fs::exists(data)) GTEST_SKIP() << "../shared/data not present";
+  const fs::path dir = fs::temp_directory_path() / "tenax_cli_still";
+  fs::remove_all(dir);
+  ASSERT_EQ(RunTenax("slam --dataset euroc:" + data.string() + " --out " + dir.string()), 0);
+  const std::string metrics = ReadText(dir / "metrics.json");
+  EXPECT_NE(metrics.find("\"frames_localized\": 0,"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("\"never_initialised_reason\": \"waiting for parallax"), std::string::npos) << metrics;
+  EXPECT_TRUE(fs::exists(dir / "trajectory.txt"));
+}
+
 // A short simulator recording tracked in each mode: same trajectory, the files every run writes.
 TEST(Cli, SlamModesGiveTheSameTrajectoryAndWriteTheirOutputs) {
   const fs::path dir = fs::temp_directory_path() / "tenax_cli_slam";

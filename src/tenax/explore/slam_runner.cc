@@ -389,6 +389,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   int frames_after_init = 0, localized_after_init = 0, usable_after_init = 0;
   double track_s = 0.0, first_t = 0.0, last_t = 0.0, first_init_t = -1.0;
   TrackingState last_state = TrackingState::kInitializing;
+  std::string last_init_reason;  // why the latest frame still initialising was not the first pose
   ProgressLine progress("slam", 5.0);
   const int total = source.size();
   cv::Mat gray;
@@ -462,6 +463,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       if (r.state == TrackingState::kLost) lost_times.push_back(f.t);
     }
     last_state = r.state;
+    if (r.state == TrackingState::kInitializing && !r.reason.empty()) last_init_reason = r.reason;
     if (first_init_t >= 0) {
       ++frames_after_init;
       usable_after_init += !r.unusable;
@@ -488,9 +490,11 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   be.Finish();
   feed_back_end();
   if (!completeness.complete()) evaluate_completeness(last_t);  // the final map's grid
+  const bool never_initialised = fe.stats().initializations == 0;
   if (o.progress)
     progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
-                               fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0));
+                               fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0) +
+                    (never_initialised ? "; never initialised: " + last_init_reason : std::string()));
   std::sort(records.begin(), records.end(), [](const FrameRecord& a, const FrameRecord& b) { return a.t < b.t; });
   // Each frame placed on its reference keyframe's final pose, in that keyframe's final submap.
   const std::map<int, BackEndKeyframeState> final_keyframes = be.keyframes();
@@ -586,6 +590,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["initializations"] = st.initializations;
   m["tracking_lost_count"] = st.losses;
   m["segments"] = st.initializations;
+  // A sequence that never gave a first map (a camera standing still has no parallax) has no
+  // trajectory to evaluate: the last reason the initialisation gave says why.
+  if (never_initialised) m["never_initialised_reason"] = last_init_reason;
   m["fps"] = track_s > 0 ? n_frames / track_s : 0.0;
   m["sequence_seconds"] = last_t - first_t;
   const double nf = std::max(1, n_frames);
