@@ -471,8 +471,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (r.T_W_C) {
       ++localized;
       if (first_init_t >= 0) ++localized_after_init;
-      records.push_back(
-          {f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, r.unit_factor, f.T_W_C, fe.metric(), first_init_t >= 0});
+      records.push_back({f.t, r.segment, r.reference_keyframe, r.T_K_C, *r.T_W_C, r.unit_factor, f.T_W_C, fe.metric(),
+                         first_init_t >= 0});
       with_truth += f.T_W_C.has_value();
     }
     add_late_frames();

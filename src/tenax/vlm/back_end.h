@@ -9,22 +9,22 @@
 //   Sim3 S_M_K = be.keyframes().at(id).S_M_K;   // keyframe in its (merged) submap's frame
 //
 // Each front-end segment (a new map after a tracking loss) starts a new submap at its first
-// keyframe: mapping goes on at once in the new submap's frame M (and the submap before it, when
-// it was lost with fewer than min_submap_keyframes keyframes and merged with none, is discarded). Vertices are the keyframes'
-// poses S_K_M; sequential edges are the front-end's relative poses between consecutive keyframes
-// (as refined by its local bundle adjustment), with the sequential constraint's information
-// rescaled to drift-sized sigmas; loop edges are the verified loop constraints, switchable (or
-// Cauchy), with their scale ratio. A loop within a submap re-optimises that submap. Loops between
-// two submaps are merge candidates: each gives an alignment S_A_B (A the older submap); when
-// `merge_confirmations` of them from different keyframes agree (and pass the off-plane test), the
-// merge is held `merge_hold_keyframes` more while candidates keep coming, and the group of
-// agreeing alignments that then leads clearly merges: B's keyframes are re-expressed in A's
-// frame (the "submaps_merged" event carries that frame change), the group's loops become edges and
-// the merged graph is optimised (scale included: the vertices are Sim(3)). The map points the
-// keyframes saw are kept, each anchored at its first keyframe, and the loops' inlier pairs fuse
-// the points two submaps share. The newest keyframe is the gauge of every optimisation, so the
-// live pose (the front-end's pose relative to it) does not jump when the map behind it is
-// corrected or merged.
+// keyframe: mapping goes on at once in the new submap's frame M (and the submap before it, when it
+// was lost with fewer than min_submap_keyframes keyframes and merged with none, is discarded).
+// Vertices are the keyframes' poses S_K_M; sequential edges are the front-end's relative poses
+// between consecutive keyframes (as refined by its local bundle adjustment), with the sequential
+// constraint's information rescaled to drift-sized sigmas; loop edges are the verified loop
+// constraints, switchable (or Cauchy), with their scale ratio. A loop within a submap re-optimises
+// that submap. Loops between two submaps are merge candidates: each gives an alignment S_A_B (A the
+// older submap); when `merge_confirmations` of them from different keyframes agree (and pass the
+// off-plane test), the merge is held `merge_hold_keyframes` more while candidates keep coming, and
+// the group of agreeing alignments that then leads clearly merges: B's keyframes are re-expressed
+// in A's frame (the "submaps_merged" event carries that frame change), the group's loops become
+// edges and the merged graph is optimised (scale included: the vertices are Sim(3)). The map points
+// the keyframes saw are kept, each anchored at its first keyframe, and the loops' inlier pairs fuse
+// the points two submaps share. The newest keyframe is the gauge of every optimisation, so the live
+// pose (the front-end's pose relative to it) does not jump when the map behind it is corrected or
+// merged.
 //
 // The work runs on the back-end's own thread (AddKeyframe only queues); the result depends only
 // on the order of the inputs, so a run is deterministic whatever the timing.

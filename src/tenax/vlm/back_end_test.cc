@@ -63,8 +63,8 @@ Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_
   std::mt19937_64 rng(seed);
   SE3 T_C_W;  // odometry of the current segment
   for (int k = 0; k < n; ++k) {
-    const int segment =
-        static_cast<int>(std::upper_bound(segment_starts.begin(), segment_starts.end(), k) - segment_starts.begin()) - 1;
+    const auto after = std::upper_bound(segment_starts.begin(), segment_starts.end(), k);
+    const int segment = static_cast<int>(after - segment_starts.begin()) - 1;
     const bool starts = std::find(segment_starts.begin(), segment_starts.end(), k) != segment_starts.end();
     BackEndKeyframe b;
     b.id = k;
