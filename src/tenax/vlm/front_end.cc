@@ -249,7 +249,7 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vec
   times->klt_ms = Ms(t0, Clock::now());
 }
 
-void FrontEnd::StartInitialization(const cv::Mat& gray, double t) {
+void FrontEnd::StartInitialization(double t) {
   have_reference_ = true;
   ref_t_ = t;
   ref_frames_ = 0;
@@ -271,7 +271,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   r.state = TrackingState::kInitializing;
   if (!have_reference_ || tracks_.size() < static_cast<size_t>(o_.two_view.min_points) ||
       ++ref_frames_ > o_.init_max_frames) {
-    StartInitialization(gray, t);
+    StartInitialization(t);
     ref_mask_ = mask.empty() ? cv::Mat() : mask.clone();
     ref_floor_view_ = FloorScaleUsable() ? PrepareFloorView(gray, mask, o_.floor_scale_options) : FloorView{};
     r.reason = "new initialisation reference (" + std::to_string(tracks_.size()) + " features)";
@@ -1279,7 +1279,7 @@ void FrontEnd::LocaliseInitialisationFrames(int keyframe0) {
   init_frames_.clear();
 }
 
-bool FrontEnd::Relocalize(const cv::Mat& gray, TrackResult* r) {
+bool FrontEnd::Relocalize(TrackResult* r) {
   ++stats_.relocalization_attempts;
   r->state = TrackingState::kLost;
   if (!vocabulary_) {
@@ -1566,7 +1566,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     return r;
   }
   if (lost_) {
-    if (Relocalize(gray, &r)) t_last_pose_ = t;
+    if (Relocalize(&r)) t_last_pose_ = t;
     ++frame_index_;
     return r;
   }

@@ -342,7 +342,7 @@ class FrontEnd {
   void TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
                 StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
-  void StartInitialization(const cv::Mat& gray, double t);
+  void StartInitialization(double t);  // the reference: this frame's features (feature_image_)
   bool EstimatePose(double t, SE3* T_C_W, int* inliers, std::string* reason);
   void MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
                     TrackResult* r);
@@ -403,7 +403,7 @@ class FrontEnd {
   void HandOver(bool all);
   void LocaliseInitialisationFrames(int keyframe0);
   // relocalize_only: the frame matched to the map's keyframes; on success tracking resumes.
-  bool Relocalize(const cv::Mat& gray, TrackResult* r);
+  bool Relocalize(TrackResult* r);
   // KLT and PnP failed in this frame: the frame matched to the map's latest keyframes; on success
   // tracking goes on in this map (reacquire_keyframes).
   bool Reacquire(TrackResult* r);
