@@ -7,6 +7,7 @@
 #include "closed_loop_args.h"
 #include "commands.h"
 #include "completeness_args.h"
+#include "fault_tolerance_args.h"
 #include "tenax/explore/explore_runner.h"
 #include "tenax/sim/simulator.h"
 
@@ -19,8 +20,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
     double seconds = 600.0;
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0, max_features = 0, triangulation_neighbours = -1;
-    int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
-    int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
+    FaultToleranceFlags fault_tolerance;
     bool realtime = false;
     CompletenessFlags completeness;
   };
@@ -64,23 +64,13 @@ void AddExploreCommand(CLI::App& app, Action* action) {
                   "also record every camera frame there as a simulator dataset (TUM layout, true masks and poses), "
                   "to replay the run's VLM with tenax slam");
   AddCompletenessFlags(cmd, &a->completeness);
+  AddFaultToleranceFlags(cmd, &a->fault_tolerance);
   cmd->add_option("--max-features", a->max_features, "ORB features per frame and keyframe at 640x480 (default 1000)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--triangulation-neighbours", a->triangulation_neighbours,
                   "VLM: covisible keyframes each keyframe also triangulates new points with (default 0: KLT tracks "
                   "only; 5 was measured)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--min-submap-keyframes", a->min_submap_keyframes,
-                  "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
-                  "next one begins (its frames count as not localised; 0: every submap is kept)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--reacquire-keyframes", a->reacquire_keyframes,
-                  "VLM: when KLT and PnP fail in a frame, it is first matched by descriptor to this many of the "
-                  "map's last keyframes, and tracking goes on in that map if one verifies (0: every such failure is "
-                  "a loss)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
   cmd->add_option("--width", a->width, "camera width (default 640)");
   cmd->add_option("--height", a->height, "camera height (default 480)");
   cmd->add_option(
@@ -103,8 +93,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.slam.front_end.floor_scale = a->floor_scale == "on";
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
-      o.slam.front_end.reacquire_keyframes = a->reacquire_keyframes;
-      o.slam.back_end.min_submap_keyframes = a->min_submap_keyframes;
+      ApplyFaultToleranceFlags(a->fault_tolerance, &o.slam.front_end, &o.slam.back_end);
       if (auto error =
               ReadClosedLoopConfig(a->config, &o.sim, &o.controller, &o.segmenter_options, &o.slam.completeness)) {
         return Fail(*error);

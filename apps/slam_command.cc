@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "completeness_args.h"
+#include "fault_tolerance_args.h"
 #include "tenax/explore/slam_runner.h"
 #include "tenax/io/frame_source.h"
 
@@ -24,10 +25,9 @@ void AddSlamCommand(CLI::App& app, Action* action) {
     int merge_hold_keyframes = BackEndOptions{}.merge_hold_keyframes;
     int merge_hold_confirmations = BackEndOptions{}.merge_hold_confirmations;
     int merge_local_map_keyframes = BackEndOptions{}.merge_local_map_keyframes;
-    int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
+    FaultToleranceFlags fault_tolerance;
     double merge_plane_band = BackEndOptions{}.merge_plane_band;
     int loop_local_map_keyframes = FrontEndOptions{}.loop_local_map_keyframes;
-    int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
     std::string metric_loop_scale = BackEndOptions{}.metric_loops_unit_scale ? "one" : "measured";
     uint64_t seed = 1;
   };
@@ -107,17 +107,6 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "keyframes within this many ids of it (0: its own points only)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--reacquire-keyframes", a->reacquire_keyframes,
-                  "when KLT and PnP fail in a frame, it is first matched by descriptor to this many of the map's "
-                  "last keyframes, and tracking goes on in that map if one verifies (0: every such failure is a "
-                  "loss)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--min-submap-keyframes", a->min_submap_keyframes,
-                  "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
-                  "next one begins (its frames count as not localised; 0: every submap is kept)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
   cmd->add_option("--merge-local-map-keyframes", a->merge_local_map_keyframes,
                   "a merge candidate is verified again against the older keyframe's local map (its submap's "
                   "keyframes within this many ids), whose matches off the floor count for the off-plane test "
@@ -141,6 +130,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   cmd->add_option("--seed", a->seed, "seed of the planted false loops")->capture_default_str();
   cmd->add_option("--save-map", a->save_map, "save the final map there (map.tnx format)");
   AddCompletenessFlags(cmd, &a->completeness);
+  AddFaultToleranceFlags(cmd, &a->fault_tolerance);
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([=] {
     *action = [=]() -> int {
@@ -158,10 +148,9 @@ void AddSlamCommand(CLI::App& app, Action* action) {
       o.back_end.merge_hold_keyframes = a->merge_hold_keyframes;
       o.back_end.merge_hold_confirmations = a->merge_hold_confirmations;
       o.back_end.merge_local_map_keyframes = a->merge_local_map_keyframes;
-      o.back_end.min_submap_keyframes = a->min_submap_keyframes;
+      ApplyFaultToleranceFlags(a->fault_tolerance, &o.front_end, &o.back_end);
       o.back_end.merge_plane_band = a->merge_plane_band;
       o.front_end.loop_local_map_keyframes = a->loop_local_map_keyframes;
-      o.front_end.reacquire_keyframes = a->reacquire_keyframes;
       o.back_end.metric_loops_unit_scale = a->metric_loop_scale == "one";
       o.false_loop_fraction = a->false_loops;
       o.false_loop_seed = a->seed;

@@ -1,0 +1,24 @@
+#include "fault_tolerance_args.h"
+
+namespace tenax::app {
+
+void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
+  cmd->add_option("--reacquire-keyframes", f->reacquire_keyframes,
+                  "when KLT and PnP fail in a frame, it is first matched by descriptor to this many of the map's "
+                  "last keyframes, and tracking goes on in that map if one verifies (0: every such failure is a "
+                  "loss)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--min-submap-keyframes", f->min_submap_keyframes,
+                  "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
+                  "next one begins (its frames count as not localised; 0: every submap is kept)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
+void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* front_end, BackEndOptions* back_end) {
+  front_end->reacquire_keyframes = f.reacquire_keyframes;
+  back_end->min_submap_keyframes = f.min_submap_keyframes;
+}
+
+}  // namespace tenax::app

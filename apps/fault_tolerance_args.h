@@ -1,0 +1,20 @@
+#pragma once
+// The VLM's fault-tolerance flags that tenax slam and tenax explore share (docs/VLM.md: the
+// front-end's re-acquisition before a loss, the back-end's young submaps).
+
+#include <CLI/CLI.hpp>
+
+#include "tenax/vlm/back_end.h"
+#include "tenax/vlm/front_end.h"
+
+namespace tenax::app {
+
+struct FaultToleranceFlags {
+  int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
+  int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
+};
+
+void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* flags);
+void ApplyFaultToleranceFlags(const FaultToleranceFlags& flags, FrontEndOptions* front_end, BackEndOptions* back_end);
+
+}  // namespace tenax::app
