@@ -9,6 +9,12 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "loss)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--reacquire-seconds", f->reacquire_seconds,
+                  "after a loss the lost map is kept this long while the next one initialises, and each frame is "
+                  "also matched to its last keyframes and those near the lost pose; found there, tracking goes on "
+                  "in it and no new submap begins (0: a new submap at once, as before)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--min-submap-keyframes", f->min_submap_keyframes,
                   "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
                   "next one begins (its frames count as not localised; 0: every submap is kept)")
@@ -18,6 +24,7 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
 
 void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* front_end, BackEndOptions* back_end) {
   front_end->reacquire_keyframes = f.reacquire_keyframes;
+  front_end->reacquire_seconds = f.reacquire_seconds;
   back_end->min_submap_keyframes = f.min_submap_keyframes;
 }
 

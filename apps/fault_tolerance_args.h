@@ -11,6 +11,7 @@ namespace tenax::app {
 
 struct FaultToleranceFlags {
   int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
+  double reacquire_seconds = FrontEndOptions{}.reacquire_seconds;
   int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
 };
 

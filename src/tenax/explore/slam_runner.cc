@@ -736,6 +736,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["relocalizations"] = st.relocalizations;
   m["reacquisitions"] = st.reacquisitions;
   m["reacquisition_attempts"] = st.reacquisition_attempts;
+  m["lost_map_reacquisitions"] = st.lost_map_reacquisitions;
+  m["lost_map_attempts"] = st.lost_map_attempts;
+  m["lost_maps_given_up"] = st.lost_maps_given_up;
   m["relocalization_attempts"] = st.relocalization_attempts;
   m["map_points"] = bs.points - bs.points_fused;
   m["points_fused"] = bs.points_fused;

@@ -131,20 +131,36 @@ std::optional<std::string> FrontEnd::CheckFrame(const cv::Mat& gray, double t, d
 }
 
 void FrontEnd::Reset() {
+  ClearMap();
+  ClearTracking();
+}
+
+void FrontEnd::ClearMap() {
   CollectMappingJob(/*discard=*/true, nullptr);
   HandOver(/*all=*/true);
   map_.Clear();
+  metric_ = false;
+  scale_confirmed_ = false;
+  refused_correction_.reset();
+  keyframes_since_scale_ = 0;
+  floor_pairs_.clear();
+  floor_views_.clear();
+}
+
+void FrontEnd::ClearTracking() {
   init_frames_.clear();
   tracks_.clear();
   initialized_ = false;
   have_velocity_ = false;
-  metric_ = false;
-  scale_confirmed_ = false;
-  refused_correction_.reset();
   have_reference_ = false;
-  keyframes_since_scale_ = 0;
-  floor_pairs_.clear();
-  floor_views_.clear();
+}
+
+void FrontEnd::GiveUpLostMap() {
+  if (!recently_lost_) return;
+  recently_lost_ = false;
+  ClearMap();
+  ++segment_;
+  ++stats_.lost_maps_given_up;
 }
 
 bool FrontEnd::FloorScaleUsable() const { return o_.floor_scale && o_.camera_height_m > 0; }
@@ -301,6 +317,9 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
     r.times.init_ms = Ms(t0, Clock::now());
     return r;
   }
+  // The new map takes over from a lost one still kept (reacquire_seconds).
+  GiveUpLostMap();
+  r.segment = segment_;
   // The map: keyframe 0 at the origin, keyframe 1 at the two-view pose (unit baseline).
   map_.Clear();
   Keyframe k0;
@@ -373,7 +392,9 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   SetReference(&r);
   r.inliers = r.tracked = tracked_at_last_kf_;
   r.reason = std::string(init->used_homography ? "homography" : "essential") + " initialisation, " +
-             std::to_string(init->triangulated) + " points, parallax " + std::to_string(init->median_parallax_deg) + " deg";
+             std::to_string(init->triangulated) + " points, parallax " + std::to_string(init->median_parallax_deg) +
+             " deg, model inliers " + std::to_string(init->used_homography ? init->inliers_h : init->inliers_e) + " of " +
+             std::to_string(init->pairs) + " tracks";
   r.times.init_ms = Ms(t0, Clock::now());
   return r;
 }
@@ -1334,6 +1355,49 @@ bool FrontEnd::Reacquire(TrackResult* r) {
   return true;
 }
 
+bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
+  // The camera is most likely near where the lost map last saw it: its last keyframes, and
+  // those place recognition proposes among its keyframes near the lost pose (a turn since the
+  // loss faces keyframes of the same place made earlier). Far ones are not candidates: a
+  // look-alike place elsewhere in the map would carry tracking there, with no switch to undo it.
+  std::vector<std::shared_ptr<const KeyframeView>> candidates;
+  std::set<int> chosen;
+  for (auto it = map_.keyframes().rbegin();
+       it != map_.keyframes().rend() && static_cast<int>(candidates.size()) < o_.reacquire_keyframes; ++it) {
+    if (auto v = view(it->first)) {
+      chosen.insert(it->first);
+      candidates.push_back(std::move(v));
+    }
+  }
+  if (candidates.empty()) return false;
+  ++stats_.lost_map_attempts;
+  const Features f = DetectGridOrb(feature_image_, o_.features);
+  if (vocabulary_ && o_.reacquire_place_candidates > 0) {
+    const Keyframe* last = map_.keyframe(map_.last_keyframe());
+    const double radius = o_.reacquire_radius_depths * (last ? MedianDepth(*last).value_or(1.0) : 1.0);
+    const Eigen::Vector3d c_lost = T_C_W_lost_.Inverse().translation();
+    const auto hits = places_.Query(vocabulary_->Transform(f.descriptors), o_.reacquire_place_candidates, [&](int k) {
+      const Keyframe* kf = map_.keyframe(k);
+      return kf && !chosen.count(k) && (kf->T_C_W.Inverse().translation() - c_lost).norm() <= radius;
+    });
+    for (const PlaceMatch& h : hits) {
+      if (auto v = view(h.keyframe)) candidates.push_back(std::move(v));
+    }
+  }
+  std::string why;
+  int matched = -1;
+  if (!ResumeFromBestMatch(f, candidates, o_.reacquire_min_inliers, r, &matched, &why)) return false;
+  ++stats_.lost_map_reacquisitions;
+  recently_lost_ = false;
+  initialized_ = true;
+  have_reference_ = false;
+  init_frames_.clear();
+  r->reacquired = true;
+  r->reason = "found again in the lost map " + std::to_string(t - t_lost_) + " s after the loss, against keyframe " +
+              std::to_string(matched) + " (" + std::to_string(r->inliers) + " inliers)";
+  return true;
+}
+
 bool FrontEnd::ResumeFromBestMatch(const Features& frame,
                                    const std::vector<std::shared_ptr<const KeyframeView>>& candidates, int min_inliers,
                                    TrackResult* r, int* matched, std::string* why) {
@@ -1561,6 +1625,12 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   prev_klt_map_ = klt_map;
   gray.copyTo(prev_gray_);  // the caller may reuse its buffer
   if (!initialized_) {
+    if (recently_lost_ && t - t_lost_ > o_.reacquire_seconds) GiveUpLostMap();
+    if (recently_lost_ && ReacquireLostMap(t, &r)) {
+      t_last_pose_ = t;
+      ++frame_index_;
+      return r;
+    }
     r = Initialize(gray, t, ground_mask, r);
     ++frame_index_;
     return r;
@@ -1595,6 +1665,13 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
       tracks_.clear();
       have_velocity_ = false;
       lost_ = true;
+    } else if (o_.reacquire_seconds > 0 && o_.reacquire_keyframes > 0 && map_.last_keyframe() >= 0) {
+      // Keep the lost map for a while (reacquire_seconds) and begin the next one's initialisation.
+      CollectMappingJob(false, &r.times);
+      recently_lost_ = true;
+      t_lost_ = t;
+      T_C_W_lost_ = T_C_W_last_;
+      ClearTracking();
     } else {
       ++segment_;
       Reset();

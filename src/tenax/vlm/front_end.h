@@ -200,6 +200,17 @@ struct FrontEndOptions {
   // for a new one. 0 keyframes: off (every such failure is a loss).
   int reacquire_keyframes = 3;
   int reacquire_min_inliers = 30;
+  // After a loss (submaps): the lost map is kept for this long while the new one initialises, and
+  // each usable frame is also matched to its last reacquire_keyframes keyframes and to those place
+  // recognition proposes among its keyframes within reacquire_radius_depths x the last keyframe's
+  // median scene depth of the lost pose (reacquire_place_candidates); found there (the same
+  // verification and inliers as above), tracking goes on in the lost map and no new one begins.
+  // ORB-SLAM3's monocular "recently lost" state relocalises for 3 s before it starts a new map;
+  // here the new map's initialisation runs meanwhile, and whichever succeeds first wins. 0: the
+  // lost map is given up at the loss.
+  double reacquire_seconds = 3.0;
+  int reacquire_place_candidates = 3;
+  double reacquire_radius_depths = 1.0;
 };
 
 struct StageTimes {
@@ -247,6 +258,9 @@ struct FrontEndStats {
   double neighbour_triangulation_ms_total = 0.0;
   int relocalizations = 0, relocalization_attempts = 0;
   int reacquisitions = 0, reacquisition_attempts = 0;  // failures of KLT and PnP found again in the same map
+  // Losses found again in the lost map while the new one initialised (reacquire_seconds), the
+  // frames tried, and the lost maps given up (the new one initialised, or the time ran out).
+  int lost_map_reacquisitions = 0, lost_map_attempts = 0, lost_maps_given_up = 0;
   int late_frames = 0;  // frames localised afterwards in a map that was initialising
   int rescales = 0;
   int scale_checks_without_translation = 0;  // skipped: the keyframes had hardly moved
@@ -407,6 +421,12 @@ class FrontEnd {
   // KLT and PnP failed in this frame: the frame matched to the map's latest keyframes; on success
   // tracking goes on in this map (reacquire_keyframes).
   bool Reacquire(TrackResult* r);
+  // recently_lost_: this frame matched to the lost map's last keyframes and its keyframes near the
+  // lost pose (reacquire_seconds); on success tracking goes on in the lost map.
+  bool ReacquireLostMap(double t, TrackResult* r);
+  // recently_lost_: the lost map is handed over and cleared, and the segment advances, leaving
+  // the initialisation in progress as it is.
+  void GiveUpLostMap();
   // The frame's features matched by descriptor to each candidate keyframe, each verified as a
   // loop constraint is; the best with at least min_inliers sets the pose and the tracks (its
   // inliers that are map points), and tracking resumes from it.
@@ -415,7 +435,9 @@ class FrontEnd {
   void SetReference(TrackResult* r) const;
   void DropBadTracks();
   int LinkedTracks() const;  // tracks that follow a map point
-  void Reset();
+  void Reset();  // ClearMap() and ClearTracking(): a new segment starts from nothing
+  void ClearMap();       // the segment's map, handed over first, and its scale state
+  void ClearTracking();  // tracks, motion model and the initialisation in progress
   Eigen::Vector2d Normalized(const cv::Point2f& uv) const;
   // A frame's pose against the map: PnP in front of the camera, then its motion-only refinement
   // (tracking, and the frames of an initialisation localised afterwards).
@@ -444,6 +466,11 @@ class FrontEnd {
   double last_t_ = -1e300;
   bool initialized_ = false;
   int segment_ = 0;
+  // After a loss with reacquire_seconds: map_ still holds the lost segment's map (and segment_ is
+  // its segment) while the next one initialises, from t_lost_.
+  bool recently_lost_ = false;
+  double t_lost_ = 0.0;
+  SE3 T_C_W_lost_;  // the last pose tracked in the lost map
   // Initialisation reference.
   bool have_reference_ = false;
   double ref_t_ = 0.0;

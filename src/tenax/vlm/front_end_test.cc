@@ -372,6 +372,51 @@ TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
   EXPECT_LT(AlignedRmse(with.tracked->est, with.tracked->truth, *S), 0.02 * with.tracked->path);
 }
 
+// The same drive with a glitch from 5 s on: three frames of one image of the scene turned upside
+// down (they pass the frame check, but KLT cannot follow them and they hold no parallax). The first noise frame is a loss; with the lost
+// map kept (reacquire_seconds), the first real frame after the glitch is found again in it and
+// the drive stays in one map; without, the loss begins a new map.
+TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
+  struct Run {
+    std::optional<Tracked> tracked;
+    FrontEndStats stats;
+  };
+  Run kept, given_up;
+  for (const bool keep : {true, false}) {
+    auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
+    ASSERT_TRUE(source);
+    FrontEndOptions fo;
+    fo.camera_height_m = SimOptions().camera.height_m;
+    fo.reacquire_seconds = keep ? FrontEndOptions{}.reacquire_seconds : 0.0;
+    FrontEnd fe(source->camera(), fo);
+    Run& run = keep ? kept : given_up;
+    int frame = 0;
+    cv::Mat frozen;
+    const ImageChange glitch = [&frame, &frozen](const cv::Mat& gray) {
+      const bool glitching = frame >= 75 && frame < 78;  // 5 s on (15 fps)
+      ++frame;
+      if (!glitching) return gray;
+      if (frozen.empty()) cv::flip(gray, frozen, -1);
+      return frozen;
+    };
+    run.tracked = TrackAgainstTruth(*source, fe, /*first_segment_only=*/keep, glitch);
+    run.stats = fe.stats();
+  }
+  ASSERT_TRUE(kept.tracked && given_up.tracked);
+  EXPECT_GE(given_up.stats.losses, 1);
+  EXPECT_GE(given_up.stats.initializations, 2);
+  EXPECT_EQ(given_up.stats.lost_map_reacquisitions, 0);
+  EXPECT_EQ(kept.stats.losses, 1);
+  EXPECT_EQ(kept.stats.initializations, 1);
+  EXPECT_EQ(kept.stats.lost_map_reacquisitions, 1);
+  EXPECT_EQ(kept.stats.lost_maps_given_up, 0);
+  EXPECT_LE(kept.stats.lost_map_attempts, 6);
+  ASSERT_GT(kept.tracked->est.size(), 100u);
+  auto S = AlignUmeyama(kept.tracked->est, kept.tracked->truth, true);
+  ASSERT_TRUE(S);
+  EXPECT_LT(AlignedRmse(kept.tracked->est, kept.tracked->truth, *S), 0.02 * kept.tracked->path);
+}
+
 TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
   const PinholeCamera cam = PinholeCamera::FromFovY(160, 120, M_PI / 3);
   FrontEnd fe(cam, FrontEndOptions{});
