@@ -107,12 +107,6 @@ Result<TwoViewResult> InitializeTwoView(const std::vector<Eigen::Vector2d>& x0, 
   r.inliers_h = H.empty() ? 0 : cv::countNonZero(in_h);
   if (r.inliers_e + r.inliers_h == 0) return Error{"two-view: neither a homography nor an essential matrix fits"};
   const bool use_h = r.inliers_h >= o.homography_ratio * (r.inliers_h + r.inliers_e) && !H.empty();
-  const int model_inliers = use_h ? r.inliers_h : r.inliers_e;
-  if (model_inliers < o.min_inlier_share * r.pairs) {
-    return Error{"two-view: the " + std::string(use_h ? "homography" : "essential matrix") + " explains " +
-                 std::to_string(model_inliers) + " of " + std::to_string(r.pairs) + " pairs (< " +
-                 std::to_string(static_cast<int>(std::lround(100 * o.min_inlier_share))) + " %)"};
-  }
 
   std::vector<Candidate> candidates;
   if (use_h) {

@@ -26,11 +26,6 @@ struct TwoViewOptions {
   // Homography chosen when its inliers are at least this share of (H + E) inliers (as ORB-SLAM's
   // score ratio R_H > 0.45 with inlier counts).
   double homography_ratio = 0.45;
-  // The chosen model's RANSAC inliers must be at least this share of the pairs. Tracks of a real
-  // scene fit it at 0.86-1.0 (the real sequences in ../shared/data, the simulated walks); pairs
-  // that follow nothing (KLT between two frames of sensor noise, a glitch) fit a chance model at
-  // about 0.1, and enough of them triangulate to pass min_points now and then. 0: off.
-  double min_inlier_share = 0.5;
 };
 
 struct TwoViewResult {

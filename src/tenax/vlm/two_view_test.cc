@@ -86,37 +86,6 @@ TEST(TwoView, TooLittleParallaxOrTooFewPointsIsRefused) {
   EXPECT_NE(few.error().message.find("10 matches"), std::string::npos);
 }
 
-// Pairs that follow nothing (KLT between two frames of noise) fit a chance model with a small
-// share of them: a scene drowned in such pairs is refused, one with a third of them is not.
-TEST(TwoView, PairsMostlyOfNothingAreRefused) {
-  const SE3 T_C1_C0(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY())), Eigen::Vector3d(-0.4, 0.02, -0.1));
-  const Scene s = MakeScene(T_C1_C0, false, 0.5, 4);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.6, 0.6);
-  auto with_random = [&](int real, int random) {
-    Scene m;
-    m.x0.assign(s.x0.begin(), s.x0.begin() + real);
-    m.x1.assign(s.x1.begin(), s.x1.begin() + real);
-    for (int i = 0; i < random; ++i) {
-      m.x0.emplace_back(u(rng), u(rng));
-      m.x1.emplace_back(u(rng), u(rng));
-    }
-    return m;
-  };
-  const Scene drowned = with_random(100, 300);
-  auto r = InitializeTwoView(drowned.x0, drowned.x1, TwoViewOptions{});
-  ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("explains"), std::string::npos) << r.error().message;
-  TwoViewOptions off;
-  off.min_inlier_share = 0.0;
-  auto unguarded = InitializeTwoView(drowned.x0, drowned.x1, off);
-  EXPECT_TRUE(unguarded) << "without the share test the 100 real pairs initialise";
-  const Scene third = with_random(200, 100);
-  auto t = InitializeTwoView(third.x0, third.x1, TwoViewOptions{});
-  ASSERT_TRUE(t) << t.error().message;
-  ExpectPose(T_C1_C0, t->T_C1_C0);
-}
-
 TEST(TwoView, DltTriangulatesExactly) {
   const SE3 T0, T1(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY())), Eigen::Vector3d(-1, 0, 0));
   const Eigen::Vector3d p(0.3, -0.2, 5.0);
