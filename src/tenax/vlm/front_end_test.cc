@@ -373,9 +373,10 @@ TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
 }
 
 // The same drive with a glitch from 5 s on: three frames of one image of the scene turned upside
-// down (they pass the frame check, but KLT cannot follow them and they hold no parallax). The first noise frame is a loss; with the lost
-// map kept (reacquire_seconds), the first real frame after the glitch is found again in it and
-// the drive stays in one map; without, the loss begins a new map.
+// down (they pass the frame check, but KLT cannot follow them and they hold no parallax). The
+// first of them is a loss; with the lost map kept (reacquire_seconds), the first real frame after
+// the glitch is found again in it and the drive stays in one map; without, the loss begins a new
+// map.
 TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
   struct Run {
     std::optional<Tracked> tracked;
