@@ -394,7 +394,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   r.reason = std::string(init->used_homography ? "homography" : "essential") + " initialisation, " +
              std::to_string(init->triangulated) + " points, parallax " + std::to_string(init->median_parallax_deg) +
              " deg, model inliers " + std::to_string(init->used_homography ? init->inliers_h : init->inliers_e) + " of " +
-             std::to_string(init->pairs) + " tracks";
+             std::to_string(x0.size()) + " tracks";
   r.times.init_ms = Ms(t0, Clock::now());
   return r;
 }
@@ -1329,15 +1329,19 @@ bool FrontEnd::Relocalize(TrackResult* r) {
   return true;
 }
 
+std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::LastKeyframeViews(int n) const {
+  std::vector<std::shared_ptr<const KeyframeView>> views;
+  for (auto it = map_.keyframes().rbegin(); it != map_.keyframes().rend() && static_cast<int>(views.size()) < n; ++it) {
+    if (auto v = view(it->first)) views.push_back(std::move(v));
+  }
+  return views;
+}
+
 bool FrontEnd::Reacquire(TrackResult* r) {
   // The camera is most likely still where the map's last keyframes saw it (a blackout lasts a
   // second, a change of light leaves the view as it was): those keyframes are the candidates,
   // and no place recognition is needed.
-  std::vector<std::shared_ptr<const KeyframeView>> candidates;
-  for (auto it = map_.keyframes().rbegin();
-       it != map_.keyframes().rend() && static_cast<int>(candidates.size()) < o_.reacquire_keyframes; ++it) {
-    if (auto v = view(it->first)) candidates.push_back(std::move(v));
-  }
+  const std::vector<std::shared_ptr<const KeyframeView>> candidates = LastKeyframeViews(o_.reacquire_keyframes);
   if (candidates.empty()) return false;
   ++stats_.reacquisition_attempts;
   const Features f = DetectGridOrb(feature_image_, o_.features);
@@ -1360,22 +1364,17 @@ bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
   // those place recognition proposes among its keyframes near the lost pose (a turn since the
   // loss faces keyframes of the same place made earlier). Far ones are not candidates: a
   // look-alike place elsewhere in the map would carry tracking there, with no switch to undo it.
-  std::vector<std::shared_ptr<const KeyframeView>> candidates;
-  std::set<int> chosen;
-  for (auto it = map_.keyframes().rbegin();
-       it != map_.keyframes().rend() && static_cast<int>(candidates.size()) < o_.reacquire_keyframes; ++it) {
-    if (auto v = view(it->first)) {
-      chosen.insert(it->first);
-      candidates.push_back(std::move(v));
-    }
-  }
+  std::vector<std::shared_ptr<const KeyframeView>> candidates = LastKeyframeViews(o_.reacquire_keyframes);
   if (candidates.empty()) return false;
+  std::set<int> chosen;
+  for (const auto& v : candidates) chosen.insert(v->id);
   ++stats_.lost_map_attempts;
   const Features f = DetectGridOrb(feature_image_, o_.features);
   if (vocabulary_ && o_.reacquire_place_candidates > 0) {
     const Keyframe* last = map_.keyframe(map_.last_keyframe());
     const double radius = o_.reacquire_radius_depths * (last ? MedianDepth(*last).value_or(1.0) : 1.0);
-    const Eigen::Vector3d c_lost = T_C_W_lost_.Inverse().translation();
+    // T_C_W_last_ is still the lost map's last pose: nothing sets it until tracking resumes.
+    const Eigen::Vector3d c_lost = T_C_W_last_.Inverse().translation();
     const auto hits = places_.Query(vocabulary_->Transform(f.descriptors), o_.reacquire_place_candidates, [&](int k) {
       const Keyframe* kf = map_.keyframe(k);
       return kf && !chosen.count(k) && (kf->T_C_W.Inverse().translation() - c_lost).norm() <= radius;
@@ -1670,7 +1669,6 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
       CollectMappingJob(false, &r.times);
       recently_lost_ = true;
       t_lost_ = t;
-      T_C_W_lost_ = T_C_W_last_;
       ClearTracking();
     } else {
       ++segment_;

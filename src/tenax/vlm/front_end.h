@@ -421,6 +421,8 @@ class FrontEnd {
   // KLT and PnP failed in this frame: the frame matched to the map's latest keyframes; on success
   // tracking goes on in this map (reacquire_keyframes).
   bool Reacquire(TrackResult* r);
+  // The views of the map's last n keyframes that have one, newest first.
+  std::vector<std::shared_ptr<const KeyframeView>> LastKeyframeViews(int n) const;
   // recently_lost_: this frame matched to the lost map's last keyframes and its keyframes near the
   // lost pose (reacquire_seconds); on success tracking goes on in the lost map.
   bool ReacquireLostMap(double t, TrackResult* r);
@@ -470,7 +472,6 @@ class FrontEnd {
   // its segment) while the next one initialises, from t_lost_.
   bool recently_lost_ = false;
   double t_lost_ = 0.0;
-  SE3 T_C_W_lost_;  // the last pose tracked in the lost map
   // Initialisation reference.
   bool have_reference_ = false;
   double ref_t_ = 0.0;

@@ -329,36 +329,42 @@ TEST(FrontEnd, Layer2TurnsAwayFramesThatRepeatAKeyframesView) {
   EXPECT_GT(with.sequential_verified, 0);
 }
 
+// The forward arc of the tests above (10 s at 15 fps, the camera's height known) tracked with
+// `fo`, frame i given as change(i, rendered grey frame): the tracking against the truth and the
+// front-end's stats (no tracking if the simulator cannot start: ScriptedDrive fails the test).
+struct DriveRun {
+  std::optional<Tracked> tracked;
+  FrontEndStats stats;
+};
+DriveRun TrackChangedDrive(FrontEndOptions fo, const std::function<cv::Mat(int, const cv::Mat&)>& change,
+                           bool first_segment_only) {
+  DriveRun run;
+  auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
+  if (!source) return run;
+  fo.camera_height_m = SimOptions().camera.height_m;
+  FrontEnd fe(source->camera(), fo);
+  int frame = 0;
+  run.tracked = TrackAgainstTruth(*source, fe, first_segment_only,
+                                  [&](const cv::Mat& gray) { return change(frame++, gray); });
+  run.stats = fe.stats();
+  return run;
+}
+
 // The drive above with the light dimmed to a fifth from 5 s on (the fault schedule's exposure
 // fault is such a step): KLT cannot follow a step of brightness. With the re-acquisition, the
 // step's frame is found again by descriptor in the map's last keyframes and the drive stays in
 // one map, as accurate as by day; without it, the step is a loss and a new map.
 TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
-  struct Run {
-    std::optional<Tracked> tracked;
-    FrontEndStats stats;
+  const auto dimmed = [](int frame, const cv::Mat& gray) {
+    if (frame < 75) return gray;  // from 5 s on (15 fps)
+    cv::Mat out;
+    gray.convertTo(out, CV_8U, 0.2);
+    return out;
   };
-  Run with, without;
-  for (const bool reacquire : {true, false}) {
-    auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
-    ASSERT_TRUE(source);
-    FrontEndOptions fo;
-    fo.camera_height_m = SimOptions().camera.height_m;
-    fo.reacquire_keyframes = reacquire ? FrontEndOptions{}.reacquire_keyframes : 0;
-    FrontEnd fe(source->camera(), fo);
-    Run& run = reacquire ? with : without;
-    int frame = 0;
-    const ImageChange dimmed = [&frame](const cv::Mat& gray) {
-      const bool dark = frame >= 75;  // from 5 s on (15 fps)
-      ++frame;
-      if (!dark) return gray;
-      cv::Mat out;
-      gray.convertTo(out, CV_8U, 0.2);
-      return out;
-    };
-    run.tracked = TrackAgainstTruth(*source, fe, true, dimmed);
-    run.stats = fe.stats();
-  }
+  FrontEndOptions off;
+  off.reacquire_keyframes = 0;
+  const DriveRun with = TrackChangedDrive(FrontEndOptions{}, dimmed, true);
+  const DriveRun without = TrackChangedDrive(off, dimmed, true);
   ASSERT_TRUE(with.tracked && without.tracked);
   EXPECT_GE(without.stats.losses, 1);
   EXPECT_GE(without.stats.initializations, 2);  // a new map after the loss
@@ -378,31 +384,15 @@ TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
 // the glitch is found again in it and the drive stays in one map; without, the loss begins a new
 // map.
 TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
-  struct Run {
-    std::optional<Tracked> tracked;
-    FrontEndStats stats;
+  auto glitch = [frozen = cv::Mat()](int frame, const cv::Mat& gray) mutable {
+    if (frame < 75 || frame >= 78) return gray;  // 5 s on (15 fps)
+    if (frozen.empty()) cv::flip(gray, frozen, -1);
+    return frozen;
   };
-  Run kept, given_up;
-  for (const bool keep : {true, false}) {
-    auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
-    ASSERT_TRUE(source);
-    FrontEndOptions fo;
-    fo.camera_height_m = SimOptions().camera.height_m;
-    fo.reacquire_seconds = keep ? FrontEndOptions{}.reacquire_seconds : 0.0;
-    FrontEnd fe(source->camera(), fo);
-    Run& run = keep ? kept : given_up;
-    int frame = 0;
-    cv::Mat frozen;
-    const ImageChange glitch = [&frame, &frozen](const cv::Mat& gray) {
-      const bool glitching = frame >= 75 && frame < 78;  // 5 s on (15 fps)
-      ++frame;
-      if (!glitching) return gray;
-      if (frozen.empty()) cv::flip(gray, frozen, -1);
-      return frozen;
-    };
-    run.tracked = TrackAgainstTruth(*source, fe, /*first_segment_only=*/keep, glitch);
-    run.stats = fe.stats();
-  }
+  FrontEndOptions off;
+  off.reacquire_seconds = 0.0;
+  const DriveRun kept = TrackChangedDrive(FrontEndOptions{}, glitch, /*first_segment_only=*/true);
+  const DriveRun given_up = TrackChangedDrive(off, glitch, /*first_segment_only=*/false);
   ASSERT_TRUE(kept.tracked && given_up.tracked);
   EXPECT_GE(given_up.stats.losses, 1);
   EXPECT_GE(given_up.stats.initializations, 2);

@@ -102,7 +102,6 @@ Result<TwoViewResult> InitializeTwoView(const std::vector<Eigen::Vector2d>& x0, 
   // times larger for H (the chi-square 95 % bounds for 2 and 1 degrees of freedom, as ORB-SLAM).
   const cv::Mat H = cv::findHomography(p0, p1, cv::RANSAC, thr * std::sqrt(2.0 * 5.99 / 3.84), in_h, 2000, 0.999);
   TwoViewResult r;
-  r.pairs = static_cast<int>(x0.size());
   r.inliers_e = E.empty() ? 0 : cv::countNonZero(in_e);
   r.inliers_h = H.empty() ? 0 : cv::countNonZero(in_h);
   if (r.inliers_e + r.inliers_h == 0) return Error{"two-view: neither a homography nor an essential matrix fits"};

@@ -36,7 +36,6 @@ struct TwoViewResult {
   double median_parallax_deg = 0.0;
   bool used_homography = false;
   int inliers_h = 0, inliers_e = 0;
-  int pairs = 0;  // the point pairs given
 };
 
 // Fails (with the reason) when there are too few pairs, too little parallax, or no model explains
