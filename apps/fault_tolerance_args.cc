@@ -20,12 +20,19 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "next one begins (its frames count as not localised; 0: every submap is kept)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--leftover-merges", f->leftover_merges,
+                  "at the end of the run, each submap but the largest looks once more for a place another submap "
+                  "saw (each keyframe: place recognition among the other submaps, verified loops; merged under the "
+                  "live merge rules)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
 }
 
 void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* front_end, BackEndOptions* back_end) {
   front_end->reacquire_keyframes = f.reacquire_keyframes;
   front_end->reacquire_seconds = f.reacquire_seconds;
   back_end->min_submap_keyframes = f.min_submap_keyframes;
+  back_end->leftover_merge_search = f.leftover_merges == "on";
 }
 
 }  // namespace tenax::app

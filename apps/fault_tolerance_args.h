@@ -2,6 +2,8 @@
 // The VLM's fault-tolerance flags that tenax slam and tenax explore share (docs/VLM.md: the
 // front-end's re-acquisition before a loss, the back-end's young submaps).
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 #include "tenax/vlm/back_end.h"
@@ -13,6 +15,7 @@ struct FaultToleranceFlags {
   int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
   double reacquire_seconds = FrontEndOptions{}.reacquire_seconds;
   int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
+  std::string leftover_merges = BackEndOptions{}.leftover_merge_search ? "on" : "off";
 };
 
 void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* flags);

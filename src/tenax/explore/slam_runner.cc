@@ -23,6 +23,7 @@
 #include "tenax/report/plot.h"
 #include "tenax/report/png_file.h"
 #include "tenax/termination/completeness_plots.h"
+#include "tenax/vlm/leftover_merges.h"
 #include "tenax/vlm/map_file.h"
 
 namespace tenax {
@@ -489,6 +490,17 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   feed_back_end();
   be.Finish();
   feed_back_end();
+  LeftoverMergeStats leftovers;
+  if (o.submaps && o.back_end.leftover_merge_search) {
+    leftovers = MergeLeftoverSubmaps(fe, be, last_t);
+    feed_back_end();
+    events.Write(last_t, "leftover_merge_search",
+                 {{"submaps_searched", leftovers.submaps_searched},
+                  {"keyframes_searched", leftovers.keyframes_searched},
+                  {"loops_found", leftovers.loops_found},
+                  {"submaps_merged", leftovers.submaps_merged},
+                  {"ms", leftovers.ms}});
+  }
   if (!completeness.complete()) evaluate_completeness(last_t);  // the final map's grid
   const bool never_initialised = fe.stats().initializations == 0;
   if (o.progress)
@@ -705,6 +717,12 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["submaps_discarded"] = bs.submaps_discarded;
   m["keyframes_discarded"] = bs.keyframes_discarded;
   m["submaps_final"] = static_cast<int>(be.submaps().size());
+  m["leftover_merge_search"] = o.submaps && o.back_end.leftover_merge_search;
+  m["leftover_submaps_searched"] = leftovers.submaps_searched;
+  m["leftover_keyframes_searched"] = leftovers.keyframes_searched;
+  m["leftover_loops_found"] = leftovers.loops_found;
+  m["leftover_merges"] = leftovers.submaps_merged;
+  m["leftover_merge_ms"] = leftovers.ms;
   m["frames_largest_submap"] = 0;
   for (const auto& [id, n] : frames_per_submap)
     m["frames_largest_submap"] = std::max(m["frames_largest_submap"].get<int>(), n);

@@ -105,6 +105,49 @@ void BackEnd::Finish() {
   }
 }
 
+void BackEnd::AddLateLoops(const std::vector<std::pair<int, std::vector<Constraint>>>& loops_by_keyframe, double t) {
+  WaitIdle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  BackEndKeyframe last;
+  for (const auto& [id, loops] : loops_by_keyframe) {
+    auto v = vertices_.find(id);
+    auto f = features_.find(id);
+    if (v == vertices_.end() || f == features_.end()) continue;
+    // The keyframe as AddLoop and the merge decision see it (its features for the local-map test).
+    BackEndKeyframe k;
+    k.id = id;
+    k.segment = v->second.segment;
+    k.t = t;
+    k.median_depth = v->second.median_depth;
+    k.metric = v->second.metric;
+    k.keypoints = f->second.keypoints;
+    k.descriptors = f->second.descriptors;
+    k.point_of_feature = f->second.point_of_feature;
+    touched_.clear();
+    for (const Constraint& c : loops) {
+      if (c.kind == ConstraintKind::kLoop && c.verified && c.from == id) AddLoop(k, c);
+    }
+    const std::set<std::pair<int, int>> fresh = std::move(touched_);
+    touched_.clear();
+    for (const auto& pair : fresh) DecideMerge(pair, k, true);
+    last = std::move(k);
+  }
+  if (last.id < 0) return;
+  std::vector<std::pair<int, int>> held;
+  for (const auto& [pair, hold] : holds_) {
+    if (hold.since >= 0) held.push_back(pair);
+  }
+  for (const auto& pair : held) {
+    if (pending_.count(pair)) DecideMerge(pair, last, false, true);
+  }
+  // Loops within a submap found here wait for no later optimisation.
+  const std::map<int, int> waiting = std::move(waiting_);
+  waiting_.clear();
+  for (const auto& [submap, gauge] : waiting) {
+    if (Find(submap) == submap) Optimise(submap, gauge, t);
+  }
+}
+
 void BackEnd::Run() {
   while (true) {
     BackEndKeyframe k;
@@ -153,6 +196,7 @@ void BackEnd::Process(const BackEndKeyframe& k) {
   v.segment = k.segment;
   v.t = k.t;
   v.metric = k.metric;
+  v.median_depth = k.median_depth;
   auto seg = submap_of_segment_.find(k.segment);
   const bool chained = seg != submap_of_segment_.end() && k.previous >= 0 && vertices_.count(k.previous);
   if (seg == submap_of_segment_.end()) {
@@ -336,12 +380,23 @@ BackEnd::MergeLead BackEnd::Lead(const std::vector<PendingMerge>& list, double t
   }
   const std::set<int>& own = sources[best];
   lead.sources = static_cast<int>(own.size());
-  // Sources this many keyframes apart (ids grow with time) saw the place on two visits.
-  lead.sources_span = *own.rbegin() - *own.begin();
+  // Sources of one submap this many keyframes apart (ids grow with time) saw the place on two
+  // visits. The sources are the newer submap's keyframes, except for loops found at the end of a
+  // run (AddLateLoops), which come from either side: ids of two submaps are not a visit apart.
+  std::map<int, std::pair<int, int>> side_ids;  // source's submap -> its first and last source
+  for (int j : own) {
+    const auto v = vertices_.find(j);
+    const int side = v == vertices_.end() ? -1 : Find(v->second.submap);
+    auto [range, fresh] = side_ids.emplace(side, std::make_pair(j, j));
+    if (!fresh) range->second.second = j;  // own is ascending
+  }
+  for (const auto& [side, range] : side_ids) {
+    lead.sources_span = std::max(lead.sources_span, range.second - range.first);
+  }
   return lead;
 }
 
-void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bool fresh) {
+void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bool fresh, bool hold_over) {
   auto it = pending_.find(pair);
   if (it == pending_.end() || it->second.empty()) return;
   const auto [root, other] = pair;
@@ -376,7 +431,7 @@ void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bo
   if (hold.since < 0 || hold.group != lead.group) {
     hold = {k.id, lead.group};  // a new leader: its hold begins
   }
-  if (k.id - hold.since < o_.merge_hold_keyframes) return;
+  if (!hold_over && k.id - hold.since < o_.merge_hold_keyframes) return;
   if (lead.rival_sources >= o_.merge_rival_ratio * lead.sources && lead.rival_sources > 0) {
     if (fresh) ++stats_.merges_held_by_rival;
     return;

@@ -141,6 +141,9 @@ struct BackEndOptions {
   // were), and a relocalisation into it gives a pose no other submap can use. Its frames count as
   // not localised. 0: every submap is kept.
   int min_submap_keyframes = 10;
+  // At the end of a run, every submap but the largest looks once more for a place another
+  // submap saw (leftover_merges.h: the runners call MergeLeftoverSubmaps when this is set).
+  bool leftover_merge_search = true;
   bool asynchronous = true;       // false: work inline in AddKeyframe (tests)
 };
 
@@ -219,6 +222,10 @@ class BackEnd {
   // WaitIdle, then the optimisations loops left waiting (loop_optimise_every) are done: the final
   // graph. More keyframes may still be added after it.
   void Finish();
+  // After Finish, the end of a run: loops found late for keyframes of submaps left unmerged
+  // (leftover_merges.h), each keyframe's in turn as if it brought them then, at time t; after the
+  // last, every merge hold still running is over and its rival and confirmation tests decide.
+  void AddLateLoops(const std::vector<std::pair<int, std::vector<Constraint>>>& loops_by_keyframe, double t);
 
   // Snapshots (thread-safe; complete after Finish). keyframes() and stats() wait for a running
   // optimisation; TakeEvents() does not.
@@ -249,6 +256,7 @@ class BackEnd {
     int segment = 0, submap = 0;
     bool metric = false;
     double t = 0.0;
+    double median_depth = 1.0;
     Sim3 S_K_M;
   };
   struct Edge {
@@ -273,7 +281,8 @@ class BackEnd {
     int local_inliers = -1, local_off_plane = 0;  // against the older keyframe's local map (-1: not tried)
   };
   // The alignment that leads a pair's candidates: its agreeing loops, their sources (distinct
-  // keyframes of the newer submap) and the most sources of an alignment that disagrees with it.
+  // keyframes of the newer submap; of either, for loops found at a run's end), the widest id span
+  // of one submap's sources, and the most sources of an alignment that disagrees with it.
   struct MergeLead {
     size_t group = 0;  // its first candidate's index in the pair's list
     Sim3 S_A_B;
@@ -293,8 +302,9 @@ class BackEnd {
   bool Agree(const Sim3& a, const Sim3& b, double tolerance) const;
   MergeLead Lead(const std::vector<PendingMerge>& list, double tolerance) const;
   // Merges the pair when its leading alignment is ready and has held (k: the newest keyframe).
-  // fresh: k brought candidates to the pair (a merge_candidate event is written).
-  void DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bool fresh);
+  // fresh: k brought candidates to the pair (a merge_candidate event is written); hold_over: the
+  // run has ended, a running hold need not wait for more keyframes.
+  void DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bool fresh, bool hold_over = false);
   // Loop edges whose keyframes came from different segments tie two maps' points: each pair
   // becomes one point (the newer id points at the older one).
   void FusePoints(const Edge& loop);

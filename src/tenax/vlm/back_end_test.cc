@@ -368,6 +368,81 @@ TEST(BackEnd, AHeldMergeThatNothingConfirmsWaits) {
   EXPECT_LT(confirmed.frame_change_error_deg, 10.0);
 }
 
+// A submap that no live loop reached (the run's loops come too late: loops_from beyond the run)
+// is merged by loops found for its keyframes after the run (leftover_merges.h): its keyframes
+// 5.. see the second lap's keyframes 40 further on. The live rules hold there: from 3 source
+// keyframes the alignment is ready, but with nothing after it the hold's 2 confirmations are
+// missing and it stays apart; from 5 it merges, in one frame, at the time given.
+TEST(BackEnd, LoopsFoundAfterTheRunMergeASubmapLeftApartUnderTheLiveRules) {
+  for (const int sources : {3, 5}) {
+    Scenario s = MakeScenario(/*loops_from=*/1000, 0.004, 0, 1);
+    AddLoopPoints(true, &s);
+    BackEndOptions o;
+    o.asynchronous = false;
+    BackEnd be(o);
+    for (const auto& k : s.inputs) be.AddKeyframe(k);
+    be.Finish();
+    ASSERT_EQ(be.submaps().size(), 2u);
+    std::vector<std::pair<int, std::vector<Constraint>>> late;
+    for (int k = 5; k < 5 + sources; ++k) {
+      Constraint c = TrueLoop(k, k + 40, s.truth[k], s.truth[k + 40]);
+      c.inlier_points = {{1000 + k, 1000 + k + 40}};  // as AddLoopPoints gives the live loops
+      for (int j = 0; j < 8; ++j) c.inlier_points.emplace_back(100000 + 100 * k + j, 100000 + 100 * (k + 40) + j);
+      late.push_back({k, {c}});
+    }
+    be.AddLateLoops(late, 80.0);
+    const BackEndStats st = be.stats();
+
+    EXPECT_EQ(st.merge_candidates, sources);
+    if (sources == 3) {
+      EXPECT_EQ(st.submaps_merged, 0);
+      EXPECT_EQ(st.merges_held_unconfirmed, 0);  // counted only for keyframes that brought candidates
+      EXPECT_EQ(be.submaps().size(), 2u);
+      continue;
+    }
+    EXPECT_EQ(st.submaps_merged, 1);
+    ASSERT_EQ(be.submaps().size(), 1u);
+    // One frame; the odometry's drift away from keyframes 5..9 stays (no loops there): 0.14 m.
+    EXPECT_LT(AlignedRmseOf(be.keyframes(), s.truth), 0.2);
+    double merged_at = -1.0;
+    for (const auto& e : be.TakeEvents()) {
+      if (e.type == "submaps_merged") merged_at = e.t;
+    }
+    EXPECT_EQ(merged_at, 80.0);
+  }
+}
+
+// Loops found at a run's end whose points all lie on the floor's plane (a periodic floor fits a
+// shifted pose as well): such a merge needs sources from two visits of one submap. Loops from
+// keyframes 45-47 of the second submap and, searched later, from 5-8 of the first are ids 40
+// apart, but of two submaps: no merge. From 45-47 and 65-67 of the second submap (two passes, 20
+// keyframes apart): merged.
+TEST(BackEnd, LateLoopsOnThePlaneMergeOnlyOnTwoVisitsOfOneSubmap) {
+  const auto late_loops = [](const Scenario& s, const std::vector<int>& from) {
+    std::vector<std::pair<int, std::vector<Constraint>>> late;
+    for (int k : from) {
+      const int to = k >= 30 ? k - 40 : k + 40;  // the same angle on the other lap
+      Constraint c = TrueLoop(k, to, s.truth[k], s.truth[to]);
+      for (int j = 0; j < 8; ++j) c.inlier_points.emplace_back(100000 + 100 * k + j, 100000 + 100 * to + j);
+      late.push_back({k, {c}});
+    }
+    return late;
+  };
+  const auto merges = [&](const std::vector<std::vector<int>>& batches) {
+    Scenario s = MakeScenario(/*loops_from=*/1000, 0.004, 0, 1);
+    AddLoopPoints(false, &s);
+    BackEndOptions o;
+    o.asynchronous = false;
+    BackEnd be(o);
+    for (const auto& k : s.inputs) be.AddKeyframe(k);
+    be.Finish();
+    for (const auto& from : batches) be.AddLateLoops(late_loops(s, from), 80.0);
+    return be.stats().submaps_merged;
+  };
+  EXPECT_EQ(merges({{45, 46, 47}, {5, 6, 7, 8}}), 0);
+  EXPECT_EQ(merges({{45, 46, 47, 65, 66, 67}}), 1);
+}
+
 // Right loops between metric keyframes whose measured scale ratios are off (every other one by
 // a factor 1.6, as the matched points' depths give): taken as measured, the switches turn such
 // loops off; with the ratio 1 that two metric maps imply, none.

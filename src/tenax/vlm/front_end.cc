@@ -931,6 +931,23 @@ std::shared_ptr<const KeyframeView> FrontEnd::LoopReferenceView(std::shared_ptr<
   return std::make_shared<const KeyframeView>(WithNeighbourPoints(*own, neighbours));
 }
 
+std::vector<Constraint> FrontEnd::SearchMergeLoops(int keyframe, const std::function<bool(int)>& candidate) const {
+  std::vector<Constraint> loops;
+  const std::shared_ptr<const KeyframeView> current = view(keyframe);
+  const BowVector* bow = places_.bow(keyframe);
+  if (!current || !bow || o_.reference_keyframes <= 0) return loops;
+  std::vector<std::shared_ptr<const KeyframeView>> refs;
+  for (const PlaceMatch& h : places_.Query(*bow, o_.reference_keyframes,
+                                           [&](int k) { return k != keyframe && candidate(k); })) {
+    if (auto v = view(h.keyframe)) refs.push_back(LoopReferenceView(v));
+  }
+  if (refs.empty()) return loops;
+  for (Constraint& c : BuildConstraints(camera_, *current, refs, false, o_.constraints, o_.mode == ExecutionMode::kPmc)) {
+    if (c.verified && c.kind == ConstraintKind::kLoop) loops.push_back(std::move(c));
+  }
+  return loops;
+}
+
 std::vector<std::shared_ptr<const KeyframeView>> FrontEnd::ReferenceKeyframes(int keyframe, const BowVector& bow) const {
   std::vector<std::shared_ptr<const KeyframeView>> refs;
   if (!vocabulary_ || bow.empty() || o_.reference_keyframes <= 0) return refs;

@@ -18,6 +18,7 @@
 // back-end. Frames seen while a new map initialises are localised in it afterwards, by PnP on
 // their tracks (TakeLateFrames).
 
+#include <functional>
 #include <future>
 #include <map>
 #include <memory>
@@ -289,6 +290,12 @@ class FrontEnd {
   const KeyframeDatabase& places() const { return places_; }
   // The snapshot of any keyframe made so far, of any segment; nullptr if unknown.
   std::shared_ptr<const KeyframeView> view(int keyframe) const;
+  // After Finish: loops from `keyframe` to the reference_keyframes place-recognition candidates
+  // that `candidate` accepts (another submap's keyframes), each verified against the candidate's
+  // local map as a merge candidate is; returns the verified ones. Unlike a new keyframe's search,
+  // no adaptive score threshold: the keyframe's own submap is left out by `candidate`, and the
+  // verification decides (leftover_merges.h).
+  std::vector<Constraint> SearchMergeLoops(int keyframe, const std::function<bool(int)>& candidate) const;
   const Map& map() const { return map_; }
   const FrontEndStats& stats() const { return stats_; }
   const PinholeCamera& camera() const { return camera_; }

@@ -337,16 +337,18 @@ struct DriveRun {
   FrontEndStats stats;
 };
 DriveRun TrackChangedDrive(FrontEndOptions fo, const std::function<cv::Mat(int, const cv::Mat&)>& change,
-                           bool first_segment_only) {
+                           bool first_segment_only, const std::function<void(FrontEnd&)>& after = nullptr,
+                           std::shared_ptr<const Vocabulary> vocabulary = nullptr) {
   DriveRun run;
   auto source = ScriptedDrive({{0.25, -0.1, 10.0}}, 10.0);
   if (!source) return run;
   fo.camera_height_m = SimOptions().camera.height_m;
-  FrontEnd fe(source->camera(), fo);
+  FrontEnd fe(source->camera(), fo, std::move(vocabulary));
   int frame = 0;
   run.tracked = TrackAgainstTruth(*source, fe, first_segment_only,
                                   [&](const cv::Mat& gray) { return change(frame++, gray); });
   run.stats = fe.stats();
+  if (after) after(fe);
   return run;
 }
 
@@ -406,6 +408,51 @@ TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
   auto S = AlignUmeyama(kept.tracked->est, kept.tracked->truth, true);
   ASSERT_TRUE(S);
   EXPECT_LT(AlignedRmse(kept.tracked->est, kept.tracked->truth, *S), 0.02 * kept.tracked->path);
+}
+
+// The glitch again, the lost map given up at once: the drive ends in two maps of one stretch.
+// After the run, the second map's keyframes look for their place among the first map's keyframes
+// alone (SearchMergeLoops, the end-of-run search of leftover_merges.h): the first of them, which
+// sees what the first map's last keyframe saw, verifies a loop to it (the later ones, driven on
+// towards the wall, see it too near to match); among no candidates none is found.
+TEST(FrontEnd, AfterTheRunAKeyframeFindsItsPlaceInAnotherMap) {
+  auto glitch = [frozen = cv::Mat()](int frame, const cv::Mat& gray) mutable {
+    if (frame < 75 || frame >= 78) return gray;
+    if (frozen.empty()) cv::flip(gray, frozen, -1);
+    return frozen;
+  };
+  auto vocabulary = Vocabulary::Load(FindShippedFile("models/orb_vocabulary.tnxv"));
+  ASSERT_TRUE(vocabulary) << vocabulary.error().message;
+  FrontEndOptions fo;
+  fo.reacquire_seconds = 0.0;
+  int second_map_keyframes = 0, with_loops = 0, loops = 0, without_candidates = 0;
+  const DriveRun run = TrackChangedDrive(fo, glitch, false, [&](FrontEnd& fe) {
+    fe.Finish();
+    const auto segment_of = [&](int k) {
+      const auto v = fe.view(k);
+      return v ? v->segment : -1;
+    };
+    const auto in_first_map = [&](int k) { return segment_of(k) == 0; };
+    for (int id = 0; fe.view(id); ++id) {
+      if (segment_of(id) != 1) continue;
+      ++second_map_keyframes;
+      const std::vector<Constraint> found = fe.SearchMergeLoops(id, in_first_map);
+      for (const Constraint& c : found) {
+        EXPECT_TRUE(c.verified);
+        EXPECT_EQ(c.kind, ConstraintKind::kLoop);
+        EXPECT_EQ(c.from, id);
+        EXPECT_EQ(segment_of(c.to), 0);
+      }
+      with_loops += !found.empty();
+      loops += static_cast<int>(found.size());
+      without_candidates += static_cast<int>(fe.SearchMergeLoops(id, [](int) { return false; }).size());
+    }
+  }, std::make_shared<const Vocabulary>(std::move(*vocabulary)));
+  ASSERT_TRUE(run.tracked);
+  EXPECT_GE(run.stats.initializations, 2);
+  EXPECT_GE(second_map_keyframes, 5);
+  EXPECT_GE(with_loops, 1) << loops << " loops from " << second_map_keyframes << " keyframes";
+  EXPECT_EQ(without_candidates, 0);
 }
 
 TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
