@@ -36,6 +36,11 @@ Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& o, const cv::M
     if (cell.width <= 6 || cell.height <= 6) continue;
     std::vector<cv::KeyPoint> extra;
     cv::FAST(gray(cell), extra, o.min_fast_threshold, true);
+    if (o.floor_fast_threshold > 0 && o.floor_fast_threshold < o.min_fast_threshold &&
+        static_cast<int>(grid[c].size() + extra.size()) < per_cell / 2) {
+      extra.clear();
+      cv::FAST(gray(cell), extra, o.floor_fast_threshold, true);
+    }
     for (auto& k : extra) {
       k.pt += cv::Point2f(static_cast<float>(cell.x), static_cast<float>(cell.y));
       if (!mask.empty() && !mask.at<uint8_t>(cvRound(k.pt.y), cvRound(k.pt.x))) continue;

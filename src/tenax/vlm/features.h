@@ -22,6 +22,7 @@ struct FeatureOptions {
   int grid_rows = 6;
   int fast_threshold = 20;
   int min_fast_threshold = 7;  // cells with too few corners retry at this threshold
+  int floor_fast_threshold = 0;  // ... and those still short at this one (0: no third try)
   int levels = 4;
   float scale_factor = 1.2f;
 };

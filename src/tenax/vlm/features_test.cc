@@ -87,5 +87,31 @@ TEST(Features, ADimFramesStretchIsOneLinearMapForAPair) {
   EXPECT_TRUE(ContrastStretchFor(cv::Mat(48, 64, CV_8U, cv::Scalar(7)), 10.0, 40.0).IsIdentity());
 }
 
+// A frame whose lower half is a low-contrast texture (a dark carpet: grey differences of a few
+// levels) under a well-textured upper half, so the frame is not dim as a whole and is not
+// stretched. With floor_fast_threshold the lower cells find their corners in a third FAST try.
+TEST(Features, CellsStillShortOfCornersTryFastAtTheFloorThreshold) {
+  cv::Mat frame = TexturedImage(7);
+  cv::Mat carpet;
+  TexturedImage(8).convertTo(carpet, CV_8U, 0.06, 55.0);  // grey 55-70
+  carpet.rowRange(240, 480).copyTo(frame.rowRange(240, 480));
+  FeatureOptions floor;
+  floor.floor_fast_threshold = 4;
+  const Features with = DetectGridOrb(frame, floor);
+  const Features without = DetectGridOrb(frame, FeatureOptions{});
+  const auto count = [](const Features& f, bool lower) {
+    int n = 0;
+    for (const auto& k : f.keypoints) n += lower ? k.pt.y >= 260.f : k.pt.y < 220.f;
+    return n;
+  };
+  EXPECT_LT(count(without, true), 60);
+  EXPECT_GT(count(with, true), 3 * std::max(1, count(without, true)));
+  EXPECT_GT(count(with, true), 150);
+  // The frame's budget is shared: the upper cells give the lower ones only corners beyond their
+  // own share.
+  EXPECT_LE(with.keypoints.size(), static_cast<size_t>(FeatureOptions{}.max_features));
+  EXPECT_GT(count(with, false), 0.75 * count(without, false));
+}
+
 }  // namespace
 }  // namespace tenax

@@ -265,11 +265,22 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vec
   times->klt_ms = Ms(t0, Clock::now());
 }
 
+Features FrontEnd::DetectInitializationFeatures() const {
+  Features f = DetectGridOrb(feature_image_, o_.features);
+  if (o_.init_floor_fast_threshold <= 0) return f;
+  const double area_scale = static_cast<double>(feature_image_.total()) / (640.0 * 480.0);
+  const double sparse = o_.init_sparse_fraction * o_.features.max_features * std::min(1.0, std::sqrt(area_scale));
+  if (static_cast<double>(f.keypoints.size()) >= sparse) return f;
+  FeatureOptions floor = o_.features;
+  floor.floor_fast_threshold = o_.init_floor_fast_threshold;
+  return DetectGridOrb(feature_image_, floor);
+}
+
 void FrontEnd::StartInitialization(double t) {
   have_reference_ = true;
   ref_t_ = t;
   ref_frames_ = 0;
-  ref_features_ = DetectGridOrb(feature_image_, o_.features);
+  ref_features_ = DetectInitializationFeatures();
   tracks_.clear();
   init_frames_.clear();
   for (size_t i = 0; i < ref_features_.keypoints.size(); ++i) {
@@ -361,7 +372,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   stats_.points_created += map_.good_points();
   // Features of keyframe 1 (for place recognition and new tracks).
   Keyframe* kf1 = map_.keyframe(id1);
-  kf1->features = DetectGridOrb(feature_image_, o_.features);
+  kf1->features = DetectInitializationFeatures();
   kf1->point_of_feature.assign(kf1->features.keypoints.size(), -1);
   // Bags of words from the detected corners only, as for every frame layer 2 looks at.
   BowVector bow1 = vocabulary_ ? vocabulary_->Transform(kf1->features.descriptors) : BowVector{};

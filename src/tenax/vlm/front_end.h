@@ -78,6 +78,14 @@ struct FrontEndOptions {
   double keyframe_tracked_ratio = 0.6;
   double init_flow = 0.06;             // median flow (fraction of width) before trying to initialise
   int init_max_frames = 60;            // a reference frame older than this is replaced
+  // A frame a map initialises from (its reference or its second keyframe) with fewer corners than
+  // init_sparse_fraction x max_features also looks for corners at this FAST threshold in the grid
+  // cells still short of them after min_fast_threshold (0: no). A dark carpet or a dim bare wall
+  // has its texture at grey-level differences of 3-6: in a generated room by day FAST at 7 found
+  // 8-141 corners where 4 finds several hundred, and after a loss no new map began for up to 33 s.
+  // Every frame at 4 lost less but merged a wrong place (repeated textures): docs/VLM.md, step 10.
+  int init_floor_fast_threshold = 4;
+  double init_sparse_fraction = 0.3;
   double min_parallax_deg = 1.0;       // to triangulate a new point
   double max_reprojection_px = 3.0;    // a new point's and a BA observation's limit
   int local_ba_keyframes = 8;
@@ -364,6 +372,9 @@ class FrontEnd {
                 StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
   void StartInitialization(double t);  // the reference: this frame's features (feature_image_)
+  // feature_image_'s corners for an initialisation frame: at init_floor_fast_threshold too when
+  // the frame is sparse (init_sparse_fraction).
+  Features DetectInitializationFeatures() const;
   bool EstimatePose(double t, SE3* T_C_W, int* inliers, std::string* reason);
   void MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, Features features, BowVector bow,
                     TrackResult* r);
