@@ -381,8 +381,9 @@ BackEnd::MergeLead BackEnd::Lead(const std::vector<PendingMerge>& list, double t
   const std::set<int>& own = sources[best];
   lead.sources = static_cast<int>(own.size());
   // Sources of one submap this many keyframes apart (ids grow with time) saw the place on two
-  // visits. The sources are the newer submap's keyframes, except for loops found at the end of a
-  // run (AddLateLoops), which come from either side: ids of two submaps are not a visit apart.
+  // visits. Ids of two submaps are not a visit apart: loops found at the end of a run
+  // (AddLateLoops) come from either side of the pair, and so, live, do those of a later segment
+  // merged into the older submap meanwhile (on the replays measured, no live decision changed).
   std::map<int, std::pair<int, int>> side_ids;  // source's submap -> its first and last source
   for (int j : own) {
     const auto v = vertices_.find(j);
