@@ -123,13 +123,7 @@ void BackEnd::AddLateLoops(const std::vector<std::pair<int, std::vector<Constrai
     k.keypoints = f->second.keypoints;
     k.descriptors = f->second.descriptors;
     k.point_of_feature = f->second.point_of_feature;
-    touched_.clear();
-    for (const Constraint& c : loops) {
-      if (c.kind == ConstraintKind::kLoop && c.verified && c.from == id) AddLoop(k, c);
-    }
-    const std::set<std::pair<int, int>> fresh = std::move(touched_);
-    touched_.clear();
-    for (const auto& pair : fresh) DecideMerge(pair, k, true);
+    for (const auto& pair : AddLoops(k, loops)) DecideMerge(pair, k, true);
     last = std::move(k);
   }
   if (last.id < 0) return;
@@ -242,13 +236,9 @@ void BackEnd::Process(const BackEndKeyframe& k) {
     e.edge.kind = PoseGraphEdge::kSequential;
     edges_.push_back(e);
   }
-  for (const Constraint& c : k.constraints) {
-    if (c.kind == ConstraintKind::kLoop && c.verified) AddLoop(k, c);
-  }
   // The pairs this keyframe brought candidates to, then the held merges (which go ahead once
   // their hold is over, whether or not this keyframe brought candidates).
-  const std::set<std::pair<int, int>> fresh = std::move(touched_);
-  touched_.clear();
+  const std::set<std::pair<int, int>> fresh = AddLoops(k, k.constraints);
   std::vector<std::pair<int, int>> pairs(fresh.begin(), fresh.end());
   for (const auto& [pair, hold] : holds_) {
     if (hold.since >= 0 && !fresh.count(pair)) pairs.push_back(pair);
@@ -256,6 +246,16 @@ void BackEnd::Process(const BackEndKeyframe& k) {
   for (const auto& pair : pairs) {
     if (pending_.count(pair)) DecideMerge(pair, k, fresh.count(pair) > 0);
   }
+}
+
+std::set<std::pair<int, int>> BackEnd::AddLoops(const BackEndKeyframe& k, const std::vector<Constraint>& constraints) {
+  touched_.clear();
+  for (const Constraint& c : constraints) {
+    if (c.kind == ConstraintKind::kLoop && c.verified) AddLoop(k, c);
+  }
+  std::set<std::pair<int, int>> fresh = std::move(touched_);
+  touched_.clear();
+  return fresh;
 }
 
 void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {

@@ -297,6 +297,9 @@ class BackEnd {
 
   void Run();
   void Process(const BackEndKeyframe& k);
+  // k's verified loops into the graph (AddLoop); returns the submap pairs they brought merge
+  // candidates to, for DecideMerge.
+  std::set<std::pair<int, int>> AddLoops(const BackEndKeyframe& k, const std::vector<Constraint>& constraints);
   void AddLoop(const BackEndKeyframe& k, const Constraint& c);
   void Merge(int root, int other, const Sim3& S_root_other, const std::vector<Edge>& loops, int gauge, double t);
   bool Agree(const Sim3& a, const Sim3& b, double tolerance) const;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <random>
 
@@ -373,21 +374,36 @@ TEST(BackEnd, AHeldMergeThatNothingConfirmsWaits) {
 // 5.. see the second lap's keyframes 40 further on. The live rules hold there: from 3 source
 // keyframes the alignment is ready, but with nothing after it the hold's 2 confirmations are
 // missing and it stays apart; from 5 it merges, in one frame, at the time given.
+// The scenario with no live loop (loops_from beyond the run), its loop points on or off the
+// plane, run to its end in two submaps.
+std::unique_ptr<BackEnd> RunApart(bool off_the_plane, Scenario* s) {
+  *s = MakeScenario(/*loops_from=*/1000, 0.004, 0, 1);
+  AddLoopPoints(off_the_plane, s);
+  BackEndOptions o;
+  o.asynchronous = false;
+  auto be = std::make_unique<BackEnd>(o);
+  for (const auto& k : s->inputs) be->AddKeyframe(k);
+  be->Finish();
+  return be;
+}
+
+// A true loop found after the run, matching the 8 points AddLoopPoints gave both keyframes.
+Constraint LateLoop(const Scenario& s, int from, int to) {
+  Constraint c = TrueLoop(from, to, s.truth[from], s.truth[to]);
+  for (int j = 0; j < 8; ++j) c.inlier_points.emplace_back(100000 + 100 * from + j, 100000 + 100 * to + j);
+  return c;
+}
+
 TEST(BackEnd, LoopsFoundAfterTheRunMergeASubmapLeftApartUnderTheLiveRules) {
   for (const int sources : {3, 5}) {
-    Scenario s = MakeScenario(/*loops_from=*/1000, 0.004, 0, 1);
-    AddLoopPoints(true, &s);
-    BackEndOptions o;
-    o.asynchronous = false;
-    BackEnd be(o);
-    for (const auto& k : s.inputs) be.AddKeyframe(k);
-    be.Finish();
+    Scenario s;
+    const std::unique_ptr<BackEnd> apart = RunApart(true, &s);
+    BackEnd& be = *apart;
     ASSERT_EQ(be.submaps().size(), 2u);
     std::vector<std::pair<int, std::vector<Constraint>>> late;
     for (int k = 5; k < 5 + sources; ++k) {
-      Constraint c = TrueLoop(k, k + 40, s.truth[k], s.truth[k + 40]);
-      c.inlier_points = {{1000 + k, 1000 + k + 40}};  // as AddLoopPoints gives the live loops
-      for (int j = 0; j < 8; ++j) c.inlier_points.emplace_back(100000 + 100 * k + j, 100000 + 100 * (k + 40) + j);
+      Constraint c = LateLoop(s, k, k + 40);
+      c.inlier_points.insert(c.inlier_points.begin(), {1000 + k, 1000 + k + 40});  // as live loops have it
       late.push_back({k, {c}});
     }
     be.AddLateLoops(late, 80.0);
@@ -420,24 +436,14 @@ TEST(BackEnd, LoopsFoundAfterTheRunMergeASubmapLeftApartUnderTheLiveRules) {
 TEST(BackEnd, LateLoopsOnThePlaneMergeOnlyOnTwoVisitsOfOneSubmap) {
   const auto late_loops = [](const Scenario& s, const std::vector<int>& from) {
     std::vector<std::pair<int, std::vector<Constraint>>> late;
-    for (int k : from) {
-      const int to = k >= 30 ? k - 40 : k + 40;  // the same angle on the other lap
-      Constraint c = TrueLoop(k, to, s.truth[k], s.truth[to]);
-      for (int j = 0; j < 8; ++j) c.inlier_points.emplace_back(100000 + 100 * k + j, 100000 + 100 * to + j);
-      late.push_back({k, {c}});
-    }
+    for (int k : from) late.push_back({k, {LateLoop(s, k, k >= 30 ? k - 40 : k + 40)}});  // the other lap
     return late;
   };
   const auto merges = [&](const std::vector<std::vector<int>>& batches) {
-    Scenario s = MakeScenario(/*loops_from=*/1000, 0.004, 0, 1);
-    AddLoopPoints(false, &s);
-    BackEndOptions o;
-    o.asynchronous = false;
-    BackEnd be(o);
-    for (const auto& k : s.inputs) be.AddKeyframe(k);
-    be.Finish();
-    for (const auto& from : batches) be.AddLateLoops(late_loops(s, from), 80.0);
-    return be.stats().submaps_merged;
+    Scenario s;
+    const std::unique_ptr<BackEnd> be = RunApart(false, &s);
+    for (const auto& from : batches) be->AddLateLoops(late_loops(s, from), 80.0);
+    return be->stats().submaps_merged;
   };
   EXPECT_EQ(merges({{45, 46, 47}, {5, 6, 7, 8}}), 0);
   EXPECT_EQ(merges({{45, 46, 47, 65, 66, 67}}), 1);

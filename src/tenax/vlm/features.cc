@@ -5,11 +5,15 @@
 
 namespace tenax {
 
+int FeatureBudget(const cv::Size& image, const FeatureOptions& o) {
+  const double area_scale = static_cast<double>(image.area()) / (640.0 * 480.0);
+  return std::max(50, static_cast<int>(o.max_features * std::min(1.0, std::sqrt(area_scale))));
+}
+
 Features DetectGridOrb(const cv::Mat& gray, const FeatureOptions& o, const cv::Mat& mask) {
   Features out;
   if (gray.empty()) return out;
-  const double area_scale = static_cast<double>(gray.total()) / (640.0 * 480.0);
-  const int target = std::max(50, static_cast<int>(o.max_features * std::min(1.0, std::sqrt(area_scale))));
+  const int target = FeatureBudget(gray.size(), o);
   const int edge = 19;  // ORB's patch needs 31 x 31 pixels around a corner at every level
   cv::Ptr<cv::ORB> orb = cv::ORB::create(target * 3, o.scale_factor, o.levels, edge, 0, 2, cv::ORB::HARRIS_SCORE, 31,
                                          o.fast_threshold);

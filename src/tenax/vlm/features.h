@@ -51,6 +51,10 @@ GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double targ
 // The same from the image's grey mean and standard deviation, when they are known already.
 GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev);
 
+// How many corners DetectGridOrb keeps at most in an image of this size: max_features at
+// 640 x 480, scaled by the square root of the area below it (at least 50).
+int FeatureBudget(const cv::Size& image, const FeatureOptions& options);
+
 // Detects and describes up to max_features (scaled to the image size) corners of a grayscale
 // image, at most max/cells + a share of the left-over per grid cell. `mask`, when given, is 8-bit
 // and non-zero where features may be found.

@@ -268,8 +268,7 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vec
 Features FrontEnd::DetectInitializationFeatures() const {
   Features f = DetectGridOrb(feature_image_, o_.features);
   if (o_.init_floor_fast_threshold <= 0) return f;
-  const double area_scale = static_cast<double>(feature_image_.total()) / (640.0 * 480.0);
-  const double sparse = o_.init_sparse_fraction * o_.features.max_features * std::min(1.0, std::sqrt(area_scale));
+  const double sparse = o_.init_sparse_fraction * FeatureBudget(feature_image_.size(), o_.features);
   if (static_cast<double>(f.keypoints.size()) >= sparse) return f;
   FeatureOptions floor = o_.features;
   floor.floor_fast_threshold = o_.init_floor_fast_threshold;
