@@ -15,6 +15,17 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "in it and no new submap begins (0: a new submap at once, as before)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--floor-init", f->floor_init,
+                  "with the camera's mount known and ground masks, a frame with enough corners on the floor begins "
+                  "a map at once, its floor corners placed on the known floor plane (metric, no parallax needed); "
+                  "off: two-view initialisation only")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("--floor-points", f->floor_points,
+                  "likewise at each keyframe of a metric map: new tracks at floor corners start as map points on the "
+                  "floor plane instead of waiting for the parallax to triangulate them")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--min-submap-keyframes", f->min_submap_keyframes,
                   "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
                   "next one begins (its frames count as not localised; 0: every submap is kept)")
@@ -31,6 +42,8 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
 void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* front_end, BackEndOptions* back_end) {
   front_end->reacquire_keyframes = f.reacquire_keyframes;
   front_end->reacquire_seconds = f.reacquire_seconds;
+  front_end->floor_initialisation = f.floor_init == "on";
+  front_end->floor_points_at_keyframes = f.floor_points == "on";
   back_end->min_submap_keyframes = f.min_submap_keyframes;
   back_end->leftover_merge_search = f.leftover_merges == "on";
 }

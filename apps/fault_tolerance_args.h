@@ -15,6 +15,8 @@ struct FaultToleranceFlags {
   int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
   double reacquire_seconds = FrontEndOptions{}.reacquire_seconds;
   int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
+  std::string floor_init = FrontEndOptions{}.floor_initialisation ? "on" : "off";
+  std::string floor_points = FrontEndOptions{}.floor_points_at_keyframes ? "on" : "off";
   std::string leftover_merges = BackEndOptions{}.leftover_merge_search ? "on" : "off";
 };
 

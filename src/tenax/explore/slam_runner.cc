@@ -222,6 +222,7 @@ CameraMount MountOf(const SimCameraOptions& camera) {
 
 void ApplyCameraMount(const CameraMount& mount, bool prior, bool floor_scale, FrontEndOptions* front_end) {
   front_end->camera_height_m = mount.height_m;
+  front_end->camera_mount_known = mount.has_pose && mount.height_m > 0;
   GroundMotionPrior& g = front_end->ground_motion;
   g.enabled = prior && mount.has_pose && mount.height_m > 0;
   g.height_m = mount.height_m;
@@ -600,6 +601,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["points_created"] = st.points_created;
   m["points_culled"] = st.points_culled;
   m["initializations"] = st.initializations;
+  m["floor_initializations"] = st.floor_initializations;
+  m["floor_points"] = st.floor_points;
   m["tracking_lost_count"] = st.losses;
   m["segments"] = st.initializations;
   // A sequence that never gave a first map (a camera standing still has no parallax) has no

@@ -275,11 +275,11 @@ Features FrontEnd::DetectInitializationFeatures() const {
   return DetectGridOrb(feature_image_, floor);
 }
 
-void FrontEnd::StartInitialization(double t) {
+void FrontEnd::StartInitialization(double t, Features features) {
   have_reference_ = true;
   ref_t_ = t;
   ref_frames_ = 0;
-  ref_features_ = DetectInitializationFeatures();
+  ref_features_ = std::move(features);
   tracks_.clear();
   init_frames_.clear();
   for (size_t i = 0; i < ref_features_.keypoints.size(); ++i) {
@@ -292,12 +292,102 @@ void FrontEnd::StartInitialization(double t) {
   }
 }
 
+bool FrontEnd::FloorPlaneKnown(const cv::Mat& mask) const {
+  return o_.camera_mount_known && o_.camera_height_m > 0 && !mask.empty();
+}
+
+std::vector<FloorPoint> FrontEnd::FloorCorners(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& mask) const {
+  const int margin = std::max(1, static_cast<int>(std::lround(o_.floor_margin_px * mask.cols / 640.0)));
+  return PointsOnFloor(keypoints, FloorInterior(mask, margin), camera_, o_.ground_motion.FloorNormalInCamera(),
+                       o_.camera_height_m, o_.floor_max_range * o_.camera_height_m);
+}
+
+int FrontEnd::AddFloorPoint(Keyframe* kf, int feature, const Eigen::Vector3d& p_C) {
+  const cv::KeyPoint& kp = kf->features.keypoints[feature];
+  MapPoint p;
+  p.p_W = kf->T_C_W.Inverse() * p_C;
+  p.octave = kp.octave;
+  p.reference_distance = p_C.norm();
+  p.ground_votes = 1;
+  const int pid = map_.AddPoint(std::move(p));
+  map_.AddObservation(pid, kf->id, Normalized(kp.pt));
+  kf->point_of_feature[feature] = pid;
+  ++stats_.floor_points;
+  ++stats_.points_created;
+  return pid;
+}
+
+bool FrontEnd::InitializeOnFloor(const cv::Mat& gray, double t, const cv::Mat& mask, const Features& features,
+                                 TrackResult* r) {
+  const std::vector<FloorPoint> floor = FloorCorners(features.keypoints, mask);
+  if (static_cast<int>(floor.size()) < o_.floor_init_min_points) return false;
+  // The new map takes over from a lost one still kept (reacquire_seconds).
+  GiveUpLostMap();
+  r->segment = segment_;
+  map_.Clear();
+  floor_pairs_.clear();
+  floor_views_.clear();
+  ref_floor_view_ = FloorView{};
+  have_reference_ = false;
+  init_frames_.clear();
+  tracks_.clear();
+  // Keyframe 0 at the origin; its floor corners on the floor plane, in metres.
+  Keyframe k0;
+  k0.frame_index = frame_index_;
+  k0.t = t;
+  k0.features = features;
+  k0.point_of_feature.assign(k0.features.keypoints.size(), -1);
+  const int id0 = map_.AddKeyframe(std::move(k0));
+  Keyframe* kf = map_.keyframe(id0);
+  for (const FloorPoint& f : floor) tracks_.push_back(TrackFrom(*kf, f.keypoint, AddFloorPoint(kf, f.keypoint, f.p_C)));
+  metric_ = true;
+  scale_confirmed_ = false;  // the first check of its scale is free (UpdateScale)
+  refused_correction_.reset();
+  keyframes_since_scale_ = 0;
+  // Place recognition, and the keyframe's job (its floor for the next pair, loops to older
+  // segments), applied at once.
+  std::optional<MappingJob::FloorTask> floor_task;
+  if (FloorScaleUsable()) floor_task = FloorTaskFor(id0, gray, mask);
+  BowVector bow = vocabulary_ ? vocabulary_->Transform(kf->features.descriptors) : BowVector{};
+  std::vector<std::shared_ptr<const KeyframeView>> refs = EnterKeyframe(id0, -1, std::move(bow));
+  r->references = static_cast<int>(refs.size());
+  LaunchMappingJob(PrepareMappingJob(id0, std::move(refs), false, std::move(floor_task)), &r->times);
+  CollectMappingJob(false, &r->times);
+  T_C_W_last_ = SE3();
+  t_last_pose_ = t;
+  have_velocity_ = false;
+  initialized_ = true;
+  ++stats_.initializations;
+  ++stats_.floor_initializations;
+  ++stats_.keyframes;
+  AddNewTracks(map_.keyframe(id0), cv::Mat());  // its floor corners are points already
+  for (auto& tr : tracks_) tr.uv_last_kf = tr.uv;
+  tracked_at_last_kf_ = LinkedTracks();
+  r->state = TrackingState::kOk;
+  r->initialized_now = true;
+  r->keyframe = true;
+  r->T_W_C = SE3();
+  SetReference(r);
+  r->inliers = r->tracked = tracked_at_last_kf_;
+  r->reason = "floor initialisation, " + std::to_string(floor.size()) + " points on the floor of " +
+              std::to_string(features.keypoints.size()) + " corners";
+  return true;
+}
+
 TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r) {
   const auto t0 = Clock::now();
   r.state = TrackingState::kInitializing;
+  std::optional<Features> detected;
+  if (o_.floor_initialisation && FloorPlaneKnown(mask)) {
+    detected = DetectInitializationFeatures();
+    if (InitializeOnFloor(gray, t, mask, *detected, &r)) {
+      r.times.init_ms = Ms(t0, Clock::now());
+      return r;
+    }
+  }
   if (!have_reference_ || tracks_.size() < static_cast<size_t>(o_.two_view.min_points) ||
       ++ref_frames_ > o_.init_max_frames) {
-    StartInitialization(t);
+    StartInitialization(t, detected ? std::move(*detected) : DetectInitializationFeatures());
     ref_mask_ = mask.empty() ? cv::Mat() : mask.clone();
     ref_floor_view_ = FloorScaleUsable() ? PrepareFloorView(gray, mask, o_.floor_scale_options) : FloorView{};
     r.reason = "new initialisation reference (" + std::to_string(tracks_.size()) + " features)";
@@ -390,7 +480,7 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   initialized_ = true;
   ++stats_.initializations;
   stats_.keyframes += 2;
-  AddNewTracks(*map_.keyframe(id1));
+  AddNewTracks(map_.keyframe(id1), mask);
   for (auto& tr : tracks_) tr.uv_last_kf = tr.uv;
   tracked_at_last_kf_ = LinkedTracks();
   r.rescaled = UpdateScale();
@@ -449,10 +539,12 @@ bool FrontEnd::EstimatePose(double t, SE3* T_C_W, int* inliers, std::string* rea
   // The ground robot's prior ties this frame to the previous one (ground_motion_prior.h).
   PreviousPose previous{T_C_W_last_, t - t_last_pose_, o_.ground_motion, metric_};
   const PreviousPose* prior = o_.ground_motion.enabled ? &previous : nullptr;
-  if (static_cast<int>(best.size()) < o_.weak_inliers) {
-    // RANSAC found no pose with the points in front (a mirrored pose "explained" them, as seen
-    // on near-planar structure while turning): refine the motion model's prediction instead, as
-    // ORB-SLAM's tracking with the motion model does, and keep it if enough points fit.
+  if (static_cast<int>(best.size()) < o_.ok_inliers) {
+    // RANSAC found no good pose with the points in front (a mirrored pose "explained" them, as
+    // seen on near-planar structure while turning, and on a map begun on the floor alone, where
+    // RANSAC's pose had 185 inliers and 16 of them in front): refine the motion model's
+    // prediction too, as ORB-SLAM's tracking with the motion model does, and keep whichever
+    // pose has more points in front that fit.
     SE3 guess = have_velocity_ ? velocity_ * T_C_W_last_ : T_C_W_last_;
     std::vector<double> residual;
     RefinePose(&guess, points, xs, bo, &residual, prior);
@@ -510,7 +602,13 @@ FrontEnd::FeatureTrack FrontEnd::TrackFrom(const Keyframe& kf, int feature, int 
   return tr;
 }
 
-void FrontEnd::AddNewTracks(const Keyframe& kf) {
+void FrontEnd::AddNewTracks(Keyframe* k, const cv::Mat& floor_mask) {
+  const Keyframe& kf = *k;
+  // Floor corners start as points on the floor plane (floor_points_at_keyframes).
+  std::map<int, Eigen::Vector3d> on_floor;
+  if (o_.floor_points_at_keyframes && metric_ && FloorPlaneKnown(floor_mask)) {
+    for (const FloorPoint& f : FloorCorners(kf.features.keypoints, floor_mask)) on_floor[f.keypoint] = f.p_C;
+  }
   // An occupancy grid of the existing tracks keeps new ones apart.
   const double s = o_.min_track_spacing_px;
   const int gw = static_cast<int>(std::ceil(std::max(1, camera_.width) / s)) + 1;
@@ -533,7 +631,8 @@ void FrontEnd::AddNewTracks(const Keyframe& kf) {
     const cv::Point2f p = kf.features.keypoints[i].pt;
     if (used[cell(p)]) continue;
     used[cell(p)] = 1;
-    tracks_.push_back(TrackFrom(kf, i, -1));
+    const auto floor = on_floor.find(i);
+    tracks_.push_back(TrackFrom(kf, i, floor == on_floor.end() ? -1 : AddFloorPoint(k, i, floor->second)));
   }
 }
 
@@ -883,7 +982,9 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   stats_.neighbour_triangulation_ms_total += Ms(t_neighbours, Clock::now());
   stats_.points_from_neighbours += from_neighbours;
   stats_.points_created += created + from_neighbours;
-  AddNewTracks(*k);
+  // Floor points only while tracking is weak: in steady tracking the floor's corners are
+  // triangulated as before (floor points at every keyframe cost the walks' scale, docs/VLM.md).
+  AddNewTracks(k, r->state == TrackingState::kWeak ? mask : cv::Mat());
   // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and
   // loop constraints to the reference keyframes, with the local bundle adjustment.
   const bool sequential = view(last_kf) != nullptr;

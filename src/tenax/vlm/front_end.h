@@ -36,6 +36,7 @@
 #include "tenax/vlm/constraint_builder.h"
 #include "tenax/vlm/epipolar_search.h"
 #include "tenax/vlm/features.h"
+#include "tenax/vlm/floor_points.h"
 #include "tenax/vlm/floor_scale.h"
 #include "tenax/vlm/ground_motion_prior.h"
 #include "tenax/vlm/keyframe_database.h"
@@ -86,6 +87,22 @@ struct FrontEndOptions {
   // Every frame at 4 lost less but merged a wrong place (repeated textures): docs/VLM.md, step 10.
   int init_floor_fast_threshold = 4;
   double init_sparse_fraction = 0.3;
+  // Floor initialisation (floor_points.h; needs camera_mount_known, camera_height_m and a ground
+  // mask): an initialising frame with at least floor_init_min_points floor corners — corners on
+  // the mask shrunk by floor_margin_px (at 640 px width), within floor_max_range x the camera
+  // height — begins the map at once: one keyframe whose floor corners are placed on the known
+  // floor plane, metric from the start, without the parallax that in front of a bare wall or
+  // turning on the spot may not come for seconds. Frames with fewer go on with two-view
+  // initialisation. false: two-view initialisation only.
+  bool floor_initialisation = true;
+  // Likewise at a keyframe of a metric map made while tracking is weak (a turn in front of a
+  // wall, the map's points running out): a new track starting at a floor corner is a map point
+  // at once, on the floor plane under the keyframe's pose, instead of a candidate waiting for
+  // the parallax to triangulate it. false: candidates only.
+  bool floor_points_at_keyframes = true;
+  int floor_init_min_points = 50;
+  double floor_margin_px = 4.0;
+  double floor_max_range = 10.0;
   double min_parallax_deg = 1.0;       // to triangulate a new point
   double max_reprojection_px = 3.0;    // a new point's and a BA observation's limit
   int local_ba_keyframes = 8;
@@ -146,6 +163,9 @@ struct FrontEndOptions {
   // (the tracking thread keeps one), at least 1.
   int mapping_threads = 0;
   double camera_height_m = 0.0;        // > 0: make the map metric from the floor (needs masks)
+  // ground_motion's height, forward offset and pitch are the camera's real mount (a simulator
+  // recording, tenax explore, or the --camera-* flags), whether or not its prior is used.
+  bool camera_mount_known = false;
   // The ground robot's motion prior (ground_motion_prior.h; off unless the camera's place on a
   // ground robot is known): each frame's motion-only refinement is tied to the previous frame's
   // pose, and the local bundle adjustment ties each keyframe's tilt to the one before it.
@@ -253,6 +273,8 @@ struct TrackResult {
 
 struct FrontEndStats {
   int frames = 0, keyframes = 0, initializations = 0, losses = 0, bad_frames = 0;
+  int floor_initializations = 0;  // of initializations: from one frame's floor (floor_initialisation)
+  int floor_points = 0;           // of points_created: placed on the floor plane (floor_points.h)
   int layer1_rejected = 0;  // frames the flow test turned away (no further keyframe work)
   int layer1_passed = 0;
   int layer2_rejected = 0;  // frames the global-descriptor test turned away
@@ -371,7 +393,19 @@ class FrontEnd {
   void TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
                 StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
-  void StartInitialization(double t);  // the reference: this frame's features (feature_image_)
+  void StartInitialization(double t, Features features);  // the reference: this frame and its features
+  // The floor plane is known in the camera (the mount and the camera height) and `mask` says
+  // where the floor is (floor_initialisation, floor_points_at_keyframes).
+  bool FloorPlaneKnown(const cv::Mat& mask) const;
+  // A map of one keyframe from this frame's floor corners (`features`), when it has enough of
+  // them; else false and the map is as it was.
+  bool InitializeOnFloor(const cv::Mat& gray, double t, const cv::Mat& mask, const Features& features,
+                         TrackResult* r);
+  // The keypoints on the mask's floor (its interior, within range) and where they meet the floor
+  // plane in the camera (floor_points.h).
+  std::vector<FloorPoint> FloorCorners(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& mask) const;
+  // A map point of keyframe `kf`'s feature at p_C (its camera frame), on the floor; returns its id.
+  int AddFloorPoint(Keyframe* kf, int feature, const Eigen::Vector3d& p_C);
   // feature_image_'s corners for an initialisation frame: at init_floor_fast_threshold too when
   // the frame is sparse (init_sparse_fraction).
   Features DetectInitializationFeatures() const;
@@ -413,7 +447,10 @@ class FrontEnd {
   std::vector<int> LocalMapKeyframes(const Keyframe& kf, int previous, double median_depth) const;
   // A track starting at a keyframe's feature (following map point `point`, or -1 for none yet).
   FeatureTrack TrackFrom(const Keyframe& kf, int feature, int point) const;
-  void AddNewTracks(const Keyframe& kf);
+  // New tracks from the keyframe's free corners, apart from the existing tracks; with
+  // floor_points_at_keyframes (a metric map, the mount known, `floor_mask` given) those on the
+  // floor start as map points on the floor plane.
+  void AddNewTracks(Keyframe* kf, const cv::Mat& floor_mask);
   std::shared_ptr<const KeyframeView> MakeView(const Keyframe& kf) const;
   // A loop candidate's view with its local map (loop_local_map_keyframes; WithNeighbourPoints).
   std::shared_ptr<const KeyframeView> LoopReferenceView(std::shared_ptr<const KeyframeView> own) const;

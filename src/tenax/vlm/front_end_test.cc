@@ -198,6 +198,77 @@ TEST(FrontEnd, TurningOnTheSpotLeavesTheScaleAlone) {
   EXPECT_NEAR(S->scale(), 1.0, 0.08);
 }
 
+// Turning on the spot from the first frame: the camera, 0.1 m ahead of the axle, swings on a
+// circle of 0.1 m, and its views hold little parallax. With the camera's mount known, the first
+// frame's floor corners placed on the floor plane begin the map at once, in metres: every frame is
+// localised, and over the first two seconds the camera's path is found at its true size without
+// any alignment (the map's frame is the first camera's). Keyframes made while tracking is weak
+// place their new floor corners on the plane too. Two-view initialisation must wait for parallax,
+// and its map has no metric scale until a scale check.
+TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
+  const std::vector<DriveSegment> turn = {{0.0, 0.6, 3.0}};
+  const SimCameraOptions camera = SimOptions().camera;
+  FrontEndOptions fo;
+  fo.camera_height_m = camera.height_m;
+  fo.camera_mount_known = true;
+  fo.ground_motion.enabled = true;
+  fo.ground_motion.height_m = camera.height_m;
+  fo.ground_motion.forward_m = camera.forward_m;
+  fo.ground_motion.pitch_deg = camera.pitch_deg;
+  struct Run {
+    int frames = 0, first_localised = -1;
+    double worst_first_2s = 0.0;  // metres, unaligned
+    FrontEndStats stats;
+  };
+  auto run = [&](const FrontEndOptions& options) {
+    Run out;
+    auto source = ScriptedDrive(turn, 3.0);
+    if (!source) return out;
+    FrontEnd fe(source->camera(), options);
+    SE3 T_W_C0;
+    TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
+      if (out.frames == 0) T_W_C0 = *f.T_W_C;
+      if (r.T_W_C && out.first_localised < 0) out.first_localised = out.frames;
+      if (r.T_W_C && out.frames < 30) {
+        const Eigen::Vector3d truth = (T_W_C0.Inverse() * *f.T_W_C).translation();  // in the first camera
+        out.worst_first_2s = std::max(out.worst_first_2s, (r.T_W_C->translation() - truth).norm());
+      }
+      ++out.frames;
+    });
+    out.stats = fe.stats();
+    return out;
+  };
+  const Run floor = run(fo);
+  ASSERT_EQ(floor.frames, 46);
+  EXPECT_EQ(floor.first_localised, 0);
+  EXPECT_EQ(floor.stats.floor_initializations, 1);
+  EXPECT_EQ(floor.stats.losses, 0);
+  EXPECT_GE(floor.stats.floor_points, fo.floor_init_min_points);
+  EXPECT_LT(floor.worst_first_2s, 0.015);
+
+  // Every frame weak (an ok frame needs more inliers than there are tracks): each keyframe's new
+  // floor corners become points on the floor plane too — unless floor_points_at_keyframes is off.
+  FrontEndOptions weak = fo;
+  weak.ok_inliers = 100000;
+  const Run weak_floor = run(weak);
+  weak.floor_points_at_keyframes = false;
+  const Run weak_candidates = run(weak);
+  EXPECT_EQ(weak_floor.stats.losses, 0);
+  EXPECT_EQ(weak_candidates.stats.losses, 0);
+  EXPECT_GT(weak_floor.stats.floor_points, weak_candidates.stats.floor_points + 100);
+  EXPECT_EQ(weak_candidates.stats.floor_points, floor.stats.floor_points) << "the first frame's only";
+  // Looser: a floor point inherits its keyframe's pose error, and with a keyframe at every frame
+  // the errors add up as a visual odometry's do (0.035 m measured).
+  EXPECT_LT(weak_floor.worst_first_2s, 0.05);
+
+  FrontEndOptions two_view = fo;
+  two_view.camera_mount_known = false;
+  const Run parallax = run(two_view);
+  EXPECT_EQ(parallax.stats.floor_initializations, 0);
+  EXPECT_EQ(parallax.stats.floor_points, 0);
+  EXPECT_GT(parallax.first_localised, 0) << "two views need parallax first";
+}
+
 // A place met again: one lap and a bit of a circle. Without the local-map search no point seen
 // at the start is seen again after the lap (no track lives that long): the lap's end maps the
 // start's views again with new points. With it, the keyframes after the lap find some of the
