@@ -982,9 +982,9 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   stats_.neighbour_triangulation_ms_total += Ms(t_neighbours, Clock::now());
   stats_.points_from_neighbours += from_neighbours;
   stats_.points_created += created + from_neighbours;
-  // Floor points only while tracking is weak: in steady tracking the floor's corners are
-  // triangulated as before (floor points at every keyframe cost the walks' scale, docs/VLM.md).
-  AddNewTracks(k, r->state == TrackingState::kWeak ? mask : cv::Mat());
+  // Floor points only while the map's points run out: in steady tracking the floor's corners
+  // are triangulated as before (floor points at every keyframe cost the walks' scale, docs/VLM.md).
+  AddNewTracks(k, r->inliers < o_.floor_points_below_inliers ? mask : cv::Mat());
   // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and
   // loop constraints to the reference keyframes, with the local bundle adjustment.
   const bool sequential = view(last_kf) != nullptr;

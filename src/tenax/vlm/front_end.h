@@ -95,11 +95,15 @@ struct FrontEndOptions {
   // turning on the spot may not come for seconds. Frames with fewer go on with two-view
   // initialisation. false: two-view initialisation only.
   bool floor_initialisation = true;
-  // Likewise at a keyframe of a metric map made while tracking is weak (a turn in front of a
-  // wall, the map's points running out): a new track starting at a floor corner is a map point
-  // at once, on the floor plane under the keyframe's pose, instead of a candidate waiting for
-  // the parallax to triangulate it. false: candidates only.
+  // Likewise at a keyframe of a metric map whose frame had fewer than floor_points_below_inliers
+  // inliers (by default a weak frame's: the map's points running out, as in a turn in front of a
+  // wall): a new track starting at a floor corner is a map point at once, on the floor plane under
+  // the keyframe's pose, instead of a candidate waiting for the parallax to triangulate it. A
+  // floor point carries its keyframe's pose error, so at every keyframe (no threshold) the walks'
+  // scale suffered; 30 measured no better than 60 (docs/BENCHMARKS.md, session 28).
+  // false: candidates only.
   bool floor_points_at_keyframes = true;
+  int floor_points_below_inliers = 60;
   int floor_init_min_points = 50;
   double floor_margin_px = 4.0;
   double floor_max_range = 10.0;

@@ -202,8 +202,8 @@ TEST(FrontEnd, TurningOnTheSpotLeavesTheScaleAlone) {
 // circle of 0.1 m, and its views hold little parallax. With the camera's mount known, the first
 // frame's floor corners placed on the floor plane begin the map at once, in metres: every frame is
 // localised, and over the first two seconds the camera's path is found at its true size without
-// any alignment (the map's frame is the first camera's). Keyframes made while tracking is weak
-// place their new floor corners on the plane too. Two-view initialisation must wait for parallax,
+// any alignment (the map's frame is the first camera's). Keyframes whose frames are short of
+// points place their new floor corners on the plane too. Two-view initialisation must wait for parallax,
 // and its map has no metric scale until a scale check.
 TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   const std::vector<DriveSegment> turn = {{0.0, 0.6, 3.0}};
@@ -246,10 +246,10 @@ TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   EXPECT_GE(floor.stats.floor_points, fo.floor_init_min_points);
   EXPECT_LT(floor.worst_first_2s, 0.015);
 
-  // Every frame weak (an ok frame needs more inliers than there are tracks): each keyframe's new
+  // Every frame short of points (the threshold above any frame's inliers): each keyframe's new
   // floor corners become points on the floor plane too — unless floor_points_at_keyframes is off.
   FrontEndOptions weak = fo;
-  weak.ok_inliers = 100000;
+  weak.floor_points_below_inliers = 100000;
   const Run weak_floor = run(weak);
   weak.floor_points_at_keyframes = false;
   const Run weak_candidates = run(weak);
@@ -257,8 +257,8 @@ TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   EXPECT_EQ(weak_candidates.stats.losses, 0);
   EXPECT_GT(weak_floor.stats.floor_points, weak_candidates.stats.floor_points + 100);
   EXPECT_EQ(weak_candidates.stats.floor_points, floor.stats.floor_points) << "the first frame's only";
-  // Looser: a floor point inherits its keyframe's pose error, and with a keyframe at every frame
-  // the errors add up as a visual odometry's do (0.035 m measured).
+  // Looser: a floor point inherits its keyframe's pose error, and from keyframe to keyframe the
+  // errors add up as a visual odometry's do.
   EXPECT_LT(weak_floor.worst_first_2s, 0.05);
 
   FrontEndOptions two_view = fo;
