@@ -22,8 +22,9 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--floor-points", f->floor_points,
-                  "likewise at each keyframe of a metric map: new tracks at floor corners start as map points on the "
-                  "floor plane instead of waiting for the parallax to triangulate them")
+                  "likewise at a keyframe of a metric map whose frame tracked weakly (the map's points running out): "
+                  "new tracks at floor corners start as map points on the floor plane instead of waiting for the "
+                  "parallax to triangulate them")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--min-submap-keyframes", f->min_submap_keyframes,

@@ -1,7 +1,8 @@
 #pragma once
 // The monocular SLAM front-end (paper Sec. 4.1): KLT tracking of map points from frame to frame,
 // PnP RANSAC from a constant-velocity prediction and a Ceres motion-only refinement; two-view
-// initialisation; keyframes chosen by the paper's multi-layer test (layer 1: optical-flow distance
+// initialisation, or with the camera's mount known one frame's floor corners on the floor plane;
+// keyframes chosen by the paper's multi-layer test (layer 1: optical-flow distance
 // to the last keyframe; layer 2: the frame's bag of words against every keyframe); triangulation
 // of new points at each keyframe; per keyframe a mapping job — local bundle adjustment and the
 // constraints to the last keyframe and to place-recognition candidates — run as ExecutionMode
