@@ -101,9 +101,10 @@ struct FrontEndOptions {
   // wall): a new track starting at a floor corner is a map point at once, on the floor plane under
   // the keyframe's pose, instead of a candidate waiting for the parallax to triangulate it. A
   // floor point carries its keyframe's pose error, so at every keyframe (no threshold) the walks'
-  // scale suffered; 30 measured no better than 60 (docs/BENCHMARKS.md, session 28).
-  // false: candidates only.
-  bool floor_points_at_keyframes = true;
+  // scale suffered; 30 measured no better than 60. Off by default: replayed, gen7's closed loop
+  // (long weak stretches on a dark carpet) ended with a scale error of 0.21 with them and 0.006
+  // without (docs/BENCHMARKS.md, session 28). false: candidates only.
+  bool floor_points_at_keyframes = false;
   int floor_points_below_inliers = 60;
   int floor_init_min_points = 50;
   double floor_margin_px = 4.0;

@@ -202,9 +202,9 @@ TEST(FrontEnd, TurningOnTheSpotLeavesTheScaleAlone) {
 // circle of 0.1 m, and its views hold little parallax. With the camera's mount known, the first
 // frame's floor corners placed on the floor plane begin the map at once, in metres: every frame is
 // localised, and over the first two seconds the camera's path is found at its true size without
-// any alignment (the map's frame is the first camera's). Keyframes whose frames are short of
-// points place their new floor corners on the plane too. Two-view initialisation must wait for parallax,
-// and its map has no metric scale until a scale check.
+// any alignment (the map's frame is the first camera's). With floor_points_at_keyframes, keyframes
+// whose frames are short of points place their new floor corners on the plane too. Two-view
+// initialisation must wait for parallax, and its map has no metric scale until a scale check.
 TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   const std::vector<DriveSegment> turn = {{0.0, 0.6, 3.0}};
   const SimCameraOptions camera = SimOptions().camera;
@@ -246,9 +246,11 @@ TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   EXPECT_GE(floor.stats.floor_points, fo.floor_init_min_points);
   EXPECT_LT(floor.worst_first_2s, 0.015);
 
-  // Every frame short of points (the threshold above any frame's inliers): each keyframe's new
-  // floor corners become points on the floor plane too — unless floor_points_at_keyframes is off.
+  // Every frame short of points (the threshold above any frame's inliers): with
+  // floor_points_at_keyframes (off by default) each keyframe's new floor corners become points on
+  // the floor plane too.
   FrontEndOptions weak = fo;
+  weak.floor_points_at_keyframes = true;
   weak.floor_points_below_inliers = 100000;
   const Run weak_floor = run(weak);
   weak.floor_points_at_keyframes = false;
