@@ -5,7 +5,8 @@
 namespace tenax {
 
 cv::Mat FloorInterior(const cv::Mat& mask, int margin_px) {
-  if (mask.empty() || margin_px <= 0) return mask.empty() ? cv::Mat() : mask.clone();
+  if (mask.empty()) return cv::Mat();
+  if (margin_px <= 0) return mask.clone();
   // Pixels outside the image are not floor either: a corner at the image's edge is kept (the
   // border does not erode), only what lies next to non-floor pixels goes.
   cv::Mat interior;

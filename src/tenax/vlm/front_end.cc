@@ -461,7 +461,8 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   stats_.points_created += map_.good_points();
   // Features of keyframe 1 (for place recognition and new tracks).
   Keyframe* kf1 = map_.keyframe(id1);
-  kf1->features = DetectInitializationFeatures();
+  // This frame's corners, detected already when the floor initialisation was tried on it.
+  kf1->features = detected ? std::move(*detected) : DetectInitializationFeatures();
   kf1->point_of_feature.assign(kf1->features.keypoints.size(), -1);
   // Bags of words from the detected corners only, as for every frame layer 2 looks at.
   BowVector bow1 = vocabulary_ ? vocabulary_->Transform(kf1->features.descriptors) : BowVector{};
