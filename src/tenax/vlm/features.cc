@@ -89,16 +89,32 @@ Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points,
   return out;
 }
 
-GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev) {
-  if (!(stddev < below_stddev) || !(stddev > 0)) return {};
-  const double gain = target_stddev / stddev;
-  return {gain, 128.0 - gain * mean};
+GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev,
+                           double fade_end_stddev) {
+  if (!(stddev > 0) || !(below_stddev > 0) || !(target_stddev > below_stddev)) return {};
+  // The stretch fades out above the knee instead of stopping there: a frame whose spread crossed
+  // below_stddev would otherwise lose target / below_stddev (4x) of its contrast from one frame to
+  // the next, and KLT, whose windows need a gradient above a fixed floor, dropped 150 of 160
+  // tracks at once there (docs/BENCHMARKS.md, session 29). Above the knee the output's spread
+  // falls linearly from the target to meet the identity at fade_end_stddev; the mean moves from
+  // mid-grey back to the frame's own in step with the gain.
+  const double fade_end = std::clamp(fade_end_stddev, below_stddev, target_stddev);
+  if (stddev >= fade_end) return {};
+  const double out_stddev =
+      stddev <= below_stddev
+          ? target_stddev
+          : target_stddev - (stddev - below_stddev) * (target_stddev - fade_end) / (fade_end - below_stddev);
+  const double gain = out_stddev / stddev;
+  const double gain_at_knee = target_stddev / below_stddev;
+  const double towards_mid = std::min(1.0, (gain - 1.0) / (gain_at_knee - 1.0));
+  const double out_mean = mean + towards_mid * (128.0 - mean);
+  return {gain, out_mean - gain * mean};
 }
 
-GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev) {
+GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev) {
   cv::Scalar mean, stddev;
   cv::meanStdDev(gray, mean, stddev);
-  return ContrastStretchFor(mean[0], stddev[0], below_stddev, target_stddev);
+  return ContrastStretchFor(mean[0], stddev[0], below_stddev, target_stddev, fade_end_stddev);
 }
 
 cv::Mat GreyMap::Apply(const cv::Mat& gray) const {
@@ -108,8 +124,8 @@ cv::Mat GreyMap::Apply(const cv::Mat& gray) const {
   return out;
 }
 
-cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev) {
-  return ContrastStretchFor(gray, below_stddev, target_stddev).Apply(gray);
+cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev) {
+  return ContrastStretchFor(gray, below_stddev, target_stddev, fade_end_stddev).Apply(gray);
 }
 
 KeypointGrid::KeypointGrid(const std::vector<cv::KeyPoint>& keypoints, int width, int height, double cell,

@@ -35,8 +35,11 @@ struct Features {
 // Dim frames (night, under-exposure, a wall coming close) keep their structure at a low contrast
 // that FAST's fixed threshold misses: a frame whose grey-level standard deviation is below
 // `below_stddev` (and above 0) is stretched linearly to `target_stddev` about mid-grey, for its
-// ORB features; other frames come back as they are.
-cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev);
+// ORB features. Above that knee the stretch fades out, so that no change of spread between two
+// frames changes their contrast by a jump: the output's spread falls linearly from
+// `target_stddev` to meet the input's at `fade_end_stddev` (clamped between the two others);
+// frames from there on come back as they are.
+cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev);
 
 // A linear grey-level map, out = gain x in + offset, saturated to 8 bits.
 struct GreyMap {
@@ -47,9 +50,10 @@ struct GreyMap {
 };
 
 // StretchContrast's map for `gray` (the identity when it is not stretched).
-GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev);
+GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev);
 // The same from the image's grey mean and standard deviation, when they are known already.
-GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev);
+GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev,
+                           double fade_end_stddev);
 
 // How many corners DetectGridOrb keeps at most in an image of this size: max_features at
 // 640 x 480, scaled by the square root of the area below it (at least 50).

@@ -309,6 +309,7 @@ int FrontEnd::AddFloorPoint(Keyframe* kf, int feature, const Eigen::Vector3d& p_
   p.octave = kp.octave;
   p.reference_distance = p_C.norm();
   p.ground_votes = 1;
+  p.placed_on_floor = true;
   const int pid = map_.AddPoint(std::move(p));
   map_.AddObservation(pid, kf->id, Normalized(kp.pt));
   kf->point_of_feature[feature] = pid;
@@ -1621,7 +1622,9 @@ bool FrontEnd::UpdateScale() {
   for (const auto& [id, p] : map_.points()) {
     if (p.bad || first_seen(p) < pivot) continue;
     moved_points.push_back(id);
-    if (p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
+    // A point placed on the floor lies the camera height below its keyframe in whatever units the
+    // map has drifted to: counted, it would pull every check towards "no correction".
+    if (!p.placed_on_floor && p.ground_votes * 2 > static_cast<int>(p.observations.size())) ground.push_back(p.p_W);
   }
   for (int k : recent) centres.push_back(map_.keyframe(k)->T_C_W.Inverse().translation());
   // The floor's motion when enough pairs measured it, else the floor points' plane.
@@ -1734,7 +1737,8 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
     return r;
   }
   last_t_ = t;
-  stretch_ = ContrastStretchFor(mean, stddev, o_.stretch_below_stddev, o_.stretch_target_stddev);
+  stretch_ = ContrastStretchFor(mean, stddev, o_.stretch_below_stddev, o_.stretch_target_stddev,
+                                o_.stretch_fade_end_stddev);
   feature_image_ = stretch_.Apply(input);
   return TrackUsable(input, t, ground_mask, r);
 }

@@ -212,7 +212,8 @@ struct FrontEndOptions {
   // deviation), are marked lost at once: below 1 grey level of spread, +-2 sigma spans fewer than
   // four of the 8-bit image's levels. Of the others, those whose spread is below
   // stretch_below_stddev (night, under-exposure) are stretched linearly to stretch_target_stddev
-  // for the ORB features — dim light keeps its structure at a low contrast — and, with
+  // for the ORB features — dim light keeps its structure at a low contrast — a stretch that fades
+  // out above that knee (features.h: a spread crossing it must not change the contrast 4x) — and, with
   // klt_stretch, for KLT too: the previous frame goes through this frame's stretch as well, so
   // that the pair's brightness still agrees (a stretch of each frame by its own gain would break
   // KLT's brightness constancy). KLT's solution does not change with a gain common to both
@@ -222,6 +223,7 @@ struct FrontEndOptions {
   // of 3 (docs/BENCHMARKS.md, session 19).
   double min_mean = 3.0, max_mean = 252.0, min_stddev = 1.0;
   double stretch_below_stddev = 10.0, stretch_target_stddev = 40.0;
+  double stretch_fade_end_stddev = 14.0;  // the stretch fades out between the knee and this
   bool klt_stretch = true;
   // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.

@@ -31,6 +31,9 @@ struct MapPoint {
   double reference_distance = 0.0;
   std::vector<PointObservation> observations;
   int ground_votes = 0;  // observations whose pixel the ground mask called floor
+  // Placed on the floor plane from one view (floor_points.h), not triangulated: its place assumes
+  // the map's scale, so it says nothing about it.
+  bool placed_on_floor = false;
   bool bad = false;
 };
 

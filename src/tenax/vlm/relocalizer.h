@@ -43,6 +43,7 @@ struct RelocalizerOptions {
   ConstraintOptions constraints;
   double stretch_below_stddev = 10.0;  // dim queries: contrast stretched for ORB (features.h)
   double stretch_target_stddev = 40.0;
+  double stretch_fade_end_stddev = 14.0;  // as the front-end's (FrontEndOptions)
   int covisible_keyframes = 5;  // whose points join each candidate's (its local map; 0: none)
   bool every_observation = true;  // a local-map point brings the descriptor of each keyframe that sees it
   // Perceptual aliasing (repeated texture, a symmetric room): when another candidate verifies a
