@@ -101,10 +101,12 @@ struct FrontEndOptions {
   // wall): a new track starting at a floor corner is a map point at once, on the floor plane under
   // the keyframe's pose, instead of a candidate waiting for the parallax to triangulate it. A
   // floor point carries its keyframe's pose error, so at every keyframe (no threshold) the walks'
-  // scale suffered; 30 measured no better than 60. Off by default: replayed, gen7's closed loop
-  // (long weak stretches on a dark carpet) ended with a scale error of 0.21 with them and 0.006
-  // without (docs/BENCHMARKS.md, session 28). false: candidates only.
-  bool floor_points_at_keyframes = false;
+  // scale suffered; 30 measured no better than 60. Session 28 turned them off after gen7's closed
+  // loop ended with a scale error of 0.21; session 29 found that run's error in one wrong merge, not
+  // in the floor points, and with the stretch's fade they raise every fault replay's availability
+  // (0.990 -> 0.991, 0.9896 -> 0.9903) and the walks' (0.980 -> 0.988) at the same walk accuracy
+  // (docs/BENCHMARKS.md, session 29). false: candidates only.
+  bool floor_points_at_keyframes = true;
   int floor_points_below_inliers = 60;
   int floor_init_min_points = 50;
   double floor_margin_px = 4.0;

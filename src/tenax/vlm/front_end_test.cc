@@ -247,7 +247,7 @@ TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   EXPECT_LT(floor.worst_first_2s, 0.015);
 
   // Every frame short of points (the threshold above any frame's inliers): with
-  // floor_points_at_keyframes (off by default) each keyframe's new floor corners become points on
+  // floor_points_at_keyframes (on by default) each keyframe's new floor corners become points on
   // the floor plane too.
   FrontEndOptions weak = fo;
   weak.floor_points_at_keyframes = true;
