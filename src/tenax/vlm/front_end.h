@@ -103,7 +103,7 @@ struct FrontEndOptions {
   // floor point carries its keyframe's pose error, so at every keyframe (no threshold) the walks'
   // scale suffered; 30 measured no better than 60. Session 28 turned them off after gen7's closed
   // loop ended with a scale error of 0.21; session 29 found that run's error in one wrong merge, not
-  // in the floor points, and with the stretch's fade they raise every fault replay's availability
+  // in the floor points, and with the stretch's fade they raise the day fault replays' availability
   // (0.990 -> 0.991, 0.9896 -> 0.9903) and the walks' (0.980 -> 0.988) at the same walk accuracy
   // (docs/BENCHMARKS.md, session 29). false: candidates only.
   bool floor_points_at_keyframes = true;
