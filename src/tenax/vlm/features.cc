@@ -89,8 +89,8 @@ Features DescribeAt(const cv::Mat& gray, const std::vector<cv::Point2f>& points,
   return out;
 }
 
-GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev,
-                           double fade_end_stddev) {
+GreyMap ContrastStretchFor(double mean, double stddev, const ContrastStretch& stretch) {
+  const double below_stddev = stretch.below_stddev, target_stddev = stretch.target_stddev;
   if (!(stddev > 0) || !(below_stddev > 0) || !(target_stddev > below_stddev)) return {};
   // The stretch fades out above the knee instead of stopping there: a frame whose spread crossed
   // below_stddev would otherwise lose target / below_stddev (4x) of its contrast from one frame to
@@ -98,7 +98,7 @@ GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, doub
   // tracks at once there (docs/BENCHMARKS.md, session 29). Above the knee the output's spread
   // falls linearly from the target to meet the identity at fade_end_stddev; the mean moves from
   // mid-grey back to the frame's own in step with the gain.
-  const double fade_end = std::clamp(fade_end_stddev, below_stddev, target_stddev);
+  const double fade_end = std::clamp(stretch.fade_end_stddev, below_stddev, target_stddev);
   if (stddev >= fade_end) return {};
   const double out_stddev =
       stddev <= below_stddev
@@ -111,10 +111,10 @@ GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, doub
   return {gain, out_mean - gain * mean};
 }
 
-GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev) {
+GreyMap ContrastStretchFor(const cv::Mat& gray, const ContrastStretch& stretch) {
   cv::Scalar mean, stddev;
   cv::meanStdDev(gray, mean, stddev);
-  return ContrastStretchFor(mean[0], stddev[0], below_stddev, target_stddev, fade_end_stddev);
+  return ContrastStretchFor(mean[0], stddev[0], stretch);
 }
 
 cv::Mat GreyMap::Apply(const cv::Mat& gray) const {
@@ -124,8 +124,8 @@ cv::Mat GreyMap::Apply(const cv::Mat& gray) const {
   return out;
 }
 
-cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev) {
-  return ContrastStretchFor(gray, below_stddev, target_stddev, fade_end_stddev).Apply(gray);
+cv::Mat StretchContrast(const cv::Mat& gray, const ContrastStretch& stretch) {
+  return ContrastStretchFor(gray, stretch).Apply(gray);
 }
 
 KeypointGrid::KeypointGrid(const std::vector<cv::KeyPoint>& keypoints, int width, int height, double cell,

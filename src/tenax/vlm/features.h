@@ -39,7 +39,12 @@ struct Features {
 // frames changes their contrast by a jump: the output's spread falls linearly from
 // `target_stddev` to meet the input's at `fade_end_stddev` (clamped between the two others);
 // frames from there on come back as they are.
-cv::Mat StretchContrast(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev);
+struct ContrastStretch {
+  double below_stddev = 10.0;
+  double target_stddev = 40.0;
+  double fade_end_stddev = 14.0;
+};
+cv::Mat StretchContrast(const cv::Mat& gray, const ContrastStretch& stretch);
 
 // A linear grey-level map, out = gain x in + offset, saturated to 8 bits.
 struct GreyMap {
@@ -50,10 +55,9 @@ struct GreyMap {
 };
 
 // StretchContrast's map for `gray` (the identity when it is not stretched).
-GreyMap ContrastStretchFor(const cv::Mat& gray, double below_stddev, double target_stddev, double fade_end_stddev);
+GreyMap ContrastStretchFor(const cv::Mat& gray, const ContrastStretch& stretch);
 // The same from the image's grey mean and standard deviation, when they are known already.
-GreyMap ContrastStretchFor(double mean, double stddev, double below_stddev, double target_stddev,
-                           double fade_end_stddev);
+GreyMap ContrastStretchFor(double mean, double stddev, const ContrastStretch& stretch);
 
 // How many corners DetectGridOrb keeps at most in an image of this size: max_features at
 // 640 x 480, scaled by the square root of the area below it (at least 50).

@@ -73,18 +73,18 @@ TEST(Features, ADimFramesStretchIsOneLinearMapForAPair) {
   cv::meanStdDev(day, m0, s0);
   cv::Mat dark, darker;
   day.convertTo(dark, CV_8U, 2.0 / s0[0], 9.0 - 2.0 / s0[0] * m0[0]);
-  const GreyMap map = ContrastStretchFor(dark, 10.0, 40.0, 14.0);
+  const GreyMap map = ContrastStretchFor(dark, {10.0, 40.0, 14.0});
   ASSERT_FALSE(map.IsIdentity());
   cv::Scalar m, s;
   cv::meanStdDev(map.Apply(dark), m, s);
   EXPECT_NEAR(s[0], 40.0, 0.5);
   EXPECT_NEAR(m[0], 128.0, 0.5);
-  EXPECT_EQ(cv::norm(StretchContrast(dark, 10.0, 40.0, 14.0), map.Apply(dark), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(StretchContrast(dark, {10.0, 40.0, 14.0}), map.Apply(dark), cv::NORM_INF), 0.0);
   darker = dark - 1;  // the next frame, one grey level darker: still one level apart x the gain
   EXPECT_NEAR(cv::mean(map.Apply(dark))[0] - cv::mean(map.Apply(darker))[0], map.gain, 0.05 * map.gain);
 
-  EXPECT_TRUE(ContrastStretchFor(day, 10.0, 40.0, 14.0).IsIdentity());
-  EXPECT_TRUE(ContrastStretchFor(cv::Mat(48, 64, CV_8U, cv::Scalar(7)), 10.0, 40.0, 14.0).IsIdentity());
+  EXPECT_TRUE(ContrastStretchFor(day, {10.0, 40.0, 14.0}).IsIdentity());
+  EXPECT_TRUE(ContrastStretchFor(cv::Mat(48, 64, CV_8U, cv::Scalar(7)), {10.0, 40.0, 14.0}).IsIdentity());
 }
 
 // A frame whose spread drifts across the knee changes its contrast by small steps, not by a jump
@@ -93,14 +93,15 @@ TEST(Features, ADimFramesStretchIsOneLinearMapForAPair) {
 // mean goes from mid-grey back to the frame's own.
 TEST(Features, TheStretchFadesOutAboveTheKneeWithoutAJump) {
   const double knee = 10.0, target = 40.0, fade_end = 14.0, mean = 60.0;
-  const GreyMap below = ContrastStretchFor(mean, knee - 1e-6, knee, target, fade_end);
-  const GreyMap above = ContrastStretchFor(mean, knee + 1e-6, knee, target, fade_end);
+  const ContrastStretch stretch{knee, target, fade_end};
+  const GreyMap below = ContrastStretchFor(mean, knee - 1e-6, stretch);
+  const GreyMap above = ContrastStretchFor(mean, knee + 1e-6, stretch);
   EXPECT_NEAR(below.gain, target / knee, 1e-3);
   EXPECT_NEAR(above.gain, below.gain, 1e-3);
   EXPECT_NEAR(above.offset, below.offset, 1e-3);
   double previous_gain = below.gain, previous_out_mean = 128.0;
   for (double stddev = knee + 0.25; stddev < fade_end; stddev += 0.25) {
-    const GreyMap map = ContrastStretchFor(mean, stddev, knee, target, fade_end);
+    const GreyMap map = ContrastStretchFor(mean, stddev, stretch);
     const double out_mean = map.gain * mean + map.offset;
     EXPECT_LT(map.gain, previous_gain) << stddev;
     EXPECT_GT(map.gain, 1.0) << stddev;
@@ -110,8 +111,8 @@ TEST(Features, TheStretchFadesOutAboveTheKneeWithoutAJump) {
     previous_gain = map.gain;
     previous_out_mean = out_mean;
   }
-  EXPECT_TRUE(ContrastStretchFor(mean, fade_end, knee, target, fade_end).IsIdentity());
-  EXPECT_TRUE(ContrastStretchFor(mean, target, knee, target, fade_end).IsIdentity());
+  EXPECT_TRUE(ContrastStretchFor(mean, fade_end, stretch).IsIdentity());
+  EXPECT_TRUE(ContrastStretchFor(mean, target, stretch).IsIdentity());
 }
 
 // A frame whose lower half is a low-contrast texture (a dark carpet: grey differences of a few

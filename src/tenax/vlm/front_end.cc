@@ -1737,8 +1737,7 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
     return r;
   }
   last_t_ = t;
-  stretch_ = ContrastStretchFor(mean, stddev, o_.stretch_below_stddev, o_.stretch_target_stddev,
-                                o_.stretch_fade_end_stddev);
+  stretch_ = ContrastStretchFor(mean, stddev, o_.stretch);
   feature_image_ = stretch_.Apply(input);
   return TrackUsable(input, t, ground_mask, r);
 }

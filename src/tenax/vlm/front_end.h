@@ -213,7 +213,7 @@ struct FrontEndOptions {
   // Frames darker / brighter than these means, or with less texture (grey-level standard
   // deviation), are marked lost at once: below 1 grey level of spread, +-2 sigma spans fewer than
   // four of the 8-bit image's levels. Of the others, those whose spread is below
-  // stretch_below_stddev (night, under-exposure) are stretched linearly to stretch_target_stddev
+  // stretch.below_stddev (night, under-exposure) are stretched linearly to stretch.target_stddev
   // for the ORB features — dim light keeps its structure at a low contrast — a stretch that fades
   // out above that knee (features.h: a spread crossing it must not change the contrast 4x) — and, with
   // klt_stretch, for KLT too: the previous frame goes through this frame's stretch as well, so
@@ -224,8 +224,7 @@ struct FrontEndOptions {
   // nearly all below 10, and KLT on the frames as they are followed almost nothing below a spread
   // of 3 (docs/BENCHMARKS.md, session 19).
   double min_mean = 3.0, max_mean = 252.0, min_stddev = 1.0;
-  double stretch_below_stddev = 10.0, stretch_target_stddev = 40.0;
-  double stretch_fade_end_stddev = 14.0;  // the stretch fades out between the knee and this
+  ContrastStretch stretch;
   bool klt_stretch = true;
   // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.

@@ -219,9 +219,7 @@ RelocalizationResult Relocalizer::Verify(const cv::Mat& gray, const std::vector<
     return out;
   };
   if (gray.empty() || gray.type() != CV_8UC1) return done("the query is not an 8-bit grayscale image");
-  const cv::Mat stretched =
-      StretchContrast(gray, o_.stretch_below_stddev, o_.stretch_target_stddev, o_.stretch_fade_end_stddev);
-  const Features f = DetectGridOrb(stretched, o_.features);
+  const Features f = DetectGridOrb(StretchContrast(gray, o_.stretch), o_.features);
   if (f.keypoints.size() < static_cast<size_t>(o_.constraints.min_inliers)) {
     return done(std::to_string(f.keypoints.size()) + " features in the query");
   }

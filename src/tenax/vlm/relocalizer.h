@@ -41,9 +41,7 @@ struct RelocalizerOptions {
   // inliers of 12 matches): a query may be a metre and 30° from the nearest keyframe, and the
   // second stage (matches by projection) must still find min_inliers.
   ConstraintOptions constraints;
-  double stretch_below_stddev = 10.0;  // dim queries: contrast stretched for ORB (features.h)
-  double stretch_target_stddev = 40.0;
-  double stretch_fade_end_stddev = 14.0;  // as the front-end's (FrontEndOptions)
+  ContrastStretch stretch;  // dim queries: contrast stretched for ORB, as the front-end's frames
   int covisible_keyframes = 5;  // whose points join each candidate's (its local map; 0: none)
   bool every_observation = true;  // a local-map point brings the descriptor of each keyframe that sees it
   // Perceptual aliasing (repeated texture, a symmetric room): when another candidate verifies a
