@@ -16,7 +16,7 @@ namespace tenax::app {
 void AddExploreCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string world = "default", segmenter = "cnn", lighting = "day", faults, out, config, mode = "pmc", record;
-    std::string local_map_search = "on", ground_prior = "on", floor_scale = "on";
+    std::string local_map_search = "on", ground_prior = "on", floor_scale = "on", ba_ground_lengths = "on";
     double seconds = 600.0;
     uint64_t seed = 0;
     int queries = 100, width = 0, height = 0, max_features = 0, triangulation_neighbours = -1;
@@ -50,6 +50,11 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       ->capture_default_str();
   cmd->add_option("--ground-motion-prior", a->ground_prior,
                   "VLM: the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/VLM.md, step 4)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("--ba-ground-lengths", a->ba_ground_lengths,
+                  "VLM: with the prior and the floor's scale, the local bundle adjustment ties each keyframe's rise "
+                  "and sideways slide to the one before it too, not only its tilt (docs/VLM.md, step 4)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--floor-scale", a->floor_scale,
@@ -91,6 +96,7 @@ void AddExploreCommand(CLI::App& app, Action* action) {
       o.slam.front_end.search_local_map = a->local_map_search == "on";
       o.slam.front_end.ground_motion.enabled = a->ground_prior == "on";
       o.slam.front_end.floor_scale = a->floor_scale == "on";
+      o.slam.front_end.ba_ground_lengths = a->ba_ground_lengths == "on";
       if (a->max_features > 0) o.slam.front_end.features.max_features = a->max_features;
       if (a->triangulation_neighbours >= 0) o.slam.front_end.triangulation_neighbours = a->triangulation_neighbours;
       ApplyFaultToleranceFlags(a->fault_tolerance, &o.slam.front_end, &o.slam.back_end);

@@ -16,7 +16,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
   struct Args {
     std::string dataset, camera, mode = "serial", out, vocabulary = "models/orb_vocabulary.tnxv";
     std::string submaps = "on", loops = "switchable", save_map, local_map_search = "on", ground_prior = "auto",
-                floor_scale = "auto", ground_masks = "dataset", ground_classes;
+                ba_ground_lengths = "on", floor_scale = "auto", ground_masks = "dataset", ground_classes;
     CompletenessFlags completeness;
     double camera_height = -1.0, false_loops = 0.0;
     std::optional<double> camera_forward, camera_pitch;
@@ -53,6 +53,11 @@ void AddSlamCommand(CLI::App& app, Action* action) {
                   "the ground robot's motion prior (no tilt, no rise, no sideways slide; docs/VLM.md, step 4): on, "
                   "off, or auto (on when the camera's height, forward offset and pitch are known)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("--ba-ground-lengths", a->ba_ground_lengths,
+                  "with the prior and the floor's scale, the local bundle adjustment ties each keyframe's rise and "
+                  "sideways slide to the one before it too, not only its tilt (docs/VLM.md, step 4)")
+      ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--floor-scale", a->floor_scale,
                   "the metric scale from the floor's image motion between keyframes (docs/VLM.md, step 9): on, off, "
@@ -186,6 +191,7 @@ void AddSlamCommand(CLI::App& app, Action* action) {
             "--camera-pitch, or a recording whose options.yaml gives them");
       }
       ApplyCameraMount(mount, a->ground_prior != "off", a->floor_scale != "off", &o.front_end);
+      o.front_end.ba_ground_lengths = a->ba_ground_lengths == "on";
       if (const std::string why = o.front_end.ground_motion.Check();
           o.front_end.ground_motion.enabled && !why.empty()) {
         return Fail("the camera's mount: " + why);

@@ -1139,11 +1139,12 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
     }
   }
   if (o_.ground_motion.enabled) {
-    // The ground robot's prior between each window keyframe and the one before it: its tilt only.
-    // Its rise and slide are lengths, which shrink with the map; where few keyframes hold the
+    // The ground robot's prior between each window keyframe and the one before it: its tilt, and
+    // once the floor's baselines hold the map's metres (ba_ground_lengths) its rise and slide.
+    // Before that they are lengths in units that shrink with the map: where few keyframes held the
     // window's scale they pulled a young map to nothing (docs/BENCHMARKS.md, session 16).
     pb.ground = o_.ground_motion;
-    pb.metric = false;
+    pb.metric = o_.ba_ground_lengths && metric_ && FloorScaleUsable();
     for (int k : window) {
       auto it = kfs.find(k);
       if (it == kfs.begin()) continue;

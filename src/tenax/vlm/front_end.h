@@ -176,8 +176,17 @@ struct FrontEndOptions {
   bool camera_mount_known = false;
   // The ground robot's motion prior (ground_motion_prior.h; off unless the camera's place on a
   // ground robot is known): each frame's motion-only refinement is tied to the previous frame's
-  // pose, and the local bundle adjustment ties each keyframe's tilt to the one before it.
+  // pose, and the local bundle adjustment ties each keyframe's tilt (and, below, its rise and
+  // slide) to the one before it.
   GroundMotionPrior ground_motion;
+  // With the prior and the floor's scale (floor_scale, a metric map), the local bundle adjustment
+  // also ties each keyframe's rise and slide to the one before it. Without them, a turn on the
+  // spot in front of a near wall was taken for a turn about the camera's own centre: the estimated
+  // sideways motion fell to nothing (the camera, 0.1 m ahead of the axle, moves 5 mm a frame at
+  // 44 deg/s), the turn came out 10 % too large, and the points triangulated meanwhile agreed with
+  // it (docs/BENCHMARKS.md, session 30: with floor_pair_min_s below, 15 walks' median ATE
+  // 0.62 -> 0.55 %, two_rooms seed 1 3.0 -> 1.9 %).
+  bool ba_ground_lengths = true;
   // The scale from the floor's image motion (floor_scale.h), when the camera's mount is known
   // (ground_motion's forward_m, height_m and pitch_deg give the floor's normal; camera_height_m and
   // the masks are needed too): each keyframe's floor is aligned with an earlier keyframe's, which
@@ -192,8 +201,11 @@ struct FrontEndOptions {
   // 6 / 10 / 15 frames apart at 15 fps measured 1 / 14 / 54 / 80 / 88 % of a corridor walk's
   // pairs, all within 0.3 % (p90), and 21 / 46 / 49 / 67 % (3 to 15 frames) in two_rooms. 0.6 s
   // with floor_scale_options.refine_pose improved the walks' medians but made replayed
-  // explorations worse, so both are off by default (docs/BENCHMARKS.md, session 18).
-  double floor_pair_min_s = 0.0;
+  // explorations worse (session 18). With ba_ground_lengths, whose lengths pull on the scale
+  // wherever few baselines hold it, 0.6 s alone mends the corridor's scale (15 walks: median
+  // scale error 0.022 -> 0.019) and leaves four fault replays as they were (docs/BENCHMARKS.md,
+  // session 30); refine_pose stays off.
+  double floor_pair_min_s = 0.6;
   // Once the map is metric, the local bundle adjustment holds each measured baseline with this
   // relative standard deviation (0: it does not).
   double floor_baseline_sigma = 0.05;

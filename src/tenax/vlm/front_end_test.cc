@@ -372,6 +372,63 @@ TEST(FrontEnd, TheGroundMotionPriorMakesTheEstimateMoveAsAGroundRobot) {
   EXPECT_LT(with.slide_mm, 0.75 * without.slide_mm) << with.slide_mm << " against " << without.slide_mm << " mm";
 }
 
+// A fast turn on the spot (44 deg/s) between two straight stretches, with the floor's scale and
+// the prior between frames. The camera, 0.1 m ahead of the axle, swings 5 mm sideways a frame;
+// taken for a turn about the camera's own centre, the turn comes out too large. Two things hold
+// the keyframes on the arc, and the options before session 30 had neither: the prior's rise and
+// slide in the local bundle adjustment (ba_ground_lengths), and floor baselines long enough to
+// measure the arc's chord (floor_pair_min_s 0.6: a predecessor 3 frames back is 1.5 cm away, too
+// close for the floor to give a length). With them: less sideways slide of the base, and less
+// heading lost through the turn.
+TEST(FrontEnd, ATurnOnTheSpotKeepsItsArc) {
+  struct Turn {
+    double slide_mm = 0.0, heading_error_deg = 0.0;  // slide: mean per frame over the turn
+    int lost = 0;
+  };
+  const SimCameraOptions camera = SimOptions().camera;
+  auto run = [&](bool before, Turn* out) {
+    auto source = ScriptedDrive({{0.25, 0.0, 3.0}, {0.0, 0.77, 4.0}, {0.25, 0.0, 1.0}}, 8.0);
+    ASSERT_TRUE(source);
+    FrontEndOptions fo;
+    fo.camera_height_m = camera.height_m;
+    fo.camera_mount_known = true;
+    fo.floor_scale = true;
+    fo.ground_motion.enabled = true;
+    fo.ground_motion.height_m = camera.height_m;
+    fo.ground_motion.forward_m = camera.forward_m;
+    fo.ground_motion.pitch_deg = camera.pitch_deg;
+    if (before) {
+      fo.ba_ground_lengths = false;
+      fo.floor_pair_min_s = 0.0;
+    }
+    FrontEnd fe(source->camera(), fo);
+    std::vector<SE3> est, truth;  // T_C_W of the turn's frames, once metric
+    TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
+      out->lost += r.state == TrackingState::kLost;
+      if (f.t < 3.1 || f.t > 6.9 || !r.T_W_C || !fe.metric() || r.segment != 0) return;
+      est.push_back(r.T_W_C->Inverse());
+      truth.push_back(f.T_W_C->Inverse());
+    });
+    ASSERT_GT(est.size(), 40u);
+    for (size_t i = 1; i < est.size(); ++i) {
+      out->slide_mm += std::abs(GroundMotionError(est[i - 1], est[i], fo.ground_motion.T_B_C())[3]) * 1000.0;
+    }
+    out->slide_mm /= static_cast<double>(est.size() - 1);
+    const Eigen::Quaterniond turn_est = est.back().rotation() * est.front().rotation().conjugate();
+    const Eigen::Quaterniond turn_true = truth.back().rotation() * truth.front().rotation().conjugate();
+    out->heading_error_deg = Eigen::AngleAxisd(turn_est * turn_true.conjugate()).angle() * 180.0 / M_PI;
+  };
+  Turn with, without;
+  run(false, &with);
+  run(true, &without);
+  EXPECT_EQ(with.lost, 0);
+  // Measured: 1.05 against 1.55 mm, 2.0 against 3.3 deg over the 176 deg turn (each alone: the
+  // lengths 1.0 mm, 1.9 deg; the pairs 0.97 mm, 2.3 deg).
+  EXPECT_LT(with.slide_mm, 0.75 * without.slide_mm) << with.slide_mm << " against " << without.slide_mm << " mm";
+  EXPECT_LT(with.heading_error_deg, 0.75 * without.heading_error_deg)
+      << with.heading_error_deg << " against " << without.heading_error_deg << " deg";
+}
+
 // Keyframe layers: forward, then back over the same stretch with the same heading. The way back
 // repeats views that are keyframes already, so layer 2 (with the shipped vocabulary) turns some
 // of the frames that layer 1 sent away, and fewer keyframes are made than without it.

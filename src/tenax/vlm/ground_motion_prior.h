@@ -14,7 +14,8 @@
 //
 // Translations are in the map's units, so rise and slide mean metres only once the map is metric
 // (ground_scale.h); before that only roll and pitch are used. The front-end uses all four between
-// consecutive frames and the tilt alone between keyframes (front_end.h). Written here because
+// consecutive frames, and between keyframes the tilt, with rise and slide too once the floor's
+// baselines hold the map's metres (front_end.h: ba_ground_lengths). Written here because
 // Ceres has no such factor, and no library that has one is packaged by Debian.
 
 #include <string>
