@@ -68,10 +68,12 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
   int largest_submap = -1;
   auto evaluate_largest = [&](double t) {
     const std::pair<std::vector<int>, std::vector<Sim3>>* largest = nullptr;
+    int keyframes = 0;
     for (const auto& [s, list] : by_submap) {
+      keyframes += static_cast<int>(list.first.size());
       if (!largest || list.first.size() > largest->first.size()) largest = &list, largest_submap = s;
     }
-    evaluator.Evaluate(t, largest->first, largest->second);
+    evaluator.Evaluate(t, largest->first, largest->second, keyframes);
   };
   const double t0 = map.keyframes[order.front()].t;
   for (size_t r = 0; r < order.size(); ++r) {

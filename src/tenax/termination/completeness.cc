@@ -12,6 +12,7 @@ bool CompletenessOptions::Check(std::string* why) const {
   if (evaluate_every < 1) return *why = "evaluate_every must be >= 1", false;
   if (!(min_turn_deg > 0.0)) return *why = "min_turn_deg must be > 0", false;
   if (!(min_stable_s >= 0.0)) return *why = "min_stable_s must be >= 0", false;
+  if (!(min_graded_share >= 0.0 && min_graded_share <= 1.0)) return *why = "min_graded_share must be in [0, 1]", false;
   return true;
 }
 
@@ -20,6 +21,7 @@ void ReadCompletenessOptions(YamlFields& f, CompletenessOptions* o) {
   f.Get("evaluate_every", &o->evaluate_every);
   f.Get("min_turn_deg", &o->min_turn_deg);
   f.Get("min_stable_s", &o->min_stable_s);
+  f.Get("min_graded_share", &o->min_graded_share);
   YamlFields& density = f.Child("density");
   density.Get("edges_per_window", &o->density.edges_per_window);
   density.Get("dense_keyframes", &o->density.dense_keyframes);
@@ -71,7 +73,7 @@ void CompletenessEvaluator::AddKeyframe(double t, int new_edges) {
 bool CompletenessEvaluator::ShouldEvaluate() const { return !complete_ && since_evaluation_ >= o_.evaluate_every; }
 
 const DistributionResult& CompletenessEvaluator::Evaluate(double t, const std::vector<int>& ids,
-                                                          const std::vector<Sim3>& S_M_C) {
+                                                          const std::vector<Sim3>& S_M_C, int map_keyframes) {
   since_evaluation_ = 0;
   const FloorFrame floor = EstimateFloorFrame(S_M_C, o_.min_turn_deg);
   last_keyframes_ = ProjectToFloor(ids, S_M_C, floor);
@@ -88,8 +90,10 @@ const DistributionResult& CompletenessEvaluator::Evaluate(double t, const std::v
   const int cells = static_cast<int>(last_.cells.size()) - last_.cells_empty;
   if (cells > most_cells_) most_cells_ = cells, grew_at_ = t;
   s.stable_s = t - grew_at_;
+  if (map_keyframes > 0) s.graded_share = std::min(1.0, static_cast<double>(ids.size()) / map_keyframes);
   samples_.push_back(s);
-  if (!complete_ && s.coarse && s.fine && s.keyframes >= o_.min_keyframes && s.stable_s >= o_.min_stable_s) {
+  if (!complete_ && s.coarse && s.fine && s.keyframes >= o_.min_keyframes && s.stable_s >= o_.min_stable_s &&
+      s.graded_share >= o_.min_graded_share) {
     complete_ = true;
     complete_at_ = t;
   }
@@ -116,6 +120,8 @@ nlohmann::json CompletenessEvaluator::Metrics() const {
   m["completeness_D_dense"] = o_.density.dense_windows;
   m["completeness_min_stable_s"] = o_.min_stable_s;
   m["completeness_stable_s"] = samples_.empty() ? 0.0 : samples_.back().stable_s;
+  m["completeness_min_graded_share"] = o_.min_graded_share;
+  m["completeness_graded_share"] = samples_.empty() ? 1.0 : samples_.back().graded_share;
   return m;
 }
 

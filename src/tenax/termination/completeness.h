@@ -9,8 +9,8 @@
 //
 // The fine test is evaluated every `evaluate_every` keyframes from the start (so that n_grid can
 // be followed before and after the coarse test holds, as in Fig. 17), but it can only end the
-// exploration once the coarse test holds, the map has `min_keyframes` keyframes and its grid has
-// not grown for `min_stable_s`. The keyframes
+// exploration once the coarse test holds, the map has `min_keyframes` keyframes, its grid has
+// not grown for `min_stable_s`, and it holds `min_graded_share` of all the keyframes. The keyframes
 // given to Evaluate are one map's (one frame); a caller with several submaps passes its largest.
 
 #include <string>
@@ -37,10 +37,17 @@ struct CompletenessOptions {
   // Eq. 4 grades the space explored so far, so a small map seen from all sides passes it while
   // the robot has most of the room still ahead (docs/TERMINATION.md). 0: off (the paper).
   double min_stable_s = 60.0;
+  // Beyond the paper: the graded map (a caller with several submaps grades its largest) must hold
+  // at least this share of all the map's keyframes. A map in pieces is not one map seen from all
+  // sides; while the robot maps another submap, the largest does not grow and its grid passes the
+  // stability guard by standing still (a gen7 exploration stopped at 333 s on 11 cells of its
+  // largest of 3 submaps; docs/TERMINATION.md). 0: off.
+  double min_graded_share = 0.9;
   bool Check(std::string* why) const;
 };
 
 // Reads a `completeness:` YAML section: min_keyframes, evaluate_every, min_turn_deg, min_stable_s,
+// min_graded_share,
 // density: {edges_per_window, dense_keyframes, dense_windows}, distribution: {cell_size,
 // cell_margin, interval_deg, statistic (linear|circular), samples (directions|keyframes), min_cell_keyframes,
 // min_cells, max_score, rule (lower_side|two_sided), band_sigmas, min_n_grid, min_cell_score}.
@@ -56,6 +63,7 @@ struct CompletenessSample {
   int cells_scored = 0, cells_out_of_band = 0;
   bool fine = false;  // the distribution test held
   double stable_s = 0.0;  // since a grid cell last gained its first keyframe
+  double graded_share = 1.0;  // the graded map's keyframes over all the map's
 };
 
 class CompletenessEvaluator {
@@ -67,8 +75,10 @@ class CompletenessEvaluator {
   // True every evaluate_every keyframes (and never once complete).
   bool ShouldEvaluate() const;
   // The fine test on a map's keyframes (ids and camera → map poses, same order); records a
-  // sample and decides completeness. Returns the grid.
-  const DistributionResult& Evaluate(double t, const std::vector<int>& ids, const std::vector<Sim3>& S_M_C);
+  // sample and decides completeness. `map_keyframes`: all the map's keyframes, in every submap
+  // (-1: the graded ones are all). Returns the grid.
+  const DistributionResult& Evaluate(double t, const std::vector<int>& ids, const std::vector<Sim3>& S_M_C,
+                                     int map_keyframes = -1);
 
   bool complete() const { return complete_; }
   double complete_at() const { return complete_at_; }

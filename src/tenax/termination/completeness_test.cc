@@ -102,15 +102,45 @@ TEST(Completeness, AMapStillGrowingIsNotCompleteYet) {
   EXPECT_LE(run.evaluator.complete_at(), last_growth + run.evaluator.options().min_stable_s + 10.0);
 }
 
+// The same complete room, graded as the largest of two submaps: while another submap holds more
+// than a tenth of the map's keyframes (min_graded_share 0.9), the map is not one piece and not
+// complete, however long its largest part stands still; once that share is reached, it is.
+TEST(Completeness, AMapInPiecesIsNotComplete) {
+  Exploration run;
+  run.FirstPass();
+  for (int ix = 0; ix < 3; ++ix)
+    for (int iy = 0; iy < 3; ++iy) run.TurnInCell(ix, iy);
+  Exploration graded;  // the same keyframes, graded with another submap of 40 beside them
+  const int in_pieces = static_cast<int>(run.ids.size()) + 40;
+  for (size_t k = 0; k < run.ids.size(); ++k) {
+    graded.evaluator.AddKeyframe(static_cast<double>(k + 1), k < 45 ? 9 : 25);
+  }
+  for (int k = 0; k < 20; ++k) graded.evaluator.Evaluate(run.t + 10.0 * k, run.ids, run.poses, in_pieces);
+  EXPECT_TRUE(graded.evaluator.last_grid().satisfied) << graded.evaluator.last_grid().reason;
+  EXPECT_FALSE(graded.evaluator.complete());
+  EXPECT_NEAR(graded.evaluator.samples().back().graded_share, run.ids.size() / static_cast<double>(in_pieces), 1e-12);
+  EXPECT_LT(graded.evaluator.Metrics()["completeness_graded_share"].get<double>(), 0.9);
+  // A submap of a tenth of the keyframes or less beside it does not hold it back.
+  const int nearly_one = static_cast<int>(run.ids.size() + run.ids.size() / 10 - 1);  // share 0.92
+  graded.evaluator.Evaluate(run.t + 300.0, run.ids, run.poses, nearly_one);
+  EXPECT_TRUE(graded.evaluator.complete());
+}
+
 TEST(Completeness, OptionsAreReadFromYaml) {
   const YAML::Node node = YAML::Load(
-      "min_stable_s: 30\ndensity: {dense_keyframes: 10}\n"
+      "min_stable_s: 30\nmin_graded_share: 0.75\ndensity: {dense_keyframes: 10}\n"
       "distribution: {cell_size: 1.5, statistic: circular, samples: keyframes, rule: two_sided, band_sigmas: 1}\n");
   YamlFields f(node, "explore.yaml");
   CompletenessOptions o;
   ReadCompletenessOptions(f, &o);
   ASSERT_TRUE(f.Finish()) << f.Finish().error().message;
   EXPECT_DOUBLE_EQ(o.min_stable_s, 30.0);
+  EXPECT_DOUBLE_EQ(o.min_graded_share, 0.75);
+  std::string why;
+  EXPECT_TRUE(o.Check(&why)) << why;
+  o.min_graded_share = 1.5;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("min_graded_share"), std::string::npos) << why;
   EXPECT_EQ(o.density.dense_keyframes, 10);
   EXPECT_DOUBLE_EQ(o.distribution.cell_size, 1.5);
   EXPECT_EQ(o.distribution.statistic, HeadingStatistic::kCircular);
