@@ -64,23 +64,15 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
   }
 
   CompletenessEvaluator evaluator(o.completeness);
-  std::map<int, std::pair<std::vector<int>, std::vector<Sim3>>> by_submap;
+  std::map<int, CompletenessEvaluator::SubmapKeyframes> by_submap;
   int largest_submap = -1;
-  auto evaluate_largest = [&](double t) {
-    const std::pair<std::vector<int>, std::vector<Sim3>>* largest = nullptr;
-    int keyframes = 0;
-    for (const auto& [s, list] : by_submap) {
-      keyframes += static_cast<int>(list.first.size());
-      if (!largest || list.first.size() > largest->first.size()) largest = &list, largest_submap = s;
-    }
-    evaluator.Evaluate(t, largest->first, largest->second, keyframes);
-  };
+  auto evaluate_largest = [&](double t) { evaluator.EvaluateLargest(t, by_submap, &largest_submap); };
   const double t0 = map.keyframes[order.front()].t;
   for (size_t r = 0; r < order.size(); ++r) {
     const VisualMapKeyframe& kf = map.keyframes[order[r]];
     auto& list = by_submap[kf.submap];
-    list.first.push_back(kf.id);
-    list.second.push_back(kf.S_M_K);
+    list.ids.push_back(kf.id);
+    list.S_M_C.push_back(kf.S_M_K);
     evaluator.AddKeyframe(kf.t, covisible[r] + loops[r]);
     if (evaluator.ShouldEvaluate()) evaluate_largest(kf.t);
   }
@@ -110,7 +102,7 @@ Result<nlohmann::json> GradeMap(const VisualMap& map, const MapGradingOptions& o
     auto S_W_M = AlignUmeyama(estimated, truth, /*with_scale=*/true);
     if (!S_W_M)
       return Error{"the graded submap cannot be placed in the world by its true poses: " + S_W_M.error().message};
-    const FloorFrame floor = EstimateFloorFrame(by_submap.at(largest_submap).second, o.completeness.min_turn_deg);
+    const FloorFrame floor = EstimateFloorFrame(by_submap.at(largest_submap).S_M_C, o.completeness.min_turn_deg);
     const RelocalizationByCell counts = CountByCell(final_grid, floor, *S_W_M, *queries);
     m["reloc_by_cell"] = RelocalizationByCellJson(counts);
     m["reloc_by_cell"]["relocalization"] = o.relocalization.string();

@@ -306,29 +306,22 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   int verified_loops = 0;  // real ones, handed to the back-end so far
   std::vector<double> merge_times, loop_times, lost_times;
   CompletenessEvaluator completeness(o.completeness);
-  // The fine test grades the largest submap's keyframes as the back-end holds them now (and
-  // knows how many the others hold: min_graded_share).
+  // The fine test grades the largest submap's keyframes as the back-end holds them now.
   auto evaluate_completeness = [&](double t) {
     // On the graph with every keyframe handed over so far (a function of the input, so the run
     // stays deterministic); paced by the wall clock, on whatever the back-end has done.
     if (!hooks.realtime) be.WaitIdle();
-    std::map<int, std::vector<std::pair<int, Sim3>>> by_submap;
-    const std::map<int, BackEndKeyframeState> keyframes = be.keyframes();
-    for (const auto& [id, kf] : keyframes) by_submap[kf.submap].emplace_back(id, kf.S_M_K);
-    const std::vector<std::pair<int, Sim3>>* largest = nullptr;
-    for (const auto& [s, list] : by_submap) {
-      if (!largest || list.size() > largest->size()) largest = &list;
-    }
-    std::vector<int> ids;
-    std::vector<Sim3> poses;
-    if (largest) {
-      for (const auto& [id, S] : *largest) ids.push_back(id), poses.push_back(S);
+    std::map<int, CompletenessEvaluator::SubmapKeyframes> by_submap;
+    for (const auto& [id, kf] : be.keyframes()) {
+      CompletenessEvaluator::SubmapKeyframes& submap = by_submap[kf.submap];
+      submap.ids.push_back(id);
+      submap.S_M_C.push_back(kf.S_M_K);
     }
     const bool was_complete = completeness.complete();
-    const DistributionResult& g = completeness.Evaluate(t, ids, poses, static_cast<int>(keyframes.size()));
+    const DistributionResult& g = completeness.EvaluateLargest(t, by_submap);
     if (!was_complete && completeness.complete()) {
       events.Write(t, "completeness_reached",
-                   {{"keyframes", static_cast<int>(ids.size())},
+                   {{"keyframes", completeness.samples().back().keyframes},
                     {"n_grid", g.n_grid},
                     {"sigma_grid", g.sigma_grid},
                     {"cells", g.cells_scored},

@@ -100,6 +100,20 @@ const DistributionResult& CompletenessEvaluator::Evaluate(double t, const std::v
   return last_;
 }
 
+const DistributionResult& CompletenessEvaluator::EvaluateLargest(double t,
+                                                                 const std::map<int, SubmapKeyframes>& submaps,
+                                                                 int* graded) {
+  static const SubmapKeyframes kNone;
+  const SubmapKeyframes* largest = &kNone;
+  int largest_id = -1, keyframes = 0;
+  for (const auto& [id, submap] : submaps) {
+    keyframes += static_cast<int>(submap.ids.size());
+    if (largest_id < 0 || submap.ids.size() > largest->ids.size()) largest = &submap, largest_id = id;
+  }
+  if (graded) *graded = largest_id;
+  return Evaluate(t, largest->ids, largest->S_M_C, keyframes);
+}
+
 nlohmann::json CompletenessEvaluator::Metrics() const {
   nlohmann::json m;
   m["completeness_complete"] = complete_;

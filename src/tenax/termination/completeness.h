@@ -11,8 +11,9 @@
 // be followed before and after the coarse test holds, as in Fig. 17), but it can only end the
 // exploration once the coarse test holds, the map has `min_keyframes` keyframes, its grid has
 // not grown for `min_stable_s`, and it holds `min_graded_share` of all the keyframes. The keyframes
-// given to Evaluate are one map's (one frame); a caller with several submaps passes its largest.
+// given to Evaluate are one map's (one frame); EvaluateLargest grades the largest of several.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,7 @@ struct CompletenessOptions {
   // Eq. 4 grades the space explored so far, so a small map seen from all sides passes it while
   // the robot has most of the room still ahead (docs/TERMINATION.md). 0: off (the paper).
   double min_stable_s = 60.0;
-  // Beyond the paper: the graded map (a caller with several submaps grades its largest) must hold
+  // Beyond the paper: the graded map (EvaluateLargest grades the largest of several submaps) must hold
   // at least this share of all the map's keyframes. A map in pieces is not one map seen from all
   // sides; while the robot maps another submap, the largest does not grow and its grid passes the
   // stability guard by standing still (a gen7 exploration stopped at 333 s on 11 cells of its
@@ -79,6 +80,15 @@ class CompletenessEvaluator {
   // (-1: the graded ones are all). Returns the grid.
   const DistributionResult& Evaluate(double t, const std::vector<int>& ids, const std::vector<Sim3>& S_M_C,
                                      int map_keyframes = -1);
+  // The same on a map of several submaps: grades the largest (ties: the lowest id), counting every
+  // submap's keyframes for min_graded_share; *graded, when given, is the graded submap's id (-1:
+  // no submap).
+  struct SubmapKeyframes {
+    std::vector<int> ids;
+    std::vector<Sim3> S_M_C;  // same order
+  };
+  const DistributionResult& EvaluateLargest(double t, const std::map<int, SubmapKeyframes>& submaps,
+                                            int* graded = nullptr);
 
   bool complete() const { return complete_; }
   double complete_at() const { return complete_at_; }
