@@ -38,6 +38,12 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "live merge rules)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  cmd->add_option("--merge-blind-gap-speed", f->blind_gap_speed_factor,
+                  "across a blind loss (a blackout: the camera saw nothing usable until tracking failed) a merge "
+                  "may put the robot at most this many times its fastest speed seen x the gap's duration (plus half "
+                  "a scene depth) from where it was; a merge that jumps farther is rejected (0: no such test)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* front_end, BackEndOptions* back_end) {
@@ -47,6 +53,7 @@ void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* fro
   front_end->floor_points_at_keyframes = f.floor_points == "on";
   back_end->min_submap_keyframes = f.min_submap_keyframes;
   back_end->leftover_merge_search = f.leftover_merges == "on";
+  back_end->blind_gap_speed_factor = f.blind_gap_speed_factor;
 }
 
 }  // namespace tenax::app

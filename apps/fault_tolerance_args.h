@@ -18,6 +18,7 @@ struct FaultToleranceFlags {
   std::string floor_init = FrontEndOptions{}.floor_initialisation ? "on" : "off";
   std::string floor_points = FrontEndOptions{}.floor_points_at_keyframes ? "on" : "off";
   std::string leftover_merges = BackEndOptions{}.leftover_merge_search ? "on" : "off";
+  double blind_gap_speed_factor = BackEndOptions{}.blind_gap_speed_factor;
 };
 
 void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* flags);

@@ -766,6 +766,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["merge_disagreements"] = bs.merge_disagreements;
   m["merges_waiting_off_plane"] = bs.merges_waiting_off_plane;
   m["merges_held_by_rival"] = bs.merges_held_by_rival;
+  m["merges_rejected_blind_jump"] = bs.merges_rejected_blind_jump;
   m["merges_held_unconfirmed"] = bs.merges_held_unconfirmed;
   m["pose_graph_optimisations"] = bs.optimisations;
   m["pose_graph_ms_mean"] = bs.optimisations > 0 ? bs.optimise_ms_total / bs.optimisations : 0.0;

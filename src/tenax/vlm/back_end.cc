@@ -211,6 +211,9 @@ void BackEnd::Process(const BackEndKeyframe& k) {
     v.S_K_M = chained ? S_K_prev * vertices_.at(k.previous).S_K_M : Sim3(k.T_C_W);
   }
   vertices_[k.id] = v;
+  auto [span, first_of_segment] = segment_keyframes_.emplace(k.segment, std::make_pair(k.id, k.id));
+  if (!first_of_segment) span->second.second = k.id;
+  if (k.blind_after_segment >= 0) blind_after_[k.segment] = k.blind_after_segment;
   features_[k.id] = {k.keypoints, k.descriptors, k.point_of_feature};
   for (const auto& [id, p_C] : k.points) {
     if (!points_.count(id)) points_[id] = {k.id, p_C, -1};
@@ -321,11 +324,66 @@ void BackEnd::AddLoop(const BackEndKeyframe& k, const Constraint& c) {
           {"reason", "rescales one metric submap to the other"}});
     return;
   }
+  if (auto jump = BlindGapJump(root, other, S_root_other)) {
+    ++stats_.merges_rejected_blind_jump;
+    (*jump)["from"] = c.from;
+    (*jump)["to"] = c.to;
+    (*jump)["reason"] = "jumps across a blind gap";
+    Emit(k.t, "merge_rejected", std::move(*jump));
+    return;
+  }
   auto& list = pending_[{root, other}];
   const auto [local_inliers, local_off_plane] = LocalMapSupport(k, c);
   list.push_back(
       {S_root_other, {loop}, std::max(OffPlanePoints(loop), local_off_plane), local_inliers, local_off_plane});
   touched_.insert({root, other});  // decided once this keyframe's loops are all in (Process)
+}
+
+std::optional<nlohmann::json> BackEnd::BlindGapJump(int root, int other, const Sim3& S_root_other) const {
+  if (o_.blind_gap_speed_factor <= 0.0) return std::nullopt;
+  for (const auto& [segment, lost] : blind_after_) {
+    const auto after = segment_keyframes_.find(segment), before = segment_keyframes_.find(lost);
+    if (after == segment_keyframes_.end() || before == segment_keyframes_.end()) continue;
+    const auto first = vertices_.find(after->second.first), last = vertices_.find(before->second.second);
+    if (first == vertices_.end() || last == vertices_.end()) continue;  // discarded
+    const int first_side = Find(first->second.submap), last_side = Find(last->second.submap);
+    if (std::minmax(first_side, last_side) != std::minmax(root, other) || first_side == last_side) continue;
+    // Both camera centres in the root's frame and units.
+    const auto centre = [&](const Vertex& v, int side) -> Eigen::Vector3d {
+      const Eigen::Vector3d c_M = v.S_K_M.Inverse().translation();
+      return side == root ? c_M : S_root_other * c_M;
+    };
+    const double to_root = last_side == root ? 1.0 : S_root_other.scale();  // the lost side's units
+    const double jump = (centre(first->second, first_side) - centre(last->second, last_side)).norm();
+    const double gap_s = first->second.t - last->second.t;
+    const double speed = FastestSpeed(last_side) * to_root;
+    const double bound =
+        o_.blind_gap_speed_factor * speed * gap_s + o_.blind_gap_slack_depths * last->second.median_depth * to_root;
+    if (jump <= bound) continue;
+    return nlohmann::json{{"jump", jump},   {"gap_s", gap_s},       {"fastest_speed", speed},
+                          {"bound", bound}, {"lost_segment", lost}, {"segment", segment}};
+  }
+  return std::nullopt;
+}
+
+double BackEnd::FastestSpeed(int submap) const {
+  // Each segment's keyframes in time order (ids grow with time); a span of at least a second keeps
+  // a pose's noise from posing as speed.
+  std::map<int, std::vector<std::pair<double, Eigen::Vector3d>>> by_segment;
+  for (const auto& [id, v] : vertices_) {
+    if (Find(v.submap) == submap) by_segment[v.segment].emplace_back(v.t, v.S_K_M.Inverse().translation());
+  }
+  double fastest = 0.0;
+  for (const auto& [segment, path] : by_segment) {
+    size_t j = 0;
+    for (size_t i = 0; i < path.size(); ++i) {
+      j = std::max(j, i);
+      while (j < path.size() && path[j].first - path[i].first < 1.0) ++j;
+      if (j == path.size()) break;
+      fastest = std::max(fastest, (path[j].second - path[i].second).norm() / (path[j].first - path[i].first));
+    }
+  }
+  return fastest;
 }
 
 bool BackEnd::Agree(const Sim3& a, const Sim3& b, double tolerance) const {

@@ -144,6 +144,19 @@ struct BackEndOptions {
   // At the end of a run, every submap but the largest looks once more for a place another
   // submap saw (leftover_merges.h: the runners call MergeLeftoverSubmaps when this is set).
   bool leftover_merge_search = true;
+  // Across a blind loss (BackEndKeyframe::blind_after_segment) the robot moves as it drives: a
+  // merge candidate whose alignment puts the lost segment's last keyframe and the next segment's
+  // first farther apart than blind_gap_speed_factor x the fastest the lost segment's submap saw
+  // the robot move (over spans of a second) x the time between them, plus blind_gap_slack_depths
+  // x the last keyframe's median scene depth (the loop's own error), is rejected. Twin rooms give
+  // agreeing verified loops that pass every visual test: in a generated world's fault run, 12
+  // loops merged the submap begun after a 1-s blackout into its twin room, 2.9 m from where the
+  // robot was a second before (the truth: 0.15 m); over ordinary losses the merged trajectory's
+  // jump stayed within 0.3 m of the true one. Only blind losses are bounded: a loss in frames
+  // the camera saw may be a kidnap (carried elsewhere), whose right merge jumps as far as it was
+  // carried. A kidnap in the dark is refused its merge. 0: no test.
+  double blind_gap_speed_factor = 1.5;
+  double blind_gap_slack_depths = 0.5;
   bool asynchronous = true;       // false: work inline in AddKeyframe (tests)
 };
 
@@ -157,6 +170,10 @@ struct BackEndKeyframe {
   SE3 T_Cprev_W;              // its pose now (after the bundle adjustment that moved both)
   double median_depth = 1.0;  // of the keyframe's map points, in the segment's units
   bool metric = false;        // the segment's map is in metres (known camera height)
+  // The segment began after a blind loss of this segment (-1: not so): tracking was fine until the
+  // camera saw nothing usable (a blackout, the lights out), and the first usable frame after it
+  // was lost. The robot drove on meanwhile but did not jump (BackEndOptions::blind_gap_speed_factor).
+  int blind_after_segment = -1;
   // The map points the keyframe observes: id and position in this camera's frame.
   std::vector<std::pair<int, Eigen::Vector3d>> points;
   std::vector<Constraint> constraints;  // sequential (to previous) and loop constraints
@@ -194,6 +211,7 @@ struct BackEndStats {
   // candidate): a rival group of alignments had merge_rival_ratio × the leader's support, or the
   // leader gained fewer than merge_hold_confirmations supporting keyframes during its hold.
   int merges_held_by_rival = 0, merges_held_unconfirmed = 0;
+  int merges_rejected_blind_jump = 0;  // candidates rejected by the blind-gap test
   int optimisations = 0;
   double optimise_ms_total = 0.0, optimise_ms_max = 0.0;
   int max_queue = 0;  // the most keyframes ever waiting for the back-end's thread
@@ -319,6 +337,11 @@ class BackEnd {
   // inliers (-1 when not tried) and how many of them lie off their dominant plane.
   std::pair<int, int> LocalMapSupport(const BackEndKeyframe& k, const Constraint& c) const;
   void Optimise(int submap, int gauge, double t);
+  // The blind-gap test (blind_gap_speed_factor) for an alignment of `other` into `root`: why it
+  // fails, or nothing.
+  std::optional<nlohmann::json> BlindGapJump(int root, int other, const Sim3& S_root_other) const;
+  // The fastest the submap's keyframes moved over spans of at least a second, in its units per second.
+  double FastestSpeed(int submap) const;
   // A new segment begins: the segment before it, when its submap is too small to keep
   // (min_submap_keyframes), is removed with its keyframes, edges, points and pending merges.
   void DiscardIfYoung(int segment, double t);
@@ -337,6 +360,9 @@ class BackEnd {
   std::map<int, int> waiting_;         // submaps with loops not optimised yet -> their newest keyframe
   std::vector<int> parent_;  // union-find over submaps
   std::map<int, int> submap_of_segment_;
+  std::map<int, std::pair<int, int>> segment_keyframes_;  // segment -> its first and last keyframe
+  // segment begun after a blind loss -> the lost segment
+  std::map<int, int> blind_after_;
   std::map<std::pair<int, int>, std::vector<PendingMerge>> pending_;  // (older, newer) submap
   std::map<std::pair<int, int>, MergeHold> holds_;
   std::set<std::pair<int, int>> touched_;  // pairs the keyframe being processed brought candidates to

@@ -304,6 +304,7 @@ struct MergeOutcome {
   double frame_change_error_deg = -1.0;  // the merge's S_into_from against the truth's
   double rmse = 0.0;
   size_t submaps = 0;
+  int blind_jump_rejections = 0;
 };
 
 MergeOutcome RunMerge(const Scenario& s, const BackEndOptions& options) {
@@ -324,6 +325,7 @@ MergeOutcome RunMerge(const Scenario& s, const BackEndOptions& options) {
   }
   r.submaps = be.submaps().size();
   r.rmse = AlignedRmseOf(be.keyframes(), s.truth);
+  r.blind_jump_rejections = be.stats().merges_rejected_blind_jump;
   return r;
 }
 
@@ -367,6 +369,33 @@ TEST(BackEnd, AHeldMergeThatNothingConfirmsWaits) {
   EXPECT_GT(confirmed.merged_at, 60.0);           // after the right loops began
   EXPECT_GE(confirmed.frame_change_error_deg, 0.0);
   EXPECT_LT(confirmed.frame_change_error_deg, 10.0);
+}
+
+// Twin places: aliased loops from keyframes 45-52 that agree and pass every test, then none until
+// the right ones from 60 on. The second segment began at keyframe 30 after a loss. Where frames
+// were seen in the loss (it may be a kidnap) the wrong alignment merges; after a blind loss (a
+// blackout) it would put keyframe 30 2.3 m from keyframe 29, a second before it, where the robot
+// drives at most 0.47 m/s: each of its loops is rejected, and the right one merges.
+TEST(BackEnd, AMergeThatJumpsAcrossABlindLossIsRejected) {
+  Scenario s = MakeScenario(60, 0.004, 0, 1);
+  AddAliasedLoops(45, 52, &s);
+  AddLoopPoints(true, &s);
+  BackEndOptions o;
+  o.blind_gap_slack_depths = 0.2;  // 0.6 m at the scenario's 3-m depth: a bound of 1.3 m
+  const MergeOutcome seen = RunMerge(s, o);
+  EXPECT_EQ(seen.merged_at, 57.0);
+  EXPECT_GT(seen.frame_change_error_deg, 25.0);
+  EXPECT_EQ(seen.blind_jump_rejections, 0);
+  for (size_t k = 30; k < s.inputs.size(); ++k) s.inputs[k].blind_after_segment = 0;
+  const MergeOutcome blind = RunMerge(s, o);
+  EXPECT_EQ(blind.blind_jump_rejections, 8 * 1);  // one aliased loop from each of 45..52
+  EXPECT_EQ(blind.submaps, 1u);
+  EXPECT_GT(blind.merged_at, 60.0);
+  EXPECT_GE(blind.frame_change_error_deg, 0.0);
+  EXPECT_LT(blind.frame_change_error_deg, 10.0);
+  EXPECT_LT(blind.rmse, 0.1);
+  o.blind_gap_speed_factor = 0.0;  // no test
+  EXPECT_EQ(RunMerge(s, o).merged_at, 57.0);
 }
 
 // A submap that no live loop reached (the run's loops come too late: loops_from beyond the run)

@@ -159,8 +159,14 @@ void FrontEnd::GiveUpLostMap() {
   if (!recently_lost_) return;
   recently_lost_ = false;
   ClearMap();
-  ++segment_;
+  NextSegment();
   ++stats_.lost_maps_given_up;
+}
+
+void FrontEnd::NextSegment() {
+  ++segment_;
+  if (blind_lost_segment_ >= 0) blind_after_[segment_] = blind_lost_segment_;
+  blind_lost_segment_ = -1;
 }
 
 bool FrontEnd::FloorScaleUsable() const { return o_.floor_scale && o_.camera_height_m > 0; }
@@ -1328,6 +1334,8 @@ void FrontEnd::HandOver(bool all) {
     b.t = kf.t;
     b.T_C_W = kf.T_C_W;
     b.metric = metric_;
+    if (const auto blind = blind_after_.find(b.segment); blind != blind_after_.end())
+      b.blind_after_segment = blind->second;
     if (const Keyframe* prev = previous >= 0 ? map_.keyframe(previous) : nullptr) {
       b.previous = previous;
       b.T_Cprev_W = prev->T_C_W;
@@ -1519,6 +1527,7 @@ bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
   if (!ResumeFromBestMatch(f, candidates, o_.reacquire_min_inliers, r, &matched, &why)) return false;
   ++stats_.lost_map_reacquisitions;
   recently_lost_ = false;
+  blind_lost_segment_ = -1;
   initialized_ = true;
   have_reference_ = false;
   init_frames_.clear();
@@ -1730,6 +1739,7 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
   if (auto bad = CheckFrame(gray, t, &mean, &stddev)) {
     // A bad frame is skipped: the tracks wait for the next good one.
     ++stats_.bad_frames;
+    if (initialized_ && !lost_) blind_since_pose_ = true;
     r.state = TrackingState::kLost;
     r.unusable = true;
     r.reason = "bad frame: " + *bad;
@@ -1787,10 +1797,13 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     r.reason = posed ? std::to_string(inliers) + " inliers" : why;
     if (o_.reacquire_keyframes > 0 && Reacquire(&r)) {
       t_last_pose_ = t;
+      blind_since_pose_ = false;
       ++frame_index_;
       return r;
     }
     ++stats_.losses;
+    blind_lost_segment_ = blind_since_pose_ ? segment_ : -1;
+    blind_since_pose_ = false;
     if (o_.relocalize_only) {
       // One map: keep it and look for this place in it from the next frame on.
       CollectMappingJob(false, &r.times);
@@ -1804,7 +1817,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
       t_lost_ = t;
       ClearTracking();
     } else {
-      ++segment_;
+      NextSegment();
       Reset();
     }
     ++frame_index_;
@@ -1814,6 +1827,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   have_velocity_ = true;
   T_C_W_last_ = T;
   t_last_pose_ = t;
+  blind_since_pose_ = false;
   r.state = inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
   if (r.state == TrackingState::kWeak) r.reason = std::to_string(inliers) + " inliers (< " + std::to_string(o_.ok_inliers) + ")";
 

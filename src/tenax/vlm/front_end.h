@@ -505,6 +505,8 @@ class FrontEnd {
   // recently_lost_: the lost map is handed over and cleared, and the segment advances, leaving
   // the initialisation in progress as it is.
   void GiveUpLostMap();
+  // The segment advances after a loss (noting the lost segment when the loss was blind).
+  void NextSegment();
   // The frame's features matched by descriptor to each candidate keyframe, each verified as a
   // loop constraint is; the best with at least min_inliers sets the pose and the tracks (its
   // inliers that are map points), and tracking resumes from it.
@@ -548,6 +550,13 @@ class FrontEnd {
   // its segment) while the next one initialises, from t_lost_.
   bool recently_lost_ = false;
   double t_lost_ = 0.0;
+  // The camera was blind (bad frames only) since the last pose: a loss now is a blind one, and the
+  // lost segment (blind_lost_segment_) is where the next segment's map begins, give or take what
+  // the robot drove meanwhile. blind_after_: each segment begun after a blind loss -> that lost
+  // segment (handed to the back-end with its keyframes: BackEndKeyframe::blind_after_segment).
+  bool blind_since_pose_ = false;
+  int blind_lost_segment_ = -1;
+  std::map<int, int> blind_after_;
   // Initialisation reference.
   bool have_reference_ = false;
   double ref_t_ = 0.0;

@@ -585,6 +585,48 @@ TEST(FrontEnd, AfterTheRunAKeyframeFindsItsPlaceInAnotherMap) {
   EXPECT_EQ(without_candidates, 0);
 }
 
+// The drive with 3 s of black frames from 5 s on (a blackout; through 1 s it tracks on), or with
+// the glitch above (frames seen, which could be a kidnap), each a loss and a new map at once: the
+// new map's keyframes tell the back-end that it began after a blind loss of segment 0 only after
+// the blackout (BackEndKeyframe::blind_after_segment), so that no merge may make the robot jump
+// there.
+TEST(FrontEnd, AMapBegunAfterABlackoutSaysItsLossWasBlind) {
+  FrontEndOptions fo;
+  fo.reacquire_keyframes = 0;  // every failure a loss ...
+  fo.reacquire_seconds = 0.0;  // ... and a new map at once
+  const auto blackout = [](int frame, const cv::Mat& gray) {
+    return frame >= 75 && frame < 120 ? cv::Mat(gray.size(), gray.type(), cv::Scalar(0)) : gray;
+  };
+  auto glitch = [frozen = cv::Mat()](int frame, const cv::Mat& gray) mutable {
+    if (frame < 75 || frame >= 78) return gray;
+    if (frozen.empty()) cv::flip(gray, frozen, -1);
+    return frozen;
+  };
+  for (const bool blind : {true, false}) {
+    std::vector<BackEndKeyframe> keyframes;
+    const auto take = [&](FrontEnd& fe) {
+      fe.Finish();
+      keyframes = fe.TakeCompletedKeyframes();
+    };
+    const DriveRun run =
+        blind ? TrackChangedDrive(fo, blackout, false, take) : TrackChangedDrive(fo, glitch, false, take);
+    ASSERT_TRUE(run.tracked);
+    EXPECT_GE(run.stats.losses, 1) << blind;
+    int first = 0, later = 0;
+    for (const BackEndKeyframe& k : keyframes) {
+      if (k.segment == 0) {
+        EXPECT_EQ(k.blind_after_segment, -1);
+        ++first;
+      } else {
+        EXPECT_EQ(k.blind_after_segment, k.segment == 1 && blind ? 0 : -1) << blind << " " << k.segment;
+        ++later;
+      }
+    }
+    EXPECT_GT(first, 0) << blind;
+    EXPECT_GT(later, 0) << blind;
+  }
+}
+
 TEST(FrontEnd, BadFramesAreMarkedLostWithTheirReasonAndDoNotCrash) {
   const PinholeCamera cam = PinholeCamera::FromFovY(160, 120, M_PI / 3);
   FrontEnd fe(cam, FrontEndOptions{});
