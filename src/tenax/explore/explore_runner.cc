@@ -357,6 +357,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
                                                         {"tracking_reacquired", "VLM: found again in the same map"},
                                                         {"submaps_merged", "VLM: submaps merged"},
                                                         {"submap_discarded", "VLM: young submap discarded"},
+                                                        {"merge_rejected", "VLM: merge candidate rejected"},
                                                         {"loop_switched_off", "VLM: loop switched off"},
                                                         {"relocalized", "VLM: relocalised"},
                                                         {"recovery_start", "A-C: no ground, recovery rotation"},
