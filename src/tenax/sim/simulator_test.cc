@@ -4,6 +4,8 @@
 
 #include <fstream>
 
+#include <unistd.h>
+
 #include "tenax/sim/drivers.h"
 
 namespace tenax {
@@ -17,8 +19,10 @@ SimOptions SmallOptions() {
   return o;
 }
 
+// Each test process writes its own files: ctest runs these tests in parallel processes, and two
+// of them writing one /tmp/tenax_wall.xml (walls at 1 m and 2 m) read each other's half-written file.
 fs::path WriteWorld(const std::string& name, const std::string& body) {
-  const fs::path p = fs::temp_directory_path() / ("tenax_" + name + ".xml");
+  const fs::path p = fs::temp_directory_path() / ("tenax_" + name + "_" + std::to_string(getpid()) + ".xml");
   std::ofstream(p) << "<mujoco>\n<worldbody>\n" << body << "\n</worldbody>\n</mujoco>\n";
   return p;
 }
@@ -140,9 +144,10 @@ TEST(Simulator, BadWorldsAreClearErrors) {
                                     SmallOptions());
   ASSERT_FALSE(no_floor);
   EXPECT_NE(no_floor.error().message.find("floor"), std::string::npos) << no_floor.error().message;
-  auto bad = Simulator::Create(WriteWorld("badxml", "<geom name=\"floor\" type=\"plane\" size=\"five\"/>"), SmallOptions());
+  const fs::path bad_file = WriteWorld("badxml", "<geom name=\"floor\" type=\"plane\" size=\"five\"/>");
+  auto bad = Simulator::Create(bad_file, SmallOptions());
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.error().message.find("tenax_badxml.xml"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find(bad_file.filename().string()), std::string::npos) << bad.error().message;
   auto unknown = ResolveWorld("no_such_world");
   ASSERT_FALSE(unknown);
   EXPECT_NE(unknown.error().message.find("default"), std::string::npos) << unknown.error().message;
