@@ -243,6 +243,7 @@ bool ActiveController::SeenFree(const cv::Mat& obstacles, const Eigen::Vector2d&
 std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obstacle) const {
   std::vector<Eigen::Vector2d> feet;
   PrepareRows(obstacle.cols, obstacle.rows);
+  const int lowest_certain = obstacle.rows - 1 - static_cast<int>(std::lround(o_.uncertain_foot_rows * obstacle.rows));
   for (int u = 1; u < obstacle.cols; u += 2) {
     int v = obstacle.rows - 1;
     while (v >= 0 && !obstacle.at<uint8_t>(v, u)) --v;
@@ -254,7 +255,8 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
     // zone between the body and that row's floor point (a crate approached from the side and then
     // faced from 0.33 m, when the bottom row sees the floor at 0.43 m, was remembered 10 cm too
     // far and then hit while driving past its corner). Remember the whole stretch of the bearing.
-    if (v == obstacle.rows - 1) {
+    // So for a foot in the lowest rows, which the segmenter may have put too high.
+    if (v >= lowest_certain) {
       const double clearance = o_.robot_radius_m + o_.memory_margin_m;
       const double range = p.norm();
       for (double d = range - 0.05; d > clearance; d -= 0.05) feet.push_back(p * (d / range));

@@ -59,6 +59,13 @@ struct ActiveControllerOptions {
   // Holes in the ground mask up to this radius (pixels of the mask) are filled first: segmenters
   // miss small patches of floor (dark grout lines, glare), which are not obstacles.
   int fill_holes_px = 3;
+  // An obstacle whose foot (its lowest row in a column) lies within this fraction of the mask's
+  // height above the bottom row may go on below the view: it is remembered down to the body, as
+  // one in the bottom row is. The segmenter's boundary at an obstacle's foot is uncertain: by
+  // night the CNN labelled a crate's lowest rows as floor, its foot was taken 0.47 m away instead
+  // of 0.30 m, and the robot drove past its corner into it (docs/BENCHMARKS.md, session 31).
+  // 0: the bottom row only.
+  double uncertain_foot_rows = 0.1;
   // Obstacle edges seen in past frames are remembered in the base frame (moved by the commanded
   // motion) until the robot has driven `memory.max_travel_m` or turned `memory.max_turn_rad`; a
   // forward arc that would bring the body within its radius + memory_margin_m of one during

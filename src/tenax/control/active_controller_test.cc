@@ -91,6 +91,22 @@ TEST(ActiveController, AnObstacleBelowTheViewIsRememberedDownToTheBody) {
   EXPECT_GT(a.memory_nearest, 0.43);
 }
 
+// A crate at the left whose lowest rows the segmenter took for floor (as the CNN does by night):
+// its foot 6 rows above the bottom row is uncertain and remembered down to the body; with only
+// the bottom row uncertain, 0.5 m away; a foot 30 rows up is certain either way.
+TEST(ActiveController, AnObstacleWhoseFootIsInTheLowestRowsIsRememberedDownToTheBody) {
+  cv::Mat near_foot = Floor(30), far_foot = Floor(30);
+  near_foot(cv::Rect(0, 30, 40, kH - 30 - 6)).setTo(0);
+  far_foot(cv::Rect(0, 30, 40, kH - 30 - 30)).setTo(0);
+  ActiveControllerOptions o;
+  ActiveControllerOptions bottom_only = o;
+  bottom_only.uncertain_foot_rows = 0.0;
+  const double clearance = o.robot_radius_m + o.memory_margin_m;
+  EXPECT_NEAR(ActiveController(Camera(), o).Step(near_foot, {}, kDt).memory_nearest, clearance, 0.01);
+  EXPECT_GT(ActiveController(Camera(), bottom_only).Step(near_foot, {}, kDt).memory_nearest, 0.45);
+  EXPECT_GT(ActiveController(Camera(), o).Step(far_foot, {}, kDt).memory_nearest, 0.6);
+}
+
 // The memory is for what the camera does not see: a remembered obstacle whose place is in view
 // and free is forgotten (it moved, or dead reckoning put it there); one below the view is kept.
 TEST(ActiveController, WhatTheCameraSeesFreeIsForgotten) {
