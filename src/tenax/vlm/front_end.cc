@@ -1739,7 +1739,7 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
   if (auto bad = CheckFrame(gray, t, &mean, &stddev)) {
     // A bad frame is skipped: the tracks wait for the next good one.
     ++stats_.bad_frames;
-    if (initialized_ && !lost_) blind_since_pose_ = true;
+    t_last_bad_frame_ = t;
     r.state = TrackingState::kLost;
     r.unusable = true;
     r.reason = "bad frame: " + *bad;
@@ -1797,13 +1797,12 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     r.reason = posed ? std::to_string(inliers) + " inliers" : why;
     if (o_.reacquire_keyframes > 0 && Reacquire(&r)) {
       t_last_pose_ = t;
-      blind_since_pose_ = false;
       ++frame_index_;
       return r;
     }
     ++stats_.losses;
-    blind_lost_segment_ = blind_since_pose_ ? segment_ : -1;
-    blind_since_pose_ = false;
+    // Blind: the camera saw only bad frames since the map's last pose.
+    blind_lost_segment_ = t_last_bad_frame_ > t_last_pose_ ? segment_ : -1;
     if (o_.relocalize_only) {
       // One map: keep it and look for this place in it from the next frame on.
       CollectMappingJob(false, &r.times);
@@ -1827,7 +1826,6 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   have_velocity_ = true;
   T_C_W_last_ = T;
   t_last_pose_ = t;
-  blind_since_pose_ = false;
   r.state = inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
   if (r.state == TrackingState::kWeak) r.reason = std::to_string(inliers) + " inliers (< " + std::to_string(o_.ok_inliers) + ")";
 

@@ -550,11 +550,12 @@ class FrontEnd {
   // its segment) while the next one initialises, from t_lost_.
   bool recently_lost_ = false;
   double t_lost_ = 0.0;
-  // The camera was blind (bad frames only) since the last pose: a loss now is a blind one, and the
-  // lost segment (blind_lost_segment_) is where the next segment's map begins, give or take what
-  // the robot drove meanwhile. blind_after_: each segment begun after a blind loss -> that lost
-  // segment (handed to the back-end with its keyframes: BackEndKeyframe::blind_after_segment).
-  bool blind_since_pose_ = false;
+  // A loss after a bad frame newer than the last pose (t_last_bad_frame_ > t_last_pose_) is a
+  // blind one, and the lost segment (blind_lost_segment_) is where the next segment's map begins,
+  // give or take what the robot drove meanwhile. blind_after_: each segment begun after a blind
+  // loss -> that lost segment (handed to the back-end with its keyframes:
+  // BackEndKeyframe::blind_after_segment).
+  double t_last_bad_frame_ = -1e300;
   int blind_lost_segment_ = -1;
   std::map<int, int> blind_after_;
   // Initialisation reference.

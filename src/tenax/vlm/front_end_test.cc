@@ -510,21 +510,26 @@ TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
   EXPECT_LT(AlignedRmse(with.tracked->est, with.tracked->truth, *S), 0.02 * with.tracked->path);
 }
 
+// A glitch for TrackChangedDrive: from 5 s on (15 fps), three frames of one image of the scene
+// turned upside down.
+std::function<cv::Mat(int, const cv::Mat&)> UpsideDownGlitch() {
+  return [frozen = cv::Mat()](int frame, const cv::Mat& gray) mutable {
+    if (frame < 75 || frame >= 78) return gray;
+    if (frozen.empty()) cv::flip(gray, frozen, -1);
+    return frozen;
+  };
+}
+
 // The same drive with a glitch from 5 s on: three frames of one image of the scene turned upside
 // down (they pass the frame check, but KLT cannot follow them and they hold no parallax). The
 // first of them is a loss; with the lost map kept (reacquire_seconds), the first real frame after
 // the glitch is found again in it and the drive stays in one map; without, the loss begins a new
 // map.
 TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
-  auto glitch = [frozen = cv::Mat()](int frame, const cv::Mat& gray) mutable {
-    if (frame < 75 || frame >= 78) return gray;  // 5 s on (15 fps)
-    if (frozen.empty()) cv::flip(gray, frozen, -1);
-    return frozen;
-  };
   FrontEndOptions off;
   off.reacquire_seconds = 0.0;
-  const DriveRun kept = TrackChangedDrive(FrontEndOptions{}, glitch, /*first_segment_only=*/true);
-  const DriveRun given_up = TrackChangedDrive(off, glitch, /*first_segment_only=*/false);
+  const DriveRun kept = TrackChangedDrive(FrontEndOptions{}, UpsideDownGlitch(), /*first_segment_only=*/true);
+  const DriveRun given_up = TrackChangedDrive(off, UpsideDownGlitch(), /*first_segment_only=*/false);
   ASSERT_TRUE(kept.tracked && given_up.tracked);
   EXPECT_GE(given_up.stats.losses, 1);
   EXPECT_GE(given_up.stats.initializations, 2);
@@ -546,17 +551,12 @@ TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
 // sees what the first map's last keyframe saw, verifies a loop to it (the later ones, driven on
 // towards the wall, see it too near to match); among no candidates none is found.
 TEST(FrontEnd, AfterTheRunAKeyframeFindsItsPlaceInAnotherMap) {
-  auto glitch = [frozen = cv::Mat()](int frame, const cv::Mat& gray) mutable {
-    if (frame < 75 || frame >= 78) return gray;
-    if (frozen.empty()) cv::flip(gray, frozen, -1);
-    return frozen;
-  };
   auto vocabulary = Vocabulary::Load(FindShippedFile("models/orb_vocabulary.tnxv"));
   ASSERT_TRUE(vocabulary) << vocabulary.error().message;
   FrontEndOptions fo;
   fo.reacquire_seconds = 0.0;
   int second_map_keyframes = 0, with_loops = 0, loops = 0, without_candidates = 0;
-  const DriveRun run = TrackChangedDrive(fo, glitch, false, [&](FrontEnd& fe) {
+  const DriveRun run = TrackChangedDrive(fo, UpsideDownGlitch(), false, [&](FrontEnd& fe) {
     fe.Finish();
     const auto segment_of = [&](int k) {
       const auto v = fe.view(k);
@@ -597,19 +597,14 @@ TEST(FrontEnd, AMapBegunAfterABlackoutSaysItsLossWasBlind) {
   const auto blackout = [](int frame, const cv::Mat& gray) {
     return frame >= 75 && frame < 120 ? cv::Mat(gray.size(), gray.type(), cv::Scalar(0)) : gray;
   };
-  auto glitch = [frozen = cv::Mat()](int frame, const cv::Mat& gray) mutable {
-    if (frame < 75 || frame >= 78) return gray;
-    if (frozen.empty()) cv::flip(gray, frozen, -1);
-    return frozen;
-  };
   for (const bool blind : {true, false}) {
     std::vector<BackEndKeyframe> keyframes;
     const auto take = [&](FrontEnd& fe) {
       fe.Finish();
       keyframes = fe.TakeCompletedKeyframes();
     };
-    const DriveRun run =
-        blind ? TrackChangedDrive(fo, blackout, false, take) : TrackChangedDrive(fo, glitch, false, take);
+    const std::function<cv::Mat(int, const cv::Mat&)> change = blind ? blackout : UpsideDownGlitch();
+    const DriveRun run = TrackChangedDrive(fo, change, false, take);
     ASSERT_TRUE(run.tracked);
     EXPECT_GE(run.stats.losses, 1) << blind;
     int first = 0, later = 0;
