@@ -40,6 +40,7 @@ bool ActiveControllerOptions::Check(std::string* why) const {
     return fail("min_obstacle_height_m must be in [0, camera_height_m)");
   }
   if (!(min_free_ahead_m >= 0 && slow_free_ahead_m >= min_free_ahead_m)) return fail("need 0 <= min_free_ahead_m <= slow_free_ahead_m");
+  if (!(uncertain_foot_rows >= 0 && uncertain_foot_rows < 1)) return fail("uncertain_foot_rows must be in [0, 1)");
   if (!(planner.line_interval_deg > 0) || planner.lines_each_side < 0) return fail("planner lines must be positive");
   if (!(confined_window_s >= 0)) return fail("confined_window_s must be >= 0 (0 disables)");
   if (confined_window_s > 0 && !(confined_radius_m > 0)) return fail("confined_radius_m must be positive");
@@ -89,6 +90,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("min_free_ahead_m", &o->min_free_ahead_m);
   f.Get("slow_free_ahead_m", &o->slow_free_ahead_m);
   f.Get("fill_holes_px", &o->fill_holes_px);
+  f.Get("uncertain_foot_rows", &o->uncertain_foot_rows);
   f.Get("blocked_turn_rate", &o->blocked_turn_rate);
   f.Get("recovery_rate", &o->recovery_rate);
   f.Get("recovery_min_deg", &o->recovery_min_deg);

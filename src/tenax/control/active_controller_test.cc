@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "tenax/common/yaml_fields.h"
+
 namespace tenax {
 namespace {
 
@@ -105,6 +107,21 @@ TEST(ActiveController, AnObstacleWhoseFootIsInTheLowestRowsIsRememberedDownToThe
   EXPECT_NEAR(ActiveController(Camera(), o).Step(near_foot, {}, kDt).memory_nearest, clearance, 0.01);
   EXPECT_GT(ActiveController(Camera(), bottom_only).Step(near_foot, {}, kDt).memory_nearest, 0.45);
   EXPECT_GT(ActiveController(Camera(), o).Step(far_foot, {}, kDt).memory_nearest, 0.6);
+}
+
+// The foot rule is a controller option of the config file (`controller:` in tenax drive and
+// explore); a share outside [0, 1) is an error of the file.
+TEST(ActiveController, TheUncertainFootRowsAreReadFromTheConfigAndChecked) {
+  ActiveControllerOptions o;
+  YamlFields good(YAML::Load("uncertain_foot_rows: 0.2\n"), "cfg.yaml");
+  ReadActiveControllerOptions(good, &o);
+  EXPECT_TRUE(good.Finish());
+  EXPECT_DOUBLE_EQ(o.uncertain_foot_rows, 0.2);
+  YamlFields bad(YAML::Load("uncertain_foot_rows: 1.5\n"), "cfg.yaml");
+  ReadActiveControllerOptions(bad, &o);
+  const Status s = bad.Finish();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("uncertain_foot_rows must be in [0, 1)"), std::string::npos) << s.error().message;
 }
 
 // The memory is for what the camera does not see: a remembered obstacle whose place is in view
