@@ -15,6 +15,12 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "in it and no new submap begins (0: a new submap at once, as before)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--klt-photometric-retry", f->klt_photometric_retry,
+                  "when KLT keeps fewer than this share of the tracks, the previous frame is mapped onto this one's "
+                  "grey mean and spread and KLT runs again (a light switched, a fading contrast that comes back); "
+                  "the run keeping more tracks wins (0: off)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_option("--floor-init", f->floor_init,
                   "with the camera's mount known and ground masks, a frame with enough corners on the floor begins "
                   "a map at once, its floor corners placed on the known floor plane (metric, no parallax needed); "
@@ -49,6 +55,7 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
 void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* front_end, BackEndOptions* back_end) {
   front_end->reacquire_keyframes = f.reacquire_keyframes;
   front_end->reacquire_seconds = f.reacquire_seconds;
+  front_end->klt_photometric_retry = f.klt_photometric_retry;
   front_end->floor_initialisation = f.floor_init == "on";
   front_end->floor_points_at_keyframes = f.floor_points == "on";
   back_end->min_submap_keyframes = f.min_submap_keyframes;

@@ -752,6 +752,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["relocalizations"] = st.relocalizations;
   m["reacquisitions"] = st.reacquisitions;
   m["reacquisition_attempts"] = st.reacquisition_attempts;
+  m["klt_photometric_retries"] = st.klt_photometric_retries;
+  m["klt_photometric_recoveries"] = st.klt_photometric_recoveries;
   m["lost_map_reacquisitions"] = st.lost_map_reacquisitions;
   m["lost_map_attempts"] = st.lost_map_attempts;
   m["lost_maps_given_up"] = st.lost_maps_given_up;

@@ -117,6 +117,12 @@ GreyMap ContrastStretchFor(const cv::Mat& gray, const ContrastStretch& stretch) 
   return ContrastStretchFor(mean[0], stddev[0], stretch);
 }
 
+GreyMap MapOntoStatistics(double mean_from, double stddev_from, double mean_to, double stddev_to) {
+  if (!(stddev_from > 0) || !(stddev_to > 0)) return {};
+  const double gain = stddev_to / stddev_from;
+  return {gain, mean_to - gain * mean_from};
+}
+
 cv::Mat GreyMap::Apply(const cv::Mat& gray) const {
   if (IsIdentity()) return gray;
   cv::Mat out;

@@ -54,6 +54,10 @@ struct GreyMap {
   cv::Mat Apply(const cv::Mat& gray) const;
 };
 
+// The map that gives an image of grey mean `mean_from` and spread `stddev_from` the mean
+// `mean_to` and spread `stddev_to` (the identity when the spread is not positive).
+GreyMap MapOntoStatistics(double mean_from, double stddev_from, double mean_to, double stddev_to);
+
 // StretchContrast's map for `gray` (the identity when it is not stretched).
 GreyMap ContrastStretchFor(const cv::Mat& gray, const ContrastStretch& stretch);
 // The same from the image's grey mean and standard deviation, when they are known already.

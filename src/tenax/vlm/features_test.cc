@@ -87,6 +87,23 @@ TEST(Features, ADimFramesStretchIsOneLinearMapForAPair) {
   EXPECT_TRUE(ContrastStretchFor(cv::Mat(48, 64, CV_8U, cv::Scalar(7)), {10.0, 40.0, 14.0}).IsIdentity());
 }
 
+// A faded copy of a frame mapped onto the frame's grey statistics comes back as the frame (up
+// to the fade's rounding); a flat image has no map.
+TEST(Features, AFadedFrameMappedOntoTheStatisticsOfItsOriginalComesBack) {
+  const cv::Mat day = TexturedImage(5);
+  cv::Scalar m0, s0, m1, s1;
+  cv::meanStdDev(day, m0, s0);
+  cv::Mat faded;
+  day.convertTo(faded, CV_8U, 0.2, 0.8 * m0[0]);
+  cv::meanStdDev(faded, m1, s1);
+  const GreyMap back = MapOntoStatistics(m1[0], s1[0], m0[0], s0[0]);
+  EXPECT_NEAR(back.gain, 5.0, 0.2);
+  cv::Mat diff;
+  cv::absdiff(back.Apply(faded), day, diff);
+  EXPECT_LT(cv::mean(diff)[0], 2.0);  // rounding to 8 bits at a fifth: +-2.5 levels at most
+  EXPECT_TRUE(MapOntoStatistics(m0[0], 0.0, m0[0], s0[0]).IsIdentity());
+}
+
 // A frame whose spread drifts across the knee changes its contrast by small steps, not by a jump
 // of target / knee (a 4x jump made KLT drop nearly all its tracks at once): the map is the same
 // on both sides of the knee, its gain falls steadily to 1 at the fade's end and its output

@@ -268,7 +268,27 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vec
     kept.push_back(t);
   }
   tracks_.swap(kept);
-  times->klt_ms = Ms(t0, Clock::now());
+  times->klt_ms += Ms(t0, Clock::now());
+}
+
+void FrontEnd::RetryKltMatchedInGrey(std::vector<FeatureTrack> before, const std::vector<cv::Mat>& pyramid,
+                                     const cv::Mat& gray, const GreyMap& klt_map, StageTimes* times) {
+  if (!(o_.klt_photometric_retry > 0) || before.empty() || prev_gray_.empty() || !(prev_stddev_ > 0)) return;
+  if (static_cast<double>(tracks_.size()) >= o_.klt_photometric_retry * static_cast<double>(before.size())) return;
+  ++stats_.klt_photometric_retries;
+  // This frame as KLT sees it (klt_map is linear; saturation aside).
+  const GreyMap onto = MapOntoStatistics(prev_mean_, prev_stddev_, klt_map.gain * frame_mean_ + klt_map.offset,
+                                         klt_map.gain * frame_stddev_);
+  std::vector<cv::Mat> prev;
+  cv::buildOpticalFlowPyramid(onto.Apply(prev_gray_), prev, cv::Size(o_.klt_window, o_.klt_window), o_.klt_levels);
+  std::vector<FeatureTrack> first = std::move(tracks_);
+  tracks_ = std::move(before);
+  TrackKlt(prev, pyramid, gray, times);
+  if (tracks_.size() > first.size()) {
+    ++stats_.klt_photometric_recoveries;
+  } else {
+    tracks_ = std::move(first);
+  }
 }
 
 Features FrontEnd::DetectInitializationFeatures() const {
@@ -1748,6 +1768,8 @@ TrackResult FrontEnd::Track(const cv::Mat& input, double t, const cv::Mat& groun
     return r;
   }
   last_t_ = t;
+  frame_mean_ = mean;
+  frame_stddev_ = stddev;
   stretch_ = ContrastStretchFor(mean, stddev, o_.stretch);
   feature_image_ = stretch_.Apply(input);
   return TrackUsable(input, t, ground_mask, r);
@@ -1762,10 +1784,14 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   cv::buildOpticalFlowPyramid(o_.klt_stretch ? feature_image_ : gray, pyramid, window, o_.klt_levels);
   const bool rebuild = !(klt_map == prev_klt_map_) && !prev_gray_.empty() && !prev_pyramid_.empty();
   if (rebuild) cv::buildOpticalFlowPyramid(klt_map.Apply(prev_gray_), prev_rebuilt, window, o_.klt_levels);
+  std::vector<FeatureTrack> before = tracks_;
   TrackKlt(rebuild ? prev_rebuilt : prev_pyramid_, pyramid, gray, &r.times);
+  RetryKltMatchedInGrey(std::move(before), pyramid, gray, klt_map, &r.times);
   prev_pyramid_ = std::move(pyramid);
   prev_klt_map_ = klt_map;
   gray.copyTo(prev_gray_);  // the caller may reuse its buffer
+  prev_mean_ = frame_mean_;
+  prev_stddev_ = frame_stddev_;
   if (!initialized_) {
     if (recently_lost_ && t - t_lost_ > o_.reacquire_seconds) GiveUpLostMap();
     if (recently_lost_ && ReacquireLostMap(t, &r)) {

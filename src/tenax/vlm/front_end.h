@@ -238,6 +238,13 @@ struct FrontEndOptions {
   double min_mean = 3.0, max_mean = 252.0, min_stddev = 1.0;
   ContrastStretch stretch;
   bool klt_stretch = true;
+  // That common map assumes the light did not change between the two frames. When KLT keeps
+  // fewer than this share of the tracks, the previous frame is mapped onto this one's grey mean
+  // and spread instead (the step of a light switched, a contrast fading that ends, a gain that
+  // jumps) and KLT runs again; the run keeping more tracks wins. A view whose contrast faded to
+  // a spread of 1 and then came back at once lost all 125 tracks and the map without it
+  // (docs/BENCHMARKS.md, session 32). 0: off.
+  double klt_photometric_retry = 0.5;
   // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.
   bool relocalize_only = false;
@@ -310,6 +317,9 @@ struct FrontEndStats {
   double neighbour_triangulation_ms_total = 0.0;
   int relocalizations = 0, relocalization_attempts = 0;
   int reacquisitions = 0, reacquisition_attempts = 0;  // failures of KLT and PnP found again in the same map
+  // Frames whose KLT ran again on the previous frame matched in grey (klt_photometric_retry),
+  // and those where that run kept more tracks.
+  int klt_photometric_retries = 0, klt_photometric_recoveries = 0;
   // Losses found again in the lost map while the new one initialised (reacquire_seconds), the
   // frames tried, and the lost maps given up (the new one initialised, or the time ran out).
   int lost_map_reacquisitions = 0, lost_map_attempts = 0, lost_maps_given_up = 0;
@@ -413,6 +423,11 @@ class FrontEnd {
   TrackResult TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r);
   void TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
                 StageTimes* times);
+  // When TrackKlt kept too few of `before` (klt_photometric_retry): KLT again from `before`, the
+  // previous frame mapped onto the grey statistics of this one through `klt_map`; keeps the run
+  // with more tracks.
+  void RetryKltMatchedInGrey(std::vector<FeatureTrack> before, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
+                             const GreyMap& klt_map, StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
   void StartInitialization(double t, Features features);  // the reference: this frame and its features
   // The floor plane is known in the camera (the mount and the camera height) and `mask` says
@@ -541,6 +556,8 @@ class FrontEnd {
   std::vector<cv::Mat> prev_pyramid_;
   cv::Mat prev_gray_;  // the previous usable frame as it came, and the grey map of prev_pyramid_
   GreyMap prev_klt_map_;
+  // This usable frame's and the previous one's grey mean and spread, as they came.
+  double frame_mean_ = 0.0, frame_stddev_ = 0.0, prev_mean_ = 0.0, prev_stddev_ = 0.0;
   GreyMap stretch_;        // this frame's contrast stretch (the identity unless dim)
   cv::Mat feature_image_;  // this frame for ORB (contrast-stretched when dim)
   double last_t_ = -1e300;

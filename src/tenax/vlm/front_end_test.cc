@@ -483,9 +483,10 @@ DriveRun TrackChangedDrive(FrontEndOptions fo, const std::function<cv::Mat(int, 
 }
 
 // The drive above with the light dimmed to a fifth from 5 s on (the fault schedule's exposure
-// fault is such a step): KLT cannot follow a step of brightness. With the re-acquisition, the
-// step's frame is found again by descriptor in the map's last keyframes and the drive stays in
-// one map, as accurate as by day; without it, the step is a loss and a new map.
+// fault is such a step): KLT through the pair's common grey map cannot follow a step of
+// brightness (the retry matched in grey is off here). With the re-acquisition, the step's frame
+// is found again by descriptor in the map's last keyframes and the drive stays in one map, as
+// accurate as by day; without it, the step is a loss and a new map.
 TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
   const auto dimmed = [](int frame, const cv::Mat& gray) {
     if (frame < 75) return gray;  // from 5 s on (15 fps)
@@ -493,9 +494,11 @@ TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
     gray.convertTo(out, CV_8U, 0.2);
     return out;
   };
-  FrontEndOptions off;
+  FrontEndOptions on;
+  on.klt_photometric_retry = 0.0;
+  FrontEndOptions off = on;
   off.reacquire_keyframes = 0;
-  const DriveRun with = TrackChangedDrive(FrontEndOptions{}, dimmed, true);
+  const DriveRun with = TrackChangedDrive(on, dimmed, true);
   const DriveRun without = TrackChangedDrive(off, dimmed, true);
   ASSERT_TRUE(with.tracked && without.tracked);
   EXPECT_GE(without.stats.losses, 1);
@@ -508,6 +511,43 @@ TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
   auto S = AlignUmeyama(with.tracked->est, with.tracked->truth, true);
   ASSERT_TRUE(S);
   EXPECT_LT(AlignedRmse(with.tracked->est, with.tracked->truth, *S), 0.02 * with.tracked->path);
+}
+
+// The drive with the contrast fading from 4 s on to 6 % at 6 s (a spread of 1-2 grey levels:
+// stretched, still usable) and back at once, as a textureless approach of the fault schedule
+// ends. KLT through the pair's common grey map (the full-contrast frame's: none) sees the last
+// faded frame flat and keeps no track; the retry with the previous frame matched in grey follows
+// the step and the drive stays in one map. The re-acquisition is off, so that a failure of KLT
+// is a loss.
+TEST(FrontEnd, AContrastThatComesBackAtOnceIsFollowedByKlt) {
+  const auto fading = [](int frame, const cv::Mat& gray) {
+    if (frame < 60 || frame >= 90) return gray;
+    const double residual = 1.0 - (frame - 59) * (1.0 - 0.06) / 30.0;
+    const double mean = cv::mean(gray)[0];
+    cv::Mat out;
+    gray.convertTo(out, CV_8U, residual, (1.0 - residual) * mean);
+    return out;
+  };
+  FrontEndOptions with_retry;
+  with_retry.reacquire_keyframes = 0;
+  with_retry.reacquire_seconds = 0.0;
+  FrontEndOptions without_retry = with_retry;
+  without_retry.klt_photometric_retry = 0.0;
+  const DriveRun with = TrackChangedDrive(with_retry, fading, true);
+  const DriveRun without = TrackChangedDrive(without_retry, fading, true);
+  ASSERT_TRUE(with.tracked && without.tracked);
+  EXPECT_EQ(with.stats.bad_frames, 0);
+  EXPECT_GE(without.stats.losses, 1);
+  EXPECT_EQ(without.stats.klt_photometric_retries, 0);
+  EXPECT_EQ(with.stats.losses, 0);
+  EXPECT_EQ(with.stats.initializations, 1);
+  EXPECT_GE(with.stats.klt_photometric_recoveries, 1);
+  EXPECT_LE(with.stats.klt_photometric_recoveries, with.stats.klt_photometric_retries);
+  ASSERT_GT(with.tracked->est.size(), 100u);
+  auto S = AlignUmeyama(with.tracked->est, with.tracked->truth, true);
+  ASSERT_TRUE(S);
+  // The faded frames' poses are as noisy as the dim drive's (5 %; 2 % by day).
+  EXPECT_LT(AlignedRmse(with.tracked->est, with.tracked->truth, *S), 0.05 * with.tracked->path);
 }
 
 // A glitch for TrackChangedDrive: from 5 s on (15 fps), three frames of one image of the scene
