@@ -188,6 +188,7 @@ void BackEnd::Process(const BackEndKeyframe& k) {
   ++stats_.keyframes;
   Vertex v;
   v.segment = k.segment;
+  v.tracking_run = k.tracking_run;
   v.t = k.t;
   v.metric = k.metric;
   v.median_depth = k.median_depth;
@@ -367,14 +368,17 @@ std::optional<nlohmann::json> BackEnd::BlindGapJump(int root, int other, const S
 }
 
 double BackEnd::FastestSpeed(int submap) const {
-  // Each segment's keyframes in time order (ids grow with time); a span of at least a second keeps
-  // a pose's noise from posing as speed.
-  std::map<int, std::vector<std::pair<double, Eigen::Vector3d>>> by_segment;
+  // Each tracking run's keyframes in time order (ids grow with time); a span of at least a second
+  // keeps a pose's noise from posing as speed. A span across a relocalisation within a segment
+  // would take a kidnap found again in the lost map for speed: it bounded a blind gap at 0.95 m/s
+  // (the robot drives at 0.3) and let a merge jump 2.7 m (docs/BENCHMARKS.md, session 32).
+  std::map<std::pair<int, int>, std::vector<std::pair<double, Eigen::Vector3d>>> by_run;
   for (const auto& [id, v] : vertices_) {
-    if (Find(v.submap) == submap) by_segment[v.segment].emplace_back(v.t, v.S_K_M.Inverse().translation());
+    if (Find(v.submap) == submap)
+      by_run[{v.segment, v.tracking_run}].emplace_back(v.t, v.S_K_M.Inverse().translation());
   }
   double fastest = 0.0;
-  for (const auto& [segment, path] : by_segment) {
+  for (const auto& [run, path] : by_run) {
     size_t j = 0;
     for (size_t i = 0; i < path.size(); ++i) {
       j = std::max(j, i);

@@ -165,6 +165,7 @@ struct BackEndKeyframe {
   int id = -1;
   int segment = 0;
   double t = 0.0;
+  int tracking_run = 0;       // Keyframe::tracking_run: a relocalisation lies between two runs
   SE3 T_C_W;                  // the front-end's pose, in its segment's frame
   int previous = -1;          // the previous keyframe of the same segment, or -1
   SE3 T_Cprev_W;              // its pose now (after the bundle adjustment that moved both)
@@ -271,7 +272,7 @@ class BackEnd {
 
  private:
   struct Vertex {
-    int segment = 0, submap = 0;
+    int segment = 0, submap = 0, tracking_run = 0;
     bool metric = false;
     double t = 0.0;
     double median_depth = 1.0;

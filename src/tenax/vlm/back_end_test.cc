@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -56,11 +57,14 @@ struct Scenario {
 };
 
 // `segment_starts`: the keyframes where tracking starts again after a loss (each a new segment).
+// `place`, when given: where on the laps keyframe k truly is (k itself by default; a kidnap
+// carries a run of keyframes elsewhere).
 Scenario MakeScenario(int loops_from, double yaw_drift, int false_loops, uint64_t seed,
-                      const std::vector<int>& segment_starts = {0, 30}) {
+                      const std::vector<int>& segment_starts = {0, 30},
+                      const std::function<int(int)>& place = nullptr) {
   Scenario s;
   const int per_lap = 40, n = 80;
-  for (int k = 0; k < n; ++k) s.truth.push_back(OnCircle(2.0 * M_PI * k / per_lap));
+  for (int k = 0; k < n; ++k) s.truth.push_back(OnCircle(2.0 * M_PI * (place ? place(k) : k) / per_lap));
   std::mt19937_64 rng(seed);
   SE3 T_C_W;  // odometry of the current segment
   for (int k = 0; k < n; ++k) {
@@ -396,6 +400,32 @@ TEST(BackEnd, AMergeThatJumpsAcrossABlindLossIsRejected) {
   EXPECT_LT(blind.rmse, 0.1);
   o.blind_gap_speed_factor = 0.0;  // no test
   EXPECT_EQ(RunMerge(s, o).merged_at, 57.0);
+}
+
+// The same twin places, after a blind loss; before it, segment 0 was carried 11 keyframes ahead
+// at keyframe 2 and back at 6 (kidnaps, each found again in the lost map: the front-end's
+// tracking runs 1 and 2). Its keyframes' motion across them (4.6 m in a second) is no speed of
+// the robot's: the aliased loops are still rejected and the right ones merge. Taken for speed
+// (the runs unmarked), it would bound the blind gap at 7 m and let the aliased loops merge.
+TEST(BackEnd, AKidnapFoundAgainInTheLostMapIsNotTheRobotsSpeed) {
+  Scenario s = MakeScenario(60, 0.004, 0, 1, {0, 30}, [](int k) { return k >= 2 && k < 6 ? k + 11 : k; });
+  AddAliasedLoops(45, 52, &s);
+  AddLoopPoints(true, &s);
+  for (size_t k = 30; k < s.inputs.size(); ++k) s.inputs[k].blind_after_segment = 0;
+  BackEndOptions o;
+  o.blind_gap_slack_depths = 0.2;
+  for (BackEndKeyframe& k : s.inputs) k.tracking_run = k.id < 2 ? 0 : k.id < 6 ? 1 : 2;
+  const MergeOutcome runs = RunMerge(s, o);
+  EXPECT_EQ(runs.blind_jump_rejections, 8);
+  EXPECT_GT(runs.merged_at, 60.0);
+  EXPECT_GE(runs.frame_change_error_deg, 0.0);
+  EXPECT_LT(runs.frame_change_error_deg, 10.0);
+  for (BackEndKeyframe& k : s.inputs) k.tracking_run = 0;
+  const MergeOutcome one_run = RunMerge(s, o);
+  EXPECT_EQ(one_run.blind_jump_rejections, 0);
+  EXPECT_GT(one_run.merged_at, 0.0);
+  EXPECT_LT(one_run.merged_at, 60.0);  // before the right loops
+  EXPECT_GT(one_run.frame_change_error_deg, 25.0);
 }
 
 // A submap that no live loop reached (the run's loops come too late: loops_from beyond the run)

@@ -361,6 +361,7 @@ bool FrontEnd::InitializeOnFloor(const cv::Mat& gray, double t, const cv::Mat& m
   // Keyframe 0 at the origin; its floor corners on the floor plane, in metres.
   Keyframe k0;
   k0.frame_index = frame_index_;
+  k0.tracking_run = tracking_run_;
   k0.t = t;
   k0.features = features;
   k0.point_of_feature.assign(k0.features.keypoints.size(), -1);
@@ -451,12 +452,14 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   map_.Clear();
   Keyframe k0;
   k0.frame_index = frame_index_ - ref_frames_;
+  k0.tracking_run = tracking_run_;
   k0.t = ref_t_;
   k0.features = ref_features_;
   k0.point_of_feature.assign(k0.features.keypoints.size(), -1);
   const int id0 = map_.AddKeyframe(std::move(k0));
   Keyframe k1;
   k1.frame_index = frame_index_;
+  k1.tracking_run = tracking_run_;
   k1.t = t;
   k1.T_C_W = init->T_C1_C0;
   const int id1 = map_.AddKeyframe(std::move(k1));
@@ -961,6 +964,7 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   const int last_kf = map_.last_keyframe();
   Keyframe kf;
   kf.frame_index = frame_index_;
+  kf.tracking_run = tracking_run_;
   kf.t = t;
   kf.T_C_W = T_C_W_last_;
   kf.features = std::move(features);
@@ -1352,6 +1356,7 @@ void FrontEnd::HandOver(bool all) {
     const auto v = view(id);
     b.segment = v ? v->segment : segment_;
     b.t = kf.t;
+    b.tracking_run = kf.tracking_run;
     b.T_C_W = kf.T_C_W;
     b.metric = metric_;
     if (const auto blind = blind_after_.find(b.segment); blind != blind_after_.end())
@@ -1600,6 +1605,7 @@ bool FrontEnd::ResumeFromBestMatch(const Features& frame,
   T_C_W_last_ = T_C_W;
   have_velocity_ = false;
   lost_ = false;
+  ++tracking_run_;
   relocalized_from_keyframe_ = map_.last_keyframe() + 1;
   tracked_at_last_kf_ = static_cast<int>(tracks_.size());
   r->state = best.inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;

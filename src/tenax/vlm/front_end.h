@@ -575,6 +575,7 @@ class FrontEnd {
   double t_last_bad_frame_ = -1e300;
   int blind_lost_segment_ = -1;
   std::map<int, int> blind_after_;
+  int tracking_run_ = 0;  // Keyframe::tracking_run of the keyframes made now
   // Initialisation reference.
   bool have_reference_ = false;
   double ref_t_ = 0.0;

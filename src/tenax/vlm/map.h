@@ -41,6 +41,10 @@ struct Keyframe {
   int id = -1;
   int frame_index = -1;
   double t = 0.0;
+  // The front-end's count of times tracking resumed in a map after failing, when the keyframe was
+  // made: keyframes of one count are joined by tracked motion, of two by a relocalisation (the
+  // robot may have been carried between them).
+  int tracking_run = 0;
   SE3 T_C_W;
   Features features;
   std::vector<int> point_of_feature;  // per keypoint: the map point it sees, or -1
