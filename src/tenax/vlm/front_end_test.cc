@@ -43,6 +43,12 @@ struct Tracked {
   std::vector<SE3> T_C_W;
   double path = 0.0;
   int ok = 0, lost = 0;
+  // The estimate's RMSE after Sim(3) alignment to the truth, or nothing if it cannot be aligned.
+  std::optional<double> Ate() const {
+    const auto S = AlignUmeyama(est, truth, true);
+    if (!S) return std::nullopt;
+    return AlignedRmse(est, truth, *S);
+  }
 };
 std::optional<Tracked> TrackAgainstTruth(SimulatorFrameSource& source, FrontEnd& fe, bool first_segment_only,
                                          const ImageChange& change = nullptr) {
@@ -125,10 +131,8 @@ TEST(FrontEnd, ADimDriveIsTrackedWhenKltSeesThePairStretched) {
   EXPECT_EQ(stretched->lost, 0);
   EXPECT_GT(stretched->ok, 120);
   ASSERT_GT(stretched->est.size(), 50u);  // once metric, which comes later than by day
-  auto S = AlignUmeyama(stretched->est, stretched->truth, true);
-  ASSERT_TRUE(S);
   // At 1-2 grey levels the poses are noisier than by day (2 % there).
-  EXPECT_LT(AlignedRmse(stretched->est, stretched->truth, *S), 0.05 * stretched->path);
+  EXPECT_LT(stretched->Ate().value_or(1e9), 0.05 * stretched->path);
   EXPECT_LT(plain->ok, stretched->ok / 3) << plain->lost << " lost without the stretch";
 }
 
@@ -309,9 +313,9 @@ TEST(FrontEnd, ALapFindsTheMapPointsOfItsStartAgain) {
       }
     }
     lap->shared_with_start = static_cast<int>(shared.size());
-    auto S = AlignUmeyama(t->est, t->truth, true);
-    ASSERT_TRUE(S);
-    lap->ate = AlignedRmse(t->est, t->truth, *S);
+    const std::optional<double> ate = t->Ate();
+    ASSERT_TRUE(ate);
+    lap->ate = *ate;
   };
   Lap with, without;
   run(true, &with);
@@ -352,9 +356,9 @@ TEST(FrontEnd, TheGroundMotionPriorMakesTheEstimateMoveAsAGroundRobot) {
     ASSERT_GT(T_C_W.size(), 100u);
     d->lost = t->lost;
     d->path = t->path;
-    auto S = AlignUmeyama(t->est, t->truth, true);
-    ASSERT_TRUE(S);
-    d->ate = AlignedRmse(t->est, t->truth, *S);
+    const std::optional<double> ate = t->Ate();
+    ASSERT_TRUE(ate);
+    d->ate = *ate;
     for (size_t i = 1; i < T_C_W.size(); ++i) {
       const Eigen::Vector4d e = GroundMotionError(T_C_W[i - 1], T_C_W[i], mount.T_B_C());
       d->tilt_deg += std::hypot(e[0], e[1]) * 180.0 / M_PI;
@@ -508,9 +512,7 @@ TEST(FrontEnd, AStepOfLightIsFoundAgainInTheSameMap) {
   EXPECT_GE(with.stats.reacquisitions, 1);
   EXPECT_LE(with.stats.reacquisitions, with.stats.reacquisition_attempts);
   ASSERT_GT(with.tracked->est.size(), 100u);
-  auto S = AlignUmeyama(with.tracked->est, with.tracked->truth, true);
-  ASSERT_TRUE(S);
-  EXPECT_LT(AlignedRmse(with.tracked->est, with.tracked->truth, *S), 0.02 * with.tracked->path);
+  EXPECT_LT(with.tracked->Ate().value_or(1e9), 0.02 * with.tracked->path);
 }
 
 // The drive with the contrast fading from 4 s on to 6 % at 6 s (a spread of 1-2 grey levels:
@@ -544,10 +546,8 @@ TEST(FrontEnd, AContrastThatComesBackAtOnceIsFollowedByKlt) {
   EXPECT_GE(with.stats.klt_photometric_recoveries, 1);
   EXPECT_LE(with.stats.klt_photometric_recoveries, with.stats.klt_photometric_retries);
   ASSERT_GT(with.tracked->est.size(), 100u);
-  auto S = AlignUmeyama(with.tracked->est, with.tracked->truth, true);
-  ASSERT_TRUE(S);
   // The faded frames' poses are as noisy as the dim drive's (5 %; 2 % by day).
-  EXPECT_LT(AlignedRmse(with.tracked->est, with.tracked->truth, *S), 0.05 * with.tracked->path);
+  EXPECT_LT(with.tracked->Ate().value_or(1e9), 0.05 * with.tracked->path);
 }
 
 // A glitch for TrackChangedDrive: from 5 s on (15 fps), three frames of one image of the scene
@@ -580,9 +580,7 @@ TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
   EXPECT_EQ(kept.stats.lost_maps_given_up, 0);
   EXPECT_LE(kept.stats.lost_map_attempts, 6);
   ASSERT_GT(kept.tracked->est.size(), 100u);
-  auto S = AlignUmeyama(kept.tracked->est, kept.tracked->truth, true);
-  ASSERT_TRUE(S);
-  EXPECT_LT(AlignedRmse(kept.tracked->est, kept.tracked->truth, *S), 0.02 * kept.tracked->path);
+  EXPECT_LT(kept.tracked->Ate().value_or(1e9), 0.02 * kept.tracked->path);
 }
 
 // The glitch again, the lost map given up at once: the drive ends in two maps of one stretch.
