@@ -25,23 +25,27 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   };
   if (!(v_max > 0 && v_max <= 1.0)) return fail("v_max must be in (0, 1] m/s");
   if (!(omega_max > 0)) return fail("omega_max must be positive");
-  if (!(recovery_min_deg > 0 && recovery_max_deg >= recovery_min_deg)) return fail("recovery angles must satisfy 0 < min <= max");
+  if (!(recovery_min_deg > 0 && recovery_max_deg >= recovery_min_deg))
+    return fail("recovery_max_deg must be >= recovery_min_deg > 0");
   if (!(camera_height_m > 0.02)) return fail("camera_height_m must be positive");
-  if (!(reorient_min_s >= 0 && reorient_max_s >= reorient_min_s)) return fail("need 0 <= reorient_min_s <= reorient_max_s");
-  if (!(loop_min_s >= 0 && loop_max_s >= loop_min_s)) return fail("need 0 <= loop_min_s <= loop_max_s");
+  if (!(reorient_min_s >= 0 && reorient_max_s >= reorient_min_s))
+    return fail("reorient_max_s must be >= reorient_min_s >= 0");
+  if (!(loop_min_s >= 0 && loop_max_s >= loop_min_s)) return fail("loop_max_s must be >= loop_min_s >= 0");
   if (loop_max_s > 0 && !(loop_radius_m > 0 && loop_speed > 0 && loop_speed <= v_max)) {
-    return fail("look-around loops need loop_radius_m > 0 and 0 < loop_speed <= v_max");
+    return fail("loop_speed must be in (0, v_max] and loop_radius_m positive for look-around loops");
   }
   if (!(loop_keep_free_m >= 0 && loop_free_ahead_m >= loop_keep_free_m)) {
-    return fail("need 0 <= loop_keep_free_m <= loop_free_ahead_m");
+    return fail("loop_free_ahead_m must be >= loop_keep_free_m >= 0");
   }
   if (!(camera_pitch_deg > 0 && camera_pitch_deg < 80)) return fail("camera_pitch_deg must be in (0, 80): the floor must be seen");
   if (!(min_obstacle_height_m >= 0 && min_obstacle_height_m < camera_height_m)) {
     return fail("min_obstacle_height_m must be in [0, camera_height_m)");
   }
-  if (!(min_free_ahead_m >= 0 && slow_free_ahead_m >= min_free_ahead_m)) return fail("need 0 <= min_free_ahead_m <= slow_free_ahead_m");
+  if (!(min_free_ahead_m >= 0 && slow_free_ahead_m >= min_free_ahead_m))
+    return fail("slow_free_ahead_m must be >= min_free_ahead_m >= 0");
   if (!(uncertain_foot_rows >= 0 && uncertain_foot_rows < 1)) return fail("uncertain_foot_rows must be in [0, 1)");
-  if (!(planner.line_interval_deg > 0) || planner.lines_each_side < 0) return fail("planner lines must be positive");
+  if (!(planner.line_interval_deg > 0) || planner.lines_each_side < 0)
+    return fail("planner lines must be positive (line_interval_deg > 0, lines_each_side >= 0)");
   if (!(confined_window_s >= 0)) return fail("confined_window_s must be >= 0 (0 disables)");
   if (confined_window_s > 0 && !(confined_radius_m > 0)) return fail("confined_radius_m must be positive");
   if (!(escape_free_ahead_m >= 0 && escape_drive_m >= 0))
@@ -114,7 +118,10 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("weak_omega_max", &o->weak_omega_max);
   f.Get("arc_speed", &o->arc_speed);
   std::string why;
-  if (!o->Check(&why)) f.Fail("v_max", why);
+  if (!o->Check(&why)) {
+    // Check's messages begin with the option they blame: the error names it (and its line).
+    f.Fail(why.substr(0, why.find(' ')), why);
+  }
 }
 
 ActiveController::ActiveController(const PinholeCamera& camera, ActiveControllerOptions options)

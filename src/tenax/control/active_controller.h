@@ -126,6 +126,7 @@ struct ActiveControllerOptions {
   double arc_speed = 0.06;         // m/s kept while turning hard with weak tracking
   uint64_t seed = 0;
 
+  // False, and why (beginning with the option to blame), when the options cannot work together.
   bool Check(std::string* why) const;
 };
 

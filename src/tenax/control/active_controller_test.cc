@@ -121,7 +121,9 @@ TEST(ActiveController, TheUncertainFootRowsAreReadFromTheConfigAndChecked) {
   ReadActiveControllerOptions(bad, &o);
   const Status s = bad.Finish();
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message.find("uncertain_foot_rows must be in [0, 1)"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("cfg.yaml:1: uncertain_foot_rows: uncertain_foot_rows must be in [0, 1)"),
+            std::string::npos)
+      << s.error().message;
 }
 
 // The memory is for what the camera does not see: a remembered obstacle whose place is in view
