@@ -16,9 +16,10 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--klt-photometric-retry", f->klt_photometric_retry,
-                  "when KLT keeps fewer than this share of the tracks, the previous frame is mapped onto this one's "
-                  "grey mean and spread and KLT runs again (a light switched, a fading contrast that comes back); "
-                  "the run keeping more tracks wins (0: off)")
+                  "when KLT keeps fewer than this share of the tracks across a step of light (the two frames' grey "
+                  "spreads or means 2x apart: a light switched, a fading contrast that comes back), the previous "
+                  "frame is mapped onto this one's grey mean and spread and KLT runs again; the run keeping more "
+                  "tracks wins (0: off)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--floor-init", f->floor_init,

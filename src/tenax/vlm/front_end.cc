@@ -273,8 +273,11 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vec
 
 void FrontEnd::RetryKltMatchedInGrey(std::vector<FeatureTrack> before, const std::vector<cv::Mat>& pyramid,
                                      const cv::Mat& gray, const GreyMap& klt_map, StageTimes* times) {
-  if (!(o_.klt_photometric_retry > 0) || before.empty() || prev_gray_.empty() || !(prev_stddev_ > 0)) return;
+  if (!(o_.klt_photometric_retry > 0) || before.empty() || prev_gray_.empty()) return;
+  if (!(prev_stddev_ > 0 && frame_stddev_ > 0 && prev_mean_ > 0 && frame_mean_ > 0)) return;
   if (static_cast<double>(tracks_.size()) >= o_.klt_photometric_retry * static_cast<double>(before.size())) return;
+  const auto ratio = [](double a, double b) { return std::max(a / b, b / a); };
+  if (std::max(ratio(prev_stddev_, frame_stddev_), ratio(prev_mean_, frame_mean_)) < o_.klt_photometric_step) return;
   ++stats_.klt_photometric_retries;
   // This frame as KLT sees it (klt_map is linear; saturation aside).
   const GreyMap onto = MapOntoStatistics(prev_mean_, prev_stddev_, klt_map.gain * frame_mean_ + klt_map.offset,

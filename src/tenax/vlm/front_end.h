@@ -239,12 +239,16 @@ struct FrontEndOptions {
   ContrastStretch stretch;
   bool klt_stretch = true;
   // That common map assumes the light did not change between the two frames. When KLT keeps
-  // fewer than this share of the tracks, the previous frame is mapped onto this one's grey mean
-  // and spread instead (the step of a light switched, a contrast fading that ends, a gain that
-  // jumps) and KLT runs again; the run keeping more tracks wins. A view whose contrast faded to
-  // a spread of 1 and then came back at once lost all 125 tracks and the map without it
-  // (docs/BENCHMARKS.md, session 32). 0: off.
+  // fewer than klt_photometric_retry of the tracks and the two frames' grey spreads or means
+  // differ by klt_photometric_step times or more (the step of a light switched, a contrast
+  // fading that ends, a gain that jumps — not the view's content, which moved them by at most
+  // 1.2-1.8 times between frames of the real sequences), the previous frame is mapped onto this
+  // one's grey mean and spread instead and KLT runs again; the run keeping more tracks wins. A
+  // view whose contrast faded to a spread of 1 and came back at once lost all 125 tracks and the
+  // map without it; retried on every weak KLT, real sequences tracked worse (docs/BENCHMARKS.md,
+  // session 32). 0: off.
   double klt_photometric_retry = 0.5;
+  double klt_photometric_step = 2.0;
   // After a loss: false — a new map at once (submaps); true — keep the map and only relocalise
   // against it (place recognition, descriptor matches, PnP), as a single-map system does.
   bool relocalize_only = false;
@@ -423,9 +427,9 @@ class FrontEnd {
   TrackResult TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r);
   void TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
                 StageTimes* times);
-  // When TrackKlt kept too few of `before` (klt_photometric_retry): KLT again from `before`, the
-  // previous frame mapped onto the grey statistics of this one through `klt_map`; keeps the run
-  // with more tracks.
+  // When TrackKlt kept too few of `before` across a step of light (klt_photometric_retry, _step):
+  // KLT again from `before`, the previous frame mapped onto the grey statistics of this one
+  // through `klt_map`; keeps the run with more tracks.
   void RetryKltMatchedInGrey(std::vector<FeatureTrack> before, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
                              const GreyMap& klt_map, StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
