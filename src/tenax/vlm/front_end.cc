@@ -271,13 +271,17 @@ void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vec
   times->klt_ms += Ms(t0, Clock::now());
 }
 
+bool FrontEnd::LightStepped() const {
+  if (!(o_.klt_photometric_retry > 0) || prev_gray_.empty()) return false;
+  if (!(prev_stddev_ > 0 && frame_stddev_ > 0 && prev_mean_ > 0 && frame_mean_ > 0)) return false;
+  const auto ratio = [](double a, double b) { return std::max(a / b, b / a); };
+  return std::max(ratio(prev_stddev_, frame_stddev_), ratio(prev_mean_, frame_mean_)) >= o_.klt_photometric_step;
+}
+
 void FrontEnd::RetryKltMatchedInGrey(std::vector<FeatureTrack> before, const std::vector<cv::Mat>& pyramid,
                                      const cv::Mat& gray, const GreyMap& klt_map, StageTimes* times) {
-  if (!(o_.klt_photometric_retry > 0) || before.empty() || prev_gray_.empty()) return;
-  if (!(prev_stddev_ > 0 && frame_stddev_ > 0 && prev_mean_ > 0 && frame_mean_ > 0)) return;
+  if (before.empty()) return;
   if (static_cast<double>(tracks_.size()) >= o_.klt_photometric_retry * static_cast<double>(before.size())) return;
-  const auto ratio = [](double a, double b) { return std::max(a / b, b / a); };
-  if (std::max(ratio(prev_stddev_, frame_stddev_), ratio(prev_mean_, frame_mean_)) < o_.klt_photometric_step) return;
   ++stats_.klt_photometric_retries;
   // This frame as KLT sees it (klt_map is linear; saturation aside).
   const GreyMap onto = MapOntoStatistics(prev_mean_, prev_stddev_, klt_map.gain * frame_mean_ + klt_map.offset,
@@ -1793,9 +1797,12 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   cv::buildOpticalFlowPyramid(o_.klt_stretch ? feature_image_ : gray, pyramid, window, o_.klt_levels);
   const bool rebuild = !(klt_map == prev_klt_map_) && !prev_gray_.empty() && !prev_pyramid_.empty();
   if (rebuild) cv::buildOpticalFlowPyramid(klt_map.Apply(prev_gray_), prev_rebuilt, window, o_.klt_levels);
-  std::vector<FeatureTrack> before = tracks_;
+  // The tracks as they were are kept for a retry matched in grey only across a step of light.
+  const bool light_stepped = LightStepped();
+  std::vector<FeatureTrack> before;
+  if (light_stepped) before = tracks_;
   TrackKlt(rebuild ? prev_rebuilt : prev_pyramid_, pyramid, gray, &r.times);
-  RetryKltMatchedInGrey(std::move(before), pyramid, gray, klt_map, &r.times);
+  if (light_stepped) RetryKltMatchedInGrey(std::move(before), pyramid, gray, klt_map, &r.times);
   prev_pyramid_ = std::move(pyramid);
   prev_klt_map_ = klt_map;
   gray.copyTo(prev_gray_);  // the caller may reuse its buffer

@@ -427,9 +427,12 @@ class FrontEnd {
   TrackResult TrackUsable(const cv::Mat& gray, double t, const cv::Mat& ground_mask, TrackResult r);
   void TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
                 StageTimes* times);
-  // When TrackKlt kept too few of `before` across a step of light (klt_photometric_retry, _step):
-  // KLT again from `before`, the previous frame mapped onto the grey statistics of this one
-  // through `klt_map`; keeps the run with more tracks.
+  // The previous and this frame's grey spreads or means are klt_photometric_step times apart or
+  // more (and the retry is on).
+  bool LightStepped() const;
+  // After a step of light, when TrackKlt kept too few of `before` (klt_photometric_retry): KLT
+  // again from `before`, the previous frame mapped onto the grey statistics of this one through
+  // `klt_map`; keeps the run with more tracks.
   void RetryKltMatchedInGrey(std::vector<FeatureTrack> before, const std::vector<cv::Mat>& pyramid, const cv::Mat& gray,
                              const GreyMap& klt_map, StageTimes* times);
   TrackResult Initialize(const cv::Mat& gray, double t, const cv::Mat& mask, TrackResult r);
