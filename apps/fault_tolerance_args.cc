@@ -15,6 +15,13 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "in it and no new submap begins (0: a new submap at once, as before)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--reacquire-rivals", f->reacquire_rivals,
+                  "a frame found again in the lost map is also matched to this many keyframes place recognition "
+                  "proposes far from the lost pose; when one verifies too and puts the camera elsewhere, the place is "
+                  "ambiguous (a look-alike, a kidnap), the lost map is given up and the new submap's merge decides "
+                  "(0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--klt-photometric-retry", f->klt_photometric_retry,
                   "when KLT keeps fewer than this share of the tracks across a step of light (the two frames' grey "
                   "spreads or means 2x apart: a light switched, a fading contrast that comes back), the previous "
@@ -56,6 +63,7 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
 void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* front_end, BackEndOptions* back_end) {
   front_end->reacquire_keyframes = f.reacquire_keyframes;
   front_end->reacquire_seconds = f.reacquire_seconds;
+  front_end->reacquire_rival_candidates = f.reacquire_rivals;
   front_end->klt_photometric_retry = f.klt_photometric_retry;
   front_end->floor_initialisation = f.floor_init == "on";
   front_end->floor_points_at_keyframes = f.floor_points == "on";

@@ -14,6 +14,7 @@ namespace tenax::app {
 struct FaultToleranceFlags {
   int reacquire_keyframes = FrontEndOptions{}.reacquire_keyframes;
   double reacquire_seconds = FrontEndOptions{}.reacquire_seconds;
+  int reacquire_rivals = FrontEndOptions{}.reacquire_rival_candidates;
   double klt_photometric_retry = FrontEndOptions{}.klt_photometric_retry;
   int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
   std::string floor_init = FrontEndOptions{}.floor_initialisation ? "on" : "off";

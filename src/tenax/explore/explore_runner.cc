@@ -355,6 +355,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   const std::pair<const char*, const char*> table1[] = {{"tracking_lost", "VLM: tracking lost"},
                                                         {"submap_created", "VLM: new submap"},
                                                         {"tracking_reacquired", "VLM: found again in the same map"},
+                                                        {"match_ambiguous", "VLM: not resumed at a look-alike"},
                                                         {"submaps_merged", "VLM: submaps merged"},
                                                         {"submap_discarded", "VLM: young submap discarded"},
                                                         {"merge_rejected", "VLM: merge candidate rejected"},

@@ -452,6 +452,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     if (r.relocalized) events.Write(f.t, "relocalized", {{"reason", r.reason}, {"frame", f.index}});
     if (r.reacquired)
       events.Write(f.t, "tracking_reacquired", {{"reason", r.reason}, {"frame", f.index}, {"segment", r.segment}});
+    if (!r.ambiguous_match.empty())
+      events.Write(f.t, "match_ambiguous", {{"reason", r.ambiguous_match}, {"frame", f.index}, {"segment", r.segment}});
     if (r.rescaled)
       events.Write(f.t, "metric_scale", {{"factor", fe.stats().last_scale_factor}, {"segment", r.segment}});
     if (r.state != last_state && (r.state == TrackingState::kWeak || r.state == TrackingState::kLost)) {
@@ -757,6 +759,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["lost_map_reacquisitions"] = st.lost_map_reacquisitions;
   m["lost_map_attempts"] = st.lost_map_attempts;
   m["lost_maps_given_up"] = st.lost_maps_given_up;
+  m["reacquisition_rivals"] = st.rivals;
   m["relocalization_attempts"] = st.relocalization_attempts;
   m["map_points"] = bs.points - bs.points_fused;
   m["points_fused"] = bs.points_fused;

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <iterator>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <opencv2/calib3d.hpp>
@@ -1517,17 +1519,63 @@ bool FrontEnd::Reacquire(TrackResult* r) {
   ++stats_.reacquisition_attempts;
   const Features f = DetectGridOrb(feature_image_, o_.features);
   std::string why;
-  int matched = -1;
   const std::string failure = r->reason;
-  if (!ResumeFromBestMatch(f, candidates, o_.reacquire_min_inliers, r, &matched, &why)) {
+  const std::optional<VerifiedMatch> match = BestVerifiedMatch(f, candidates, o_.reacquire_min_inliers, &why);
+  if (!match) {
     r->reason = failure + "; not found again in the map's last keyframes: " + why;
     return false;
   }
+  if (auto rival = RivalElsewhere(f, *match, MatchRadii())) {
+    r->reason = failure + "; not found again in the map's last keyframes: " + *rival;
+    r->ambiguous_match = std::move(*rival);
+    return false;
+  }
+  ResumeFrom(*match, f, r);
   ++stats_.reacquisitions;
   r->reacquired = true;
-  r->reason = failure + "; found again against keyframe " + std::to_string(matched) + " (" +
+  r->reason = failure + "; found again against keyframe " + std::to_string(match->view->id) + " (" +
               std::to_string(r->inliers) + " inliers)";
   return true;
+}
+
+FrontEnd::Radii FrontEnd::MatchRadii() const {
+  const Keyframe* last = map_.keyframe(map_.last_keyframe());
+  const double depth = last ? MedianDepth(*last).value_or(1.0) : 1.0;
+  // T_C_W_last_ is the last pose tracked: nothing sets it until tracking resumes.
+  return {T_C_W_last_.Inverse().translation(), o_.reacquire_radius_depths * depth,
+          o_.reacquire_rival_agreement_depths * depth};
+}
+
+bool FrontEnd::Radii::Near(const Keyframe& kf) const {
+  return (kf.T_C_W.Inverse().translation() - c_last).norm() <= near;
+}
+
+std::optional<std::string> FrontEnd::RivalElsewhere(const Features& f, const VerifiedMatch& match, const Radii& radii) {
+  // A rival: a keyframe far from the last pose that verifies as well as a resumption must and
+  // puts the camera elsewhere. The camera may then be at either place, and a map resumed at the
+  // wrong one cannot be undone.
+  if (!vocabulary_ || o_.reacquire_rival_candidates <= 0) return std::nullopt;
+  const auto hits = places_.Query(vocabulary_->Transform(f.descriptors), o_.reacquire_rival_candidates, [&](int k) {
+    const Keyframe* kf = map_.keyframe(k);
+    return kf && k != match.view->id && !radii.Near(*kf);
+  });
+  const Eigen::Vector3d c_matched = CameraPoseOf(match).Inverse().translation();
+  for (const PlaceMatch& h : hits) {
+    auto v = view(h.keyframe);
+    if (!v) continue;
+    std::string why;
+    const std::optional<VerifiedMatch> rival = BestVerifiedMatch(f, {v}, o_.reacquire_min_inliers, &why);
+    if (!rival) continue;
+    const double apart = (CameraPoseOf(*rival).Inverse().translation() - c_matched).norm();
+    if (apart <= radii.agreement) continue;
+    ++stats_.rivals;
+    std::ostringstream out;
+    out << "keyframe " << match.view->id << " near the last pose (" << match.constraint.inliers
+        << " inliers) and keyframe " << v->id << " far from it (" << rival->constraint.inliers
+        << " inliers) put the camera " << std::fixed << std::setprecision(2) << apart << " apart";
+    return out.str();
+  }
+  return std::nullopt;
 }
 
 bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
@@ -1541,22 +1589,26 @@ bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
   for (const auto& v : candidates) chosen.insert(v->id);
   ++stats_.lost_map_attempts;
   const Features f = DetectGridOrb(feature_image_, o_.features);
+  const Radii radii = MatchRadii();
   if (vocabulary_ && o_.reacquire_place_candidates > 0) {
-    const Keyframe* last = map_.keyframe(map_.last_keyframe());
-    const double radius = o_.reacquire_radius_depths * (last ? MedianDepth(*last).value_or(1.0) : 1.0);
-    // T_C_W_last_ is still the lost map's last pose: nothing sets it until tracking resumes.
-    const Eigen::Vector3d c_lost = T_C_W_last_.Inverse().translation();
     const auto hits = places_.Query(vocabulary_->Transform(f.descriptors), o_.reacquire_place_candidates, [&](int k) {
       const Keyframe* kf = map_.keyframe(k);
-      return kf && !chosen.count(k) && (kf->T_C_W.Inverse().translation() - c_lost).norm() <= radius;
+      return kf && !chosen.count(k) && radii.Near(*kf);
     });
     for (const PlaceMatch& h : hits) {
       if (auto v = view(h.keyframe)) candidates.push_back(std::move(v));
     }
   }
   std::string why;
-  int matched = -1;
-  if (!ResumeFromBestMatch(f, candidates, o_.reacquire_min_inliers, r, &matched, &why)) return false;
+  const std::optional<VerifiedMatch> match = BestVerifiedMatch(f, candidates, o_.reacquire_min_inliers, &why);
+  if (!match) return false;
+  if (auto rival = RivalElsewhere(f, *match, radii)) {
+    // Evidence that the camera may be elsewhere: the new map's merge decides.
+    r->ambiguous_match = std::move(*rival);
+    GiveUpLostMap();
+    return false;
+  }
+  ResumeFrom(*match, f, r);
   ++stats_.lost_map_reacquisitions;
   recently_lost_ = false;
   blind_lost_segment_ = -1;
@@ -1565,13 +1617,13 @@ bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
   init_frames_.clear();
   r->reacquired = true;
   r->reason = "found again in the lost map " + std::to_string(t - t_lost_) + " s after the loss, against keyframe " +
-              std::to_string(matched) + " (" + std::to_string(r->inliers) + " inliers)";
+              std::to_string(match->view->id) + " (" + std::to_string(r->inliers) + " inliers)";
   return true;
 }
 
-bool FrontEnd::ResumeFromBestMatch(const Features& frame,
-                                   const std::vector<std::shared_ptr<const KeyframeView>>& candidates, int min_inliers,
-                                   TrackResult* r, int* matched, std::string* why) {
+std::optional<FrontEnd::VerifiedMatch> FrontEnd::BestVerifiedMatch(
+    const Features& frame, const std::vector<std::shared_ptr<const KeyframeView>>& candidates, int min_inliers,
+    std::string* why) const {
   // The frame as a keyframe view without points, verified against each candidate as a loop
   // constraint is.
   KeyframeView query;
@@ -1579,29 +1631,35 @@ bool FrontEnd::ResumeFromBestMatch(const Features& frame,
   query.descriptors = frame.descriptors;
   query.point_of_feature.assign(frame.keypoints.size(), -1);
   query.p_C.assign(frame.keypoints.size(), Eigen::Vector3d::Zero());
-  Constraint best;
-  std::shared_ptr<const KeyframeView> best_view;
+  VerifiedMatch best;
   for (const auto& v : candidates) {
     Constraint c = BuildConstraint(camera_, query, *v, ConstraintKind::kLoop, o_.constraints);
-    if (c.verified && c.inliers > best.inliers) {
-      best = std::move(c);
-      best_view = v;
+    if (c.verified && c.inliers > best.constraint.inliers) {
+      best.constraint = std::move(c);
+      best.view = v;
     }
   }
-  if (!best_view) {
+  if (!best.view) {
     *why = "none of " + std::to_string(candidates.size()) + " candidate keyframes verified";
-    return false;
+    return std::nullopt;
   }
-  if (best.inliers < min_inliers) {
-    *why = "best keyframe " + std::to_string(best_view->id) + " verified with " + std::to_string(best.inliers) +
-           " inliers (< " + std::to_string(min_inliers) + ")";
-    return false;
+  if (best.constraint.inliers < min_inliers) {
+    *why = "best keyframe " + std::to_string(best.view->id) + " verified with " +
+           std::to_string(best.constraint.inliers) + " inliers (< " + std::to_string(min_inliers) + ")";
+    return std::nullopt;
   }
-  const Keyframe* ref = map_.keyframe(best_view->id);
-  const SE3 T_C_W = best.T_to_from.Inverse() * ref->T_C_W;
+  return best;
+}
+
+SE3 FrontEnd::CameraPoseOf(const VerifiedMatch& match) const {
+  return match.constraint.T_to_from.Inverse() * map_.keyframe(match.view->id)->T_C_W;
+}
+
+void FrontEnd::ResumeFrom(const VerifiedMatch& match, const Features& frame, TrackResult* r) {
+  const SE3 T_C_W = CameraPoseOf(match);
   tracks_.clear();
-  for (const auto& [from, to] : best.inlier_features) {
-    const int pid = best_view->point_of_feature[to];
+  for (const auto& [from, to] : match.constraint.inlier_features) {
+    const int pid = match.view->point_of_feature[to];
     const MapPoint* mp = pid >= 0 ? map_.point(pid) : nullptr;
     if (!mp || mp->bad) continue;
     FeatureTrack tr;
@@ -1615,12 +1673,20 @@ bool FrontEnd::ResumeFromBestMatch(const Features& frame,
   ++tracking_run_;
   relocalized_from_keyframe_ = map_.last_keyframe() + 1;
   tracked_at_last_kf_ = static_cast<int>(tracks_.size());
-  r->state = best.inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
-  r->inliers = best.inliers;
+  r->state = match.constraint.inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
+  r->inliers = match.constraint.inliers;
   r->tracked = static_cast<int>(tracks_.size());
   r->T_W_C = T_C_W.Inverse();
   SetReference(r);
-  *matched = best_view->id;
+}
+
+bool FrontEnd::ResumeFromBestMatch(const Features& frame,
+                                   const std::vector<std::shared_ptr<const KeyframeView>>& candidates, int min_inliers,
+                                   TrackResult* r, int* matched, std::string* why) {
+  const std::optional<VerifiedMatch> match = BestVerifiedMatch(frame, candidates, min_inliers, why);
+  if (!match) return false;
+  ResumeFrom(*match, frame, r);
+  *matched = match->view->id;
   return true;
 }
 

@@ -272,6 +272,16 @@ struct FrontEndOptions {
   double reacquire_seconds = 3.0;
   int reacquire_place_candidates = 3;
   double reacquire_radius_depths = 1.0;
+  // A frame found again (in the map before a loss, or in the lost map after) is also matched to
+  // the reacquire_rival_candidates keyframes place recognition proposes farther than
+  // reacquire_radius_depths from the last pose. When one of them verifies too (the same inliers)
+  // and puts the camera more than reacquire_rival_agreement_depths x the median depth from where
+  // the match near the last pose does, the place is ambiguous (a tiled floor's look-alike near
+  // the last pose, a kidnap back to a place mapped long ago): tracking does not resume there, the
+  // map is lost and given up, and the new map's merge decides, on agreeing loops from several
+  // keyframes. 0 candidates: off.
+  int reacquire_rival_candidates = 3;
+  double reacquire_rival_agreement_depths = 0.25;
 };
 
 struct StageTimes {
@@ -291,6 +301,7 @@ struct TrackResult {
   double unit_factor = 1.0;     // the keyframe's unit factor then (see FrontEnd::unit_factor)
   bool relocalized = false;     // relocalize_only: found again in the map at this frame
   bool reacquired = false;      // KLT and PnP failed here; the frame was found again in the same map
+  std::string ambiguous_match;  // not found again here: the match near the last pose and its rival far from it
   bool unusable = false;        // the frame check refused the image (black, saturated, flat, size)
   bool keyframe = false;
   bool initialized_now = false;
@@ -327,6 +338,7 @@ struct FrontEndStats {
   // Losses found again in the lost map while the new one initialised (reacquire_seconds), the
   // frames tried, and the lost maps given up (the new one initialised, or the time ran out).
   int lost_map_reacquisitions = 0, lost_map_attempts = 0, lost_maps_given_up = 0;
+  int rivals = 0;       // re-acquisitions refused: a keyframe far from the last pose put the camera elsewhere
   int late_frames = 0;  // frames localised afterwards in a map that was initialising
   int rescales = 0;
   int scale_checks_without_translation = 0;  // skipped: the keyframes had hardly moved
@@ -529,9 +541,33 @@ class FrontEnd {
   void GiveUpLostMap();
   // The segment advances after a loss (noting the lost segment when the loss was blind).
   void NextSegment();
+  // A frame's candidate keyframe and the loop constraint that verified it.
+  struct VerifiedMatch {
+    Constraint constraint;
+    std::shared_ptr<const KeyframeView> view;
+  };
   // The frame's features matched by descriptor to each candidate keyframe, each verified as a
-  // loop constraint is; the best with at least min_inliers sets the pose and the tracks (its
-  // inliers that are map points), and tracking resumes from it.
+  // loop constraint is: the best with at least min_inliers, or nothing and why.
+  std::optional<VerifiedMatch> BestVerifiedMatch(const Features& frame,
+                                                 const std::vector<std::shared_ptr<const KeyframeView>>& candidates,
+                                                 int min_inliers, std::string* why) const;
+  // The camera's pose in the map that the match says.
+  SE3 CameraPoseOf(const VerifiedMatch& match) const;
+  // Around the last pose tracked: the camera's centre then, the radius of the keyframes near it,
+  // and the distance within which two matches agree (reacquire_radius_depths and
+  // reacquire_rival_agreement_depths times the last keyframe's median depth).
+  struct Radii {
+    Eigen::Vector3d c_last;
+    double near = 0.0, agreement = 0.0;
+    bool Near(const Keyframe& kf) const;
+  };
+  Radii MatchRadii() const;
+  // A keyframe far from the last pose that verifies as a resumption must and puts the camera
+  // elsewhere than `match` (reacquire_rival_candidates): what the two say, or nothing.
+  std::optional<std::string> RivalElsewhere(const Features& frame, const VerifiedMatch& match, const Radii& radii);
+  // The match sets the pose and the tracks (its inliers that are map points); tracking resumes.
+  void ResumeFrom(const VerifiedMatch& match, const Features& frame, TrackResult* r);
+  // BestVerifiedMatch, then ResumeFrom when there is one.
   bool ResumeFromBestMatch(const Features& frame, const std::vector<std::shared_ptr<const KeyframeView>>& candidates,
                            int min_inliers, TrackResult* r, int* matched, std::string* why);
   void SetReference(TrackResult* r) const;

@@ -70,9 +70,10 @@ std::optional<Tracked> TrackAgainstTruth(SimulatorFrameSource& source, FrontEnd&
   return t;
 }
 
-// The default world at 320 x 240, driven by `script` for `seconds`; null (and a test failure) if
-// the simulator cannot start.
-std::unique_ptr<SimulatorFrameSource> ScriptedDrive(std::vector<DriveSegment> script, double seconds) {
+// The default world at 320 x 240, driven by `script` for `seconds` with `faults`; null (and a
+// test failure) if the simulator cannot start.
+std::unique_ptr<SimulatorFrameSource> ScriptedDrive(std::vector<DriveSegment> script, double seconds,
+                                                    FaultSchedule faults = FaultSchedule()) {
   SimOptions o;
   o.camera.width = 320;
   o.camera.height = 240;
@@ -80,7 +81,7 @@ std::unique_ptr<SimulatorFrameSource> ScriptedDrive(std::vector<DriveSegment> sc
   EXPECT_TRUE(sim) << (sim ? "" : sim.error().message);
   if (!sim) return nullptr;
   return std::make_unique<SimulatorFrameSource>(std::move(*sim), std::make_unique<ScriptDriver>(std::move(script)),
-                                                FaultSchedule(), seconds, nullptr);
+                                                std::move(faults), seconds, nullptr);
 }
 
 // A short drive in the default world (a forward arc), tracked frame by frame; the estimate is
@@ -581,6 +582,82 @@ TEST(FrontEnd, ALossIsFoundAgainInTheLostMapWhileTheNextOneInitialises) {
   EXPECT_LE(kept.stats.lost_map_attempts, 6);
   ASSERT_GT(kept.tracked->est.size(), 100u);
   EXPECT_LT(kept.tracked->Ate().value_or(1e9), 0.02 * kept.tracked->path);
+}
+
+// The drive of TrackChangedDrive, kidnapped back to its start at 9 s (2.2 m from there), each
+// frame after it showing two places at once: its left half the start as the camera sees it, its
+// right half the view of 1 s before the kidnap, near the lost pose. What the front-end did, and
+// the farthest from the truth that a frame after the kidnap was localised in the lost map.
+struct KidnapRun {
+  FrontEndStats stats;
+  int resumed_frames = 0;
+  double worst_resumed_error = 0.0;
+  std::string ambiguity;
+};
+KidnapRun TrackKidnapToTwoPlaces(FrontEndOptions fo, std::shared_ptr<const Vocabulary> vocabulary) {
+  constexpr double kKidnapAt = 9.0;
+  KidnapRun run;
+  Fault kidnap;
+  kidnap.type = Fault::Type::kKidnap;
+  kidnap.at = kKidnapAt;
+  kidnap.to_spawn = true;
+  auto source = ScriptedDrive({{0.25, -0.1, 20.0}}, kKidnapAt + 3.0, FaultSchedule({kidnap}));
+  if (!source) return run;
+  fo.camera_height_m = SimOptions().camera.height_m;
+  FrontEnd fe(source->camera(), fo, std::move(vocabulary));
+  std::vector<Eigen::Vector3d> est, truth, est_after, truth_after;
+  cv::Mat view_before;
+  while (true) {
+    auto f = source->Next();
+    EXPECT_TRUE(f) << (f ? "" : f.error().message);
+    if (!f || !*f) break;
+    const Frame& frame = **f;
+    cv::Mat gray;
+    cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
+    if (frame.t <= kKidnapAt - 1.0) view_before = gray.clone();
+    if (frame.t >= kKidnapAt) {
+      const cv::Range right(gray.cols / 2, gray.cols);
+      view_before.colRange(right).copyTo(gray.colRange(right));
+    }
+    const TrackResult r = fe.Track(gray, frame.t, frame.ground_mask);
+    if (!r.ambiguous_match.empty()) run.ambiguity = r.ambiguous_match;
+    if (!r.T_W_C || r.segment != 0 || !fe.metric()) continue;
+    (frame.t < kKidnapAt ? est : est_after).push_back(r.T_W_C->translation());
+    (frame.t < kKidnapAt ? truth : truth_after).push_back(frame.T_W_C->translation());
+  }
+  run.stats = fe.stats();
+  run.resumed_frames = static_cast<int>(est_after.size());
+  const auto S = AlignUmeyama(est, truth, true);
+  EXPECT_TRUE(S);
+  if (!S) return run;
+  for (size_t i = 0; i < est_after.size(); ++i) {
+    run.worst_resumed_error = std::max(run.worst_resumed_error, ((*S) * est_after[i] - truth_after[i]).norm());
+  }
+  return run;
+}
+
+// The kidnap to two places: the first frame after it matches the map's last keyframes, near the
+// lost pose, and as well its first keyframes, which put the camera 1.9 m elsewhere. Without the
+// rival check tracking goes on in the map at the lost pose, 1.9 m from the truth, for good; with
+// it, the frame is a loss, and the lost map is given up at its next such frame (the new map's
+// merge would decide).
+TEST(FrontEnd, AFrameThatMatchesTwoPlacesDoesNotResumeTheLostMap) {
+  auto vocabulary = Vocabulary::Load(FindShippedFile("models/orb_vocabulary.tnxv"));
+  ASSERT_TRUE(vocabulary) << vocabulary.error().message;
+  const std::shared_ptr<const Vocabulary> shared = std::make_shared<Vocabulary>(std::move(*vocabulary));
+  FrontEndOptions without_rivals;
+  without_rivals.reacquire_rival_candidates = 0;
+  const KidnapRun with = TrackKidnapToTwoPlaces(FrontEndOptions{}, shared);
+  const KidnapRun without = TrackKidnapToTwoPlaces(without_rivals, shared);
+  EXPECT_EQ(without.stats.reacquisitions + without.stats.lost_map_reacquisitions, 1);
+  EXPECT_GT(without.resumed_frames, 10);
+  EXPECT_GT(without.worst_resumed_error, 1.0);
+  EXPECT_EQ(with.stats.losses, 1);
+  EXPECT_GE(with.stats.rivals, 1);
+  EXPECT_EQ(with.stats.lost_map_reacquisitions, 0);
+  EXPECT_EQ(with.stats.lost_maps_given_up, 1);
+  EXPECT_EQ(with.resumed_frames, 0);
+  EXPECT_NE(with.ambiguity.find("apart"), std::string::npos) << with.ambiguity;
 }
 
 // The glitch again, the lost map given up at once: the drive ends in two maps of one stretch.
