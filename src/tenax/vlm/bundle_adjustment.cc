@@ -43,6 +43,24 @@ struct GroundMotionCost {
   Eigen::Vector4d w_;
 };
 
+// The camera's up axis u_C against the map's up u_W seen from the camera (R_C_W u_W), divided by
+// the level prior's standard deviation: for small angles the components are the tilt in radians.
+struct LevelCost {
+  LevelCost(const Eigen::Vector3d& up_C, const Eigen::Vector3d& up_W, double weight)
+      : up_C_(up_C), up_W_(up_W), w_(weight) {}
+  template <typename T>
+  bool operator()(const T* q, T* r) const {
+    const T qw[4] = {q[3], q[0], q[1], q[2]};
+    const T u_W[3] = {T(up_W_.x()), T(up_W_.y()), T(up_W_.z())};
+    T u[3];
+    ceres::QuaternionRotatePoint(qw, u_W, u);
+    for (int i = 0; i < 3; ++i) r[i] = T(w_) * (u[i] - T(up_C_[i]));
+    return true;
+  }
+  Eigen::Vector3d up_C_, up_W_;
+  double w_;
+};
+
 // A metric length between two camera centres (c = -R^T t), divided by its standard deviation.
 struct BaselineCost {
   BaselineCost(double length, double sigma) : length_(length), sigma_(sigma) {}
@@ -104,6 +122,16 @@ BaStats SolveBundleAdjustment(BaProblem* pb, const BaOptions& o) {
                                q[m.pose_b].data(), t[m.pose_b].data());
     }
   }
+  if (pb->ground.enabled && pb->up_W && pb->ground.LevelWeight() > 0.0) {
+    const Eigen::Vector3d up_C = -pb->ground.FloorNormalInCamera();
+    for (size_t i = 0; i < n_pose; ++i) {
+      if (i < pb->pose_fixed.size() && pb->pose_fixed[i]) continue;
+      if (!problem.HasParameterBlock(q[i].data())) continue;
+      auto* cost = new ceres::AutoDiffCostFunction<LevelCost, 3, 4>(
+          new LevelCost(up_C, pb->up_W->normalized(), pb->ground.LevelWeight()));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(pb->ground.LevelHuberSigmas()), q[i].data());
+    }
+  }
   for (const auto& b : pb->baselines) {
     if (!(b.sigma > 0) || b.pose_a == b.pose_b) continue;
     auto* cost = new ceres::AutoDiffCostFunction<BaselineCost, 1, 4, 3, 4, 3>(new BaselineCost(b.length, b.sigma));
@@ -163,6 +191,7 @@ BaStats RefinePose(SE3* T_C_W, const std::vector<Eigen::Vector3d>& points_W, con
     pb.motion_pairs.push_back({1, 0, previous->dt});
     pb.ground = previous->ground;
     pb.metric = previous->metric;
+    pb.up_W = previous->up_W;
   }
   pb.points = points_W;
   pb.point_fixed.assign(points_W.size(), true);

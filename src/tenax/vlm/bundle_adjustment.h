@@ -8,6 +8,7 @@
 //   BaProblem p;  p.poses = {...}; p.points = {...}; p.observations = {{pose, point, x}, ...};
 //   BaStats s = SolveBundleAdjustment(&p, BaOptions{});
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,6 +52,9 @@ struct BaProblem {
   std::vector<MotionPair> motion_pairs;
   GroundMotionPrior ground;
   bool metric = false;
+  // The map's up direction in its frame, when known and ground.enabled: each free pose's camera up
+  // axis (-ground.FloorNormalInCamera()) is tied to it (ground.sigma_level_deg).
+  std::optional<Eigen::Vector3d> up_W;
   // Measured lengths between two poses' camera centres, in the poses' units, each with its
   // standard deviation (the floor's motion between keyframes: floor_scale.h). Huber beyond 3 sigma.
   struct Baseline {
@@ -66,6 +70,7 @@ struct PreviousPose {
   double dt = 0.0;  // seconds from it to the refined pose
   GroundMotionPrior ground;
   bool metric = false;
+  std::optional<Eigen::Vector3d> up_W;  // the map's up (BaProblem::up_W)
 };
 
 BaStats SolveBundleAdjustment(BaProblem* problem, const BaOptions& options);

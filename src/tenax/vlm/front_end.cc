@@ -171,6 +171,11 @@ void FrontEnd::NextSegment() {
   blind_lost_segment_ = -1;
 }
 
+Eigen::Vector3d FrontEnd::MapUp() const {
+  // Keyframe 0, at the origin of every map (both initialisations), stands on the floor.
+  return -o_.ground_motion.FloorNormalInCamera();
+}
+
 bool FrontEnd::FloorScaleUsable() const { return o_.floor_scale && o_.camera_height_m > 0; }
 
 FrontEnd::MappingJob::FloorTask FrontEnd::FloorTaskFor(int keyframe, const cv::Mat& gray, const cv::Mat& mask) const {
@@ -577,7 +582,7 @@ bool FrontEnd::EstimatePose(double t, SE3* T_C_W, int* inliers, std::string* rea
   }
   const BaOptions bo = PoseRefineOptions();
   // The ground robot's prior ties this frame to the previous one (ground_motion_prior.h).
-  PreviousPose previous{T_C_W_last_, t - t_last_pose_, o_.ground_motion, metric_};
+  PreviousPose previous{T_C_W_last_, t - t_last_pose_, o_.ground_motion, metric_, MapUp()};
   const PreviousPose* prior = o_.ground_motion.enabled ? &previous : nullptr;
   if (static_cast<int>(best.size()) < o_.ok_inliers) {
     // RANSAC found no good pose with the points in front (a mirrored pose "explained" them, as
@@ -1184,6 +1189,7 @@ std::unique_ptr<FrontEnd::MappingJob> FrontEnd::PrepareMappingJob(int keyframe,
     // window's scale they pulled a young map to nothing (docs/BENCHMARKS.md, session 16).
     pb.ground = o_.ground_motion;
     pb.metric = o_.ba_ground_lengths && metric_ && FloorScaleUsable();
+    pb.up_W = MapUp();
     for (int k : window) {
       auto it = kfs.find(k);
       if (it == kfs.begin()) continue;

@@ -452,6 +452,9 @@ class FrontEnd {
   // The floor plane is known in the camera (the mount and the camera height) and `mask` says
   // where the floor is (floor_initialisation, floor_points_at_keyframes).
   bool FloorPlaneKnown(const cv::Mat& mask) const;
+  // The map's up direction in its frame (the ground motion prior's level term): keyframe 0's
+  // camera up axis.
+  Eigen::Vector3d MapUp() const;
   // A map of one keyframe from this frame's floor corners (`features`), when it has enough of
   // them; else false and the map is as it was.
   bool InitializeOnFloor(const cv::Mat& gray, double t, const cv::Mat& mask, const Features& features,

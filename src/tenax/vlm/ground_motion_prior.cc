@@ -31,6 +31,14 @@ Eigen::Vector4d GroundMotionPrior::Weights(double dt, bool metric) const {
   return {1.0 / tilt, 1.0 / tilt, metric ? 1.0 / rise : 0.0, metric ? 1.0 / slide : 0.0};
 }
 
+double GroundMotionPrior::LevelWeight() const {
+  return sigma_level_deg > 0.0 ? 1.0 / (sigma_level_deg * M_PI / 180.0) : 0.0;
+}
+
+double GroundMotionPrior::LevelHuberSigmas() const {
+  return sigma_level_deg > 0.0 ? level_huber_deg / sigma_level_deg : 0.0;
+}
+
 std::string GroundMotionPrior::Check() const {
   std::ostringstream s;
   if (!(height_m > 0.0 && height_m < 5.0)) s << "height_m " << height_m << " is not in (0, 5); ";
@@ -41,6 +49,8 @@ std::string GroundMotionPrior::Check() const {
   if (!(sigma_slide_m > 0.0)) s << "sigma_slide_m " << sigma_slide_m << " must be positive; ";
   if (!(reference_s > 0.0)) s << "reference_s " << reference_s << " must be positive; ";
   if (!(max_dt_s > 0.0)) s << "max_dt_s " << max_dt_s << " must be positive; ";
+  if (!(sigma_level_deg >= 0.0)) s << "sigma_level_deg " << sigma_level_deg << " must be >= 0; ";
+  if (!(level_huber_deg > 0.0)) s << "level_huber_deg " << level_huber_deg << " must be positive; ";
   std::string out = s.str();
   if (!out.empty()) out.resize(out.size() - 2);
   return out;

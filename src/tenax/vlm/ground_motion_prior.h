@@ -43,12 +43,26 @@ struct GroundMotionPrior {
   double reference_s = 0.1;
   // Pairs further apart than this get no prior (the arc model would not hold).
   double max_dt_s = 2.0;
+  // The floor is one plane: every pose's camera up axis (the floor's normal, seen from the
+  // camera) stays the map's up — that of its first keyframe — within this standard deviation,
+  // as an IMU's gravity holds a visual-inertial map level. The pairwise prior above lets the tilt
+  // walk (in a two_rooms walk the map's up turned 8.4 deg in 120 s, and the path left the floor's
+  // plane). Beyond level_huber_deg of tilt the pull stops growing (Huber): a floor that is not
+  // one plane — a ramp — is then outvoted by the images, not fought. 5 degrees is about the
+  // steepest ramp built for wheelchairs (1:12); the visual drift it corrects was 3-8 degrees, past
+  // the 3 sigma (1.5 degrees) at which the pairwise terms' Huber bends (a corridor walk's tilt
+  // then went on to 6.9 degrees). 0 sigma: no such prior.
+  double sigma_level_deg = 0.5;
+  double level_huber_deg = 5.0;
 
   // The camera's pose in the base frame.
   SE3 T_B_C() const;
   // The floor's unit normal in the camera, pointing from the camera down to the floor (the base's
   // down axis): what the floor's homography needs (floor_scale.h).
   Eigen::Vector3d FloorNormalInCamera() const;
+  // 1 / sigma_level_deg in radians (0 when off), and level_huber_deg in those sigmas.
+  double LevelWeight() const;
+  double LevelHuberSigmas() const;
   // 1 / sigma for (roll, pitch, rise, slide) of two poses dt apart; rise and slide are 0 unless
   // `metric` (the map's units are metres).
   Eigen::Vector4d Weights(double dt, bool metric) const;

@@ -1,5 +1,6 @@
 #include "tenax/vlm/ground_motion_prior.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -123,6 +124,51 @@ TEST(GroundMotionPrior, KeepsATurnInFrontOfAWallFromSliding) {
   EXPECT_LT(std::abs(GroundMotionError(before, tied, g.T_B_C())[3]), 0.002);
   EXPECT_LT(position_error(tied), 0.5 * position_error(alone))
       << "alone " << position_error(alone) << " m, tied " << position_error(tied) << " m";
+}
+
+// The pairwise prior ties each pose's tilt to the previous pose's, so a tilt that crept in stays:
+// here the map's poses had rolled 1 degree (drift) while the camera stands level for 3 s (45
+// frames), each frame seeing a patch of wall that hardly tells a roll from a slide, refined from
+// the pose before. With the pairwise prior alone the roll fades only as fast as the wall's weak
+// evidence allows (a third of it is left); with the map's up (the level prior) a tenth is left.
+// sigma_level_deg 0 turns the level prior off.
+TEST(GroundMotionPrior, TheLevelPriorBringsADriftedTiltBackToTheFloor) {
+  const GroundMotionPrior g = Mount();
+  const SE3 drifted = CameraAt(g, 0, 0, 0.0, 1.0 * M_PI / 180.0);
+  const SE3 truth = CameraAt(g, 0.0, 0.0, 0.0);
+  const double focal = 415.0;
+  const auto tilt_deg = [&](const SE3& T_C_W) {
+    const Eigen::Vector3d up_C = -g.FloorNormalInCamera();
+    return std::acos(std::clamp((T_C_W.rotation() * Eigen::Vector3d::UnitZ()).dot(up_C), -1.0, 1.0)) * 180.0 / M_PI;
+  };
+  const auto track = [&](const GroundMotionPrior& prior, const std::optional<Eigen::Vector3d>& up_W) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> pixel_noise(0.0, 0.5);
+    BaOptions bo;
+    bo.focal_px = focal;
+    SE3 pose = drifted;
+    for (int frame = 0; frame < 45; ++frame) {
+      std::vector<Eigen::Vector3d> points_W;
+      std::vector<Eigen::Vector2d> x;
+      for (int i = 0; i < 12; ++i) {
+        const Eigen::Vector3d p_C(0.05 * (i % 4 - 1.5), 0.05 * (i / 4 - 1.0), 0.8);
+        points_W.push_back(truth.Inverse() * p_C);
+        x.push_back(p_C.head<2>() / p_C.z() + Eigen::Vector2d(pixel_noise(rng), pixel_noise(rng)) / focal);
+      }
+      const PreviousPose previous{pose, 1.0 / 15.0, prior, true, up_W};
+      RefinePose(&pose, points_W, x, bo, nullptr, &previous);
+    }
+    return tilt_deg(pose);
+  };
+  GroundMotionPrior off = g;
+  off.sigma_level_deg = 0.0;
+  const double pairwise = track(g, std::nullopt), level = track(g, Eigen::Vector3d::UnitZ()),
+               level_off = track(off, Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(tilt_deg(drifted), 1.0, 1e-6);
+  EXPECT_GT(pairwise, 0.2);  // 0.32 degrees left
+  EXPECT_LT(level, 0.15);    // 0.10
+  EXPECT_LT(level, 0.5 * pairwise) << "level " << level << ", pairwise alone " << pairwise;
+  EXPECT_NEAR(level_off, pairwise, 1e-9);
 }
 
 }  // namespace
