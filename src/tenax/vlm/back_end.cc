@@ -131,6 +131,17 @@ void BackEnd::AddLateLoops(const std::vector<std::pair<int, std::vector<Constrai
   for (const auto& [pair, hold] : holds_) {
     if (hold.since >= 0) held.push_back(pair);
   }
+  // The best-supported first: a submap held against two others merges where the most keyframes
+  // agree, since that merge leaves the other pair's alignments stale. In pair order, a gen7
+  // replay's last submap merged into submap 0 on 4 keyframes' loops, all on the floor, instead of
+  // into submap 1 on 11 with 13 points off it, and the map ended 1.9 m wrong (docs/BENCHMARKS.md,
+  // back-end, session 33).
+  std::map<std::pair<int, int>, int> support;
+  for (const auto& pair : held) {
+    const auto it = pending_.find(pair);
+    if (it != pending_.end()) support[pair] = Lead(it->second, MergeTolerance(pair.first, last)).sources;
+  }
+  std::stable_sort(held.begin(), held.end(), [&](const auto& a, const auto& b) { return support[a] > support[b]; });
   for (const auto& pair : held) {
     if (pending_.count(pair)) DecideMerge(pair, last, false, true);
   }
@@ -390,6 +401,10 @@ double BackEnd::FastestSpeed(int submap) const {
   return fastest;
 }
 
+double BackEnd::MergeTolerance(int root, const BackEndKeyframe& k) const {
+  return std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
+}
+
 bool BackEnd::Agree(const Sim3& a, const Sim3& b, double tolerance) const {
   const Sim3 d = a.Inverse() * b;
   return RotationAngle(d.rotation()) * 180.0 / M_PI < o_.merge_rotation_deg &&
@@ -463,7 +478,7 @@ void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bo
   auto it = pending_.find(pair);
   if (it == pending_.end() || it->second.empty()) return;
   const auto [root, other] = pair;
-  const double tol = std::max(o_.merge_translation * Extent(root), 1e-3 * k.median_depth);
+  const double tol = MergeTolerance(root, k);
   const MergeLead lead = Lead(it->second, tol);
   const bool confirmed = lead.sources >= o_.merge_confirmations;
   const bool ready =

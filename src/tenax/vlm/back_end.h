@@ -323,6 +323,8 @@ class BackEnd {
   void Merge(int root, int other, const Sim3& S_root_other, const std::vector<Edge>& loops, int gauge, double t);
   bool Agree(const Sim3& a, const Sim3& b, double tolerance) const;
   MergeLead Lead(const std::vector<PendingMerge>& list, double tolerance) const;
+  // Two alignments into `root` agree within this translation (merge_translation of its extent).
+  double MergeTolerance(int root, const BackEndKeyframe& k) const;
   // Merges the pair when its leading alignment is ready and has held (k: the newest keyframe).
   // fresh: k brought candidates to the pair (a merge_candidate event is written); hold_over: the
   // run has ended, a running hold need not wait for more keyframes.

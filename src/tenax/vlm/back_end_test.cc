@@ -487,6 +487,36 @@ TEST(BackEnd, LoopsFoundAfterTheRunMergeASubmapLeftApartUnderTheLiveRules) {
   }
 }
 
+// Three submaps, none merged live (no live loops): segments from keyframes 0, 30 and 55. Loops
+// found after the run for the third submap's keyframes: wrong ones from 60-64, each saying the
+// camera stood at keyframe k - 55 of the first submap (they agree with each other: 5 sources),
+// then right ones from 70-76 to the second submap's keyframes 40 back (7 sources). Both pairs
+// are held at the end. Decided in pair order, the first submap's would merge first and leave the
+// right one stale; decided best-supported first, the third submap joins the second.
+TEST(BackEnd, AtTheEndASubmapHeldAgainstTwoMergesWhereTheMostKeyframesAgree) {
+  Scenario s = MakeScenario(/*loops_from=*/1000, 0.004, 0, 1, {0, 30, 55});
+  AddLoopPoints(true, &s);
+  BackEndOptions o;
+  o.asynchronous = false;
+  o.merge_min_off_plane_points = 0;  // both groups would pass it alike
+  BackEnd be(o);
+  for (const auto& k : s.inputs) be.AddKeyframe(k);
+  be.Finish();
+  ASSERT_EQ(be.submaps().size(), 3u);
+  std::vector<std::pair<int, std::vector<Constraint>>> late;
+  for (int k = 60; k <= 64; ++k) {
+    Constraint wrong = TrueLoop(k, k - 55, s.truth[k - 55], s.truth[k - 55]);
+    for (int j = 0; j < 8; ++j) wrong.inlier_points.emplace_back(100000 + 100 * k + j, 100000 + 100 * (k - 55) + j);
+    late.push_back({k, {wrong}});
+  }
+  for (int k = 70; k <= 76; ++k) late.push_back({k, {LateLoop(s, k, k - 40)}});
+  be.AddLateLoops(late, 80.0);
+  EXPECT_EQ(be.stats().submaps_merged, 1);
+  const auto kfs = be.keyframes();
+  EXPECT_EQ(kfs.at(70).submap, kfs.at(35).submap);
+  EXPECT_NE(kfs.at(70).submap, kfs.at(5).submap);
+}
+
 // Loops found at a run's end whose points all lie on the floor's plane (a periodic floor fits a
 // shifted pose as well): such a merge needs sources from two visits of one submap. Loops from
 // keyframes 45-47 of the second submap and, searched later, from 5-8 of the first are ids 40
