@@ -1496,15 +1496,16 @@ bool FrontEnd::Relocalize(TrackResult* r) {
     if (auto v = view(h.keyframe)) candidates.push_back(std::move(v));
   }
   std::string why;
-  int matched = -1;
-  if (!ResumeFromBestMatch(f, candidates, 0, r, &matched, &why)) {
+  const std::optional<VerifiedMatch> match = BestVerifiedMatch(f, candidates, 0, &why);
+  if (!match) {
     r->reason = "lost; relocalisation: " + why;
     return false;
   }
+  ResumeFrom(*match, f, r);
   ++stats_.relocalizations;
   r->relocalized = true;
-  r->reason =
-      "relocalised against keyframe " + std::to_string(matched) + " (" + std::to_string(r->inliers) + " inliers)";
+  r->reason = "relocalised against keyframe " + std::to_string(match->view->id) + " (" + std::to_string(r->inliers) +
+              " inliers)";
   return true;
 }
 
@@ -1684,16 +1685,6 @@ void FrontEnd::ResumeFrom(const VerifiedMatch& match, const Features& frame, Tra
   r->tracked = static_cast<int>(tracks_.size());
   r->T_W_C = T_C_W.Inverse();
   SetReference(r);
-}
-
-bool FrontEnd::ResumeFromBestMatch(const Features& frame,
-                                   const std::vector<std::shared_ptr<const KeyframeView>>& candidates, int min_inliers,
-                                   TrackResult* r, int* matched, std::string* why) {
-  const std::optional<VerifiedMatch> match = BestVerifiedMatch(frame, candidates, min_inliers, why);
-  if (!match) return false;
-  ResumeFrom(*match, frame, r);
-  *matched = match->view->id;
-  return true;
 }
 
 void FrontEnd::DropBadTracks() {

@@ -570,9 +570,6 @@ class FrontEnd {
   std::optional<std::string> RivalElsewhere(const Features& frame, const VerifiedMatch& match, const Radii& radii);
   // The match sets the pose and the tracks (its inliers that are map points); tracking resumes.
   void ResumeFrom(const VerifiedMatch& match, const Features& frame, TrackResult* r);
-  // BestVerifiedMatch, then ResumeFrom when there is one.
-  bool ResumeFromBestMatch(const Features& frame, const std::vector<std::shared_ptr<const KeyframeView>>& candidates,
-                           int min_inliers, TrackResult* r, int* matched, std::string* why);
   void SetReference(TrackResult* r) const;
   void DropBadTracks();
   int LinkedTracks() const;  // tracks that follow a map point
