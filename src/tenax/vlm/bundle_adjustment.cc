@@ -123,12 +123,12 @@ BaStats SolveBundleAdjustment(BaProblem* pb, const BaOptions& o) {
     }
   }
   if (pb->ground.enabled && pb->up_W && pb->ground.LevelWeight() > 0.0) {
-    const Eigen::Vector3d up_C = -pb->ground.FloorNormalInCamera();
+    const Eigen::Vector3d up_C = -pb->ground.FloorNormalInCamera(), up_W = pb->up_W->normalized();
     for (size_t i = 0; i < n_pose; ++i) {
       if (i < pb->pose_fixed.size() && pb->pose_fixed[i]) continue;
       if (!problem.HasParameterBlock(q[i].data())) continue;
-      auto* cost = new ceres::AutoDiffCostFunction<LevelCost, 3, 4>(
-          new LevelCost(up_C, pb->up_W->normalized(), pb->ground.LevelWeight()));
+      auto* cost =
+          new ceres::AutoDiffCostFunction<LevelCost, 3, 4>(new LevelCost(up_C, up_W, pb->ground.LevelWeight()));
       problem.AddResidualBlock(cost, new ceres::HuberLoss(pb->ground.LevelHuberSigmas()), q[i].data());
     }
   }

@@ -1532,7 +1532,7 @@ bool FrontEnd::Reacquire(TrackResult* r) {
     r->reason = failure + "; not found again in the map's last keyframes: " + why;
     return false;
   }
-  if (auto rival = RivalElsewhere(f, *match, MatchRadii())) {
+  if (auto rival = RivalElsewhere(f, RivalQuery(f), *match, MatchRadii())) {
     r->reason = failure + "; not found again in the map's last keyframes: " + *rival;
     r->ambiguous_match = std::move(*rival);
     return false;
@@ -1557,12 +1557,17 @@ bool FrontEnd::Radii::Near(const Keyframe& kf) const {
   return (kf.T_C_W.Inverse().translation() - c_last).norm() <= near;
 }
 
-std::optional<std::string> FrontEnd::RivalElsewhere(const Features& f, const VerifiedMatch& match, const Radii& radii) {
+BowVector FrontEnd::RivalQuery(const Features& f) const {
+  return vocabulary_ && o_.reacquire_rival_candidates > 0 ? vocabulary_->Transform(f.descriptors) : BowVector{};
+}
+
+std::optional<std::string> FrontEnd::RivalElsewhere(const Features& f, const BowVector& bow, const VerifiedMatch& match,
+                                                    const Radii& radii) {
   // A rival: a keyframe far from the last pose that verifies as well as a resumption must and
   // puts the camera elsewhere. The camera may then be at either place, and a map resumed at the
   // wrong one cannot be undone.
   if (!vocabulary_ || o_.reacquire_rival_candidates <= 0) return std::nullopt;
-  const auto hits = places_.Query(vocabulary_->Transform(f.descriptors), o_.reacquire_rival_candidates, [&](int k) {
+  const auto hits = places_.Query(bow, o_.reacquire_rival_candidates, [&](int k) {
     const Keyframe* kf = map_.keyframe(k);
     return kf && k != match.view->id && !radii.Near(*kf);
   });
@@ -1597,8 +1602,11 @@ bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
   ++stats_.lost_map_attempts;
   const Features f = DetectGridOrb(feature_image_, o_.features);
   const Radii radii = MatchRadii();
+  // The frame's bag of words, once for the place candidates and the rivals.
+  const BowVector bow =
+      vocabulary_ && o_.reacquire_place_candidates > 0 ? vocabulary_->Transform(f.descriptors) : RivalQuery(f);
   if (vocabulary_ && o_.reacquire_place_candidates > 0) {
-    const auto hits = places_.Query(vocabulary_->Transform(f.descriptors), o_.reacquire_place_candidates, [&](int k) {
+    const auto hits = places_.Query(bow, o_.reacquire_place_candidates, [&](int k) {
       const Keyframe* kf = map_.keyframe(k);
       return kf && !chosen.count(k) && radii.Near(*kf);
     });
@@ -1609,7 +1617,7 @@ bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
   std::string why;
   const std::optional<VerifiedMatch> match = BestVerifiedMatch(f, candidates, o_.reacquire_min_inliers, &why);
   if (!match) return false;
-  if (auto rival = RivalElsewhere(f, *match, radii)) {
+  if (auto rival = RivalElsewhere(f, bow, *match, radii)) {
     // Evidence that the camera may be elsewhere: the new map's merge decides.
     r->ambiguous_match = std::move(*rival);
     GiveUpLostMap();

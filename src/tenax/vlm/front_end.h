@@ -566,8 +566,11 @@ class FrontEnd {
   };
   Radii MatchRadii() const;
   // A keyframe far from the last pose that verifies as a resumption must and puts the camera
-  // elsewhere than `match` (reacquire_rival_candidates): what the two say, or nothing.
-  std::optional<std::string> RivalElsewhere(const Features& frame, const VerifiedMatch& match, const Radii& radii);
+  // elsewhere than `match` (reacquire_rival_candidates): what the two say, or nothing. `bow`: the
+  // frame's bag of words (RivalQuery, or one the caller made anyway).
+  BowVector RivalQuery(const Features& frame) const;
+  std::optional<std::string> RivalElsewhere(const Features& frame, const BowVector& bow, const VerifiedMatch& match,
+                                            const Radii& radii);
   // The match sets the pose and the tracks (its inliers that are map points); tracking resumes.
   void ResumeFrom(const VerifiedMatch& match, const Features& frame, TrackResult* r);
   void SetReference(TrackResult* r) const;
