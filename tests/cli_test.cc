@@ -84,17 +84,27 @@ std::string ReadText(const fs::path& file) {
 }
 
 // A camera that stands still (the EuRoC excerpt: the MAV waits on the ground) gives no parallax,
-// so no first map: the run still ends cleanly, writes its outputs and says why there is no pose.
-TEST(Cli, SlamOnAStillCameraSaysWhyItNeverInitialised) {
+// so no first map: the run still ends cleanly, says why there is no map, and its frames keep the
+// orientations their tracks give (a pure rotation of the first frame's): every frame at the first
+// one's centre, the true centres within a few millimetres of it, the orientations within a
+// fraction of a degree.
+TEST(Cli, SlamOnAStillCameraSaysWhyItNeverInitialisedAndKeepsItsOrientation) {
   const fs::path data = fs::path(TENAX_SOURCE_DIR) / ".." / "shared" / "data" / "euroc_v101_first30";
   if (!fs::exists(data)) GTEST_SKIP() << "../shared/data not present";
   const fs::path dir = fs::temp_directory_path() / "tenax_cli_still";
   fs::remove_all(dir);
   ASSERT_EQ(RunTenax("slam --dataset euroc:" + data.string() + " --out " + dir.string()), 0);
-  const std::string metrics = ReadText(dir / "metrics.json");
-  EXPECT_NE(metrics.find("\"frames_localized\": 0,"), std::string::npos) << metrics;
-  EXPECT_NE(metrics.find("\"never_initialised_reason\": \"waiting for parallax"), std::string::npos) << metrics;
-  EXPECT_TRUE(fs::exists(dir / "trajectory.txt"));
+  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "metrics.json"));
+  EXPECT_EQ(m["frames_localized"], 0);
+  EXPECT_EQ(m["never_initialised_reason"].get<std::string>().rfind("waiting for parallax", 0), 0u) << m.dump(1);
+  EXPECT_EQ(m["frames_orientation_only"], 30);
+  ASSERT_TRUE(m["ate_rmse_m"].is_number()) << m.dump(1);
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.005);
+  EXPECT_LT(m["rotation_rmse_deg"].get<double>(), 0.5);
+  std::ifstream trajectory(dir / "trajectory.txt");
+  int poses = 0;
+  for (std::string line; std::getline(trajectory, line);) poses += !line.empty() && line[0] != '#';
+  EXPECT_EQ(poses, 30);
 }
 
 // A short simulator recording tracked in each mode: same trajectory, the files every run writes.

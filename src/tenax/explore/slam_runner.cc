@@ -139,9 +139,57 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
   return ev;
 }
 
+// A sequence that never gave a map, whose frames had orientations only (FrontEnd's rotation
+// chain: a camera that stood still or turned in place): the estimate puts every frame at the first
+// one's centre. The orientations are aligned to the truth's by their chordal mean (no positions
+// to align by), the centre to the true centres' mean; the errors are the true centres' spread
+// about it (the motion the estimate says did not happen) and each orientation's angle.
+Evaluation EvaluateOrientationsOnly(const std::vector<Sample>& samples, double* rotation_rmse_deg) {
+  Evaluation ev;
+  if (samples.size() < 2) return ev;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Sample& s : samples) {
+    M += s.T_truth.rotation().toRotationMatrix() * s.T_est.rotation().toRotationMatrix().transpose();
+    centre += s.T_truth.translation();
+  }
+  centre /= static_cast<double>(samples.size());
+  const Eigen::Quaterniond R_truth_est(NearestRotation(M));
+  double sum = 0.0, sum_rot = 0.0;
+  Evaluation::Group g;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Vector3d truth = samples[i].T_truth.translation();
+    sum += (truth - centre).squaredNorm();
+    const Eigen::Quaterniond err =
+        (R_truth_est * samples[i].T_est.rotation()).inverse() * samples[i].T_truth.rotation();
+    sum_rot += std::pow(Eigen::AngleAxisd(err).angle() * 180.0 / M_PI, 2);
+    ev.aligned.push_back(centre);
+    ev.truth.push_back(truth);
+    ev.times.push_back(samples[i].t);
+    if (i > 0) g.path += (truth - samples[i - 1].T_truth.translation()).norm();
+  }
+  ev.evaluated = g.frames = static_cast<int>(samples.size());
+  ev.ate_sim3 = g.ate = std::sqrt(sum / ev.evaluated);
+  ev.path = g.path;
+  ev.segments_aligned = 1;
+  ev.groups.push_back(g);
+  *rotation_rmse_deg = std::sqrt(sum_rot / ev.evaluated);
+  // RPE over about one second: the estimate did not move, so the true motion is the error.
+  double sum_rpe = 0.0;
+  int n_rpe = 0;
+  for (size_t i = 0, j = 0; i < samples.size(); ++i) {
+    while (j < samples.size() && samples[j].t < samples[i].t + 1.0) ++j;
+    if (j >= samples.size()) break;
+    sum_rpe += (samples[j].T_truth.translation() - samples[i].T_truth.translation()).squaredNorm();
+    ++n_rpe;
+  }
+  if (n_rpe > 0) ev.rpe_trans = std::sqrt(sum_rpe / n_rpe);
+  return ev;
+}
+
 // The two main axes of the true path (a top view for a ground robot whatever the dataset's world
 // frame), with the aligned estimate over it.
-cv::Mat DrawTopView(const Evaluation& ev, const std::string& title) {
+cv::Mat DrawTopView(const Evaluation& ev, const std::string& title, const std::string& aligned_how) {
   cv::Mat img(600, 600, CV_8UC3, cv::Scalar(255, 255, 255));
   if (ev.truth.size() < 2) {
     cv::putText(img, "no aligned trajectory", {20, 300}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {0, 0, 0}, 1, cv::LINE_AA);
@@ -184,9 +232,13 @@ cv::Mat DrawTopView(const Evaluation& ev, const std::string& title) {
     cv::line(img, px(ev.truth[i - 1]), px(ev.truth[i]), {60, 160, 60}, 2, cv::LINE_AA);
     cv::line(img, px(ev.aligned[i - 1]), px(ev.aligned[i]), {200, 80, 20}, 1, cv::LINE_AA);
   }
+  // Each group's estimate starts at a ring (an estimate that stood still is that ring alone).
+  for (size_t i = 0; i < ev.aligned.size(); ++i) {
+    if (starts_group[i]) cv::circle(img, px(ev.aligned[i]), 5, {200, 80, 20}, 1, cv::LINE_AA);
+  }
   cv::putText(img, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(img, "green: ground truth  blue: estimate (Sim(3)-aligned per final submap)", {10, 590},
-              cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, "green: ground truth  blue: estimate (" + aligned_how + ")", {10, 590}, cv::FONT_HERSHEY_SIMPLEX,
+              0.45, {0, 0, 0}, 1, cv::LINE_AA);
   const double bar = std::pow(10.0, std::floor(std::log10(span / 3)));
   cv::line(img, {450, 55}, {450 + static_cast<int>(bar * scale), 55}, {0, 0, 0}, 2);
   cv::putText(img, cv::format("%g m", bar), {450, 47}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
@@ -381,6 +433,10 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   std::map<double, SE3> truth_at;        // ground truth by frame time (late frames, loop checks)
   std::set<double> truth_position_only;  // ... of which only the position is known
   std::vector<FrameRecord> records;
+  // Before the first map: the frames' orientations (TrackResult::R_first_C), for a sequence that
+  // never gives one; with their truth where known.
+  Trajectory oriented_before_map;
+  std::vector<Sample> oriented_samples;
   StageTimes sum;
   int n_frames = 0, localized = 0, ok_frames = 0, weak_frames = 0, with_truth = 0;
   int frames_after_init = 0, localized_after_init = 0, usable_after_init = 0;
@@ -467,6 +523,11 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
       ++frames_after_init;
       usable_after_init += !r.unusable;
     }
+    if (r.R_first_C) {
+      const SE3 T_first_C(*r.R_first_C, Eigen::Vector3d::Zero());
+      oriented_before_map.push_back({f.t, T_first_C});
+      if (f.T_W_C && !f.gt_position_only) oriented_samples.push_back({f.t, 0, false, T_first_C, *f.T_W_C});
+    }
     if (r.T_W_C) {
       ++localized;
       if (first_init_t >= 0) ++localized_after_init;
@@ -504,7 +565,10 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   if (o.progress)
     progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
                                fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0) +
-                    (never_initialised ? "; never initialised: " + last_init_reason : std::string()));
+                    (never_initialised ? "; never initialised: " + last_init_reason : std::string()) +
+                    (never_initialised && !oriented_before_map.empty()
+                         ? cv::format(" (%zu frames with an orientation only)", oriented_before_map.size())
+                         : std::string()));
   std::sort(records.begin(), records.end(), [](const FrameRecord& a, const FrameRecord& b) { return a.t < b.t; });
   // Each frame placed on its reference keyframe's final pose, in that keyframe's final submap.
   const std::map<int, BackEndKeyframeState> final_keyframes = be.keyframes();
@@ -532,6 +596,10 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     ++frames_per_submap[it->second.submap];
     if (rec.truth) samples_merged.push_back({rec.t, it->second.submap, rec.metric, T_M_C, *rec.truth});
   }
+  // A camera that never gave a map (it stood still or turned in place) still has its
+  // orientations: they are its trajectory, every frame at the first one's centre.
+  const bool orientations_only = never_initialised && !oriented_before_map.empty();
+  if (orientations_only) trajectory = front_end_trajectory = oriented_before_map;
   if (auto s = WriteTumTrajectory(out / "trajectory.txt", trajectory); !s) return s.error();
   if (auto s = WriteTumTrajectory(out / "trajectory_front_end.txt", front_end_trajectory); !s) return s.error();
   Trajectory keyframes;
@@ -579,7 +647,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
 
   const bool metric_run = o.front_end.camera_height_m > 0;
   const Evaluation ev_segments = Evaluate(samples, metric_run);  // before merging: each segment alone
-  const Evaluation ev = Evaluate(samples_merged, metric_run);    // the final submaps
+  double rotation_rmse_deg = 0.0;
+  const Evaluation ev = orientations_only ? EvaluateOrientationsOnly(oriented_samples, &rotation_rmse_deg)
+                                          : Evaluate(samples_merged, metric_run);  // the final submaps
   const FrontEndStats& st = fe.stats();
   nlohmann::json m;
   m["command"] = "slam";
@@ -605,6 +675,11 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   // A sequence that never gave a first map (a camera standing still has no parallax) has no
   // trajectory to evaluate: the last reason the initialisation gave says why.
   if (never_initialised) m["never_initialised_reason"] = last_init_reason;
+  // Its frames with an orientation only, and how its trajectory was aligned for the ATE.
+  m["frames_orientation_only"] = orientations_only ? static_cast<int>(oriented_before_map.size()) : 0;
+  m["ate_alignment"] =
+      orientations_only ? "orientations only (no map: every frame at the first one's centre)" : "sim3 per final submap";
+  if (orientations_only && ev.evaluated > 0) m["rotation_rmse_deg"] = rotation_rmse_deg;
   m["fps"] = track_s > 0 ? n_frames / track_s : 0.0;
   m["sequence_seconds"] = last_t - first_t;
   const double nf = std::max(1, n_frames);
@@ -821,7 +896,9 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   }
   const std::string title =
       cv::format("%s  ATE %.3f m over %.1f m, %d losses", o.dataset_name.c_str(), ev.ate_sim3, ev.path, st.losses);
-  const cv::Mat top = DrawTopView(ev, title);
+  const cv::Mat top = DrawTopView(ev, title,
+                                  orientations_only ? "orientations only, at the mean true centre"
+                                                    : "Sim(3)-aligned per final submap, rings at their starts");
   if (auto s = WritePng(out / "plots" / "top_view.png", top); !s) return s.error();
   // Fig. 14 of the paper: the localisation error over time (each final submap aligned on its own)
   // with the tracking failures and loop closures marked.

@@ -39,4 +39,11 @@ double AlignedRmse(const std::vector<Eigen::Vector3d>& src, const std::vector<Ei
   return std::sqrt(sum / static_cast<double>(src.size()));
 }
 
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& M) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
 }  // namespace tenax

@@ -16,6 +16,11 @@ namespace tenax {
 Result<Sim3> AlignUmeyama(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                           bool with_scale);
 
+// The rotation R that maximises trace(R^T M) (M's projection onto SO(3) through its SVD): the
+// last step of Kabsch's method with M = sum b_i a_i^T, and the chordal mean of rotations summed
+// into M.
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& M);
+
 // Root-mean-square of |dst_i - S * src_i| (the absolute trajectory error after alignment).
 double AlignedRmse(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                    const Sim3& S_dst_src);

@@ -18,6 +18,7 @@
 
 #include "tenax/vlm/ground_scale.h"
 #include "tenax/vlm/pnp.h"
+#include "tenax/vlm/pure_rotation.h"
 
 namespace tenax {
 namespace {
@@ -332,6 +333,26 @@ void FrontEnd::StartInitialization(double t, Features features) {
   }
 }
 
+std::optional<Eigen::Quaterniond> FrontEnd::OrientationBeforeMap() {
+  if (o_.orientation_before_map_px <= 0 || stats_.initializations > 0 || !rotation_chain_) return std::nullopt;
+  if (!have_reference_) return R_first_ref_;  // the first frame: it becomes the first reference
+  std::vector<Eigen::Vector3d> b_ref, b_cur;
+  b_ref.reserve(tracks_.size());
+  b_cur.reserve(tracks_.size());
+  for (const auto& tr : tracks_) {
+    b_ref.push_back(tr.x_origin.homogeneous());
+    b_cur.push_back(Normalized(tr.uv).homogeneous());
+  }
+  PureRotationOptions po;
+  po.threshold_rad = o_.orientation_before_map_px / camera_.fx;
+  const PureRotation turn = FitPureRotation(b_ref, b_cur, po);
+  if (!turn.ok) {
+    rotation_chain_ = false;  // parallax (or too few tracks): the orientation is the map's to find
+    return std::nullopt;
+  }
+  return R_first_ref_ * turn.R_C_R.inverse();
+}
+
 bool FrontEnd::FloorPlaneKnown(const cv::Mat& mask) const {
   return o_.camera_mount_known && o_.camera_height_m > 0 && !mask.empty();
 }
@@ -427,8 +448,10 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
       return r;
     }
   }
+  r.R_first_C = OrientationBeforeMap();
   if (!have_reference_ || tracks_.size() < static_cast<size_t>(o_.two_view.min_points) ||
       ++ref_frames_ > o_.init_max_frames) {
+    if (r.R_first_C) R_first_ref_ = *r.R_first_C;  // the chain goes on from the new reference
     StartInitialization(t, detected ? std::move(*detected) : DetectInitializationFeatures());
     ref_mask_ = mask.empty() ? cv::Mat() : mask.clone();
     ref_floor_view_ = FloorScaleUsable() ? PrepareFloorView(gray, mask, o_.floor_scale_options) : FloorView{};

@@ -80,6 +80,12 @@ struct FrontEndOptions {
   double keyframe_tracked_ratio = 0.6;
   double init_flow = 0.06;             // median flow (fraction of width) before trying to initialise
   int init_max_frames = 60;            // a reference frame older than this is replaced
+  // Before the first map: while the tracks since the initialisation reference fit a pure rotation
+  // (pure_rotation.h: 80 % of them within this many pixels of one rotation of their bearings),
+  // each frame is given its orientation relative to the first frame (TrackResult::R_first_C),
+  // chained across new references; the first frame that does not fit ends it (the camera moved:
+  // the map takes over). A camera that stands still or turns in place keeps an answer. 0: off.
+  double orientation_before_map_px = 2.0;
   // A frame a map initialises from (its reference or its second keyframe) with fewer corners than
   // init_sparse_fraction x max_features also looks for corners at this FAST threshold in the grid
   // cells still short of them after min_fast_threshold (0: no). A dark carpet or a dim bare wall
@@ -311,6 +317,10 @@ struct TrackResult {
   int tracked = 0;            // map points followed by KLT into this frame
   int inliers = 0;
   double flow_px = 0.0;       // median flow since the last keyframe
+  // Before the first map (orientation_before_map_px): the camera's orientation relative to the
+  // first frame, while every frame since turned about the camera's centre or stood still. No
+  // position: without parallax there is none to measure.
+  std::optional<Eigen::Quaterniond> R_first_C;
   StageTimes times;
 };
 
@@ -579,6 +589,9 @@ class FrontEnd {
   void Reset();  // ClearMap() and ClearTracking(): a new segment starts from nothing
   void ClearMap();       // the segment's map, handed over first, and its scale state
   void ClearTracking();  // tracks, motion model and the initialisation in progress
+  // Before the first map: this frame's orientation relative to the first frame while the chain of
+  // pure rotations holds (FrontEndOptions::orientation_before_map_px); nothing once it broke.
+  std::optional<Eigen::Quaterniond> OrientationBeforeMap();
   Eigen::Vector2d Normalized(const cv::Point2f& uv) const;
   // A frame's pose against the map: PnP in front of the camera, then its motion-only refinement
   // (tracking, and the frames of an initialisation localised afterwards).
@@ -624,6 +637,10 @@ class FrontEnd {
   int tracking_run_ = 0;  // Keyframe::tracking_run of the keyframes made now
   // Initialisation reference.
   bool have_reference_ = false;
+  // Before the first map: the reference's orientation relative to the first frame, while every
+  // frame since fitted a pure rotation (OrientationBeforeMap).
+  Eigen::Quaterniond R_first_ref_ = Eigen::Quaterniond::Identity();
+  bool rotation_chain_ = true;
   double ref_t_ = 0.0;
   int ref_frames_ = 0;
   Features ref_features_;

@@ -203,6 +203,41 @@ TEST(FrontEnd, TurningOnTheSpotLeavesTheScaleAlone) {
   EXPECT_NEAR(S->scale(), 1.0, 0.08);
 }
 
+// A camera on the wheel axle that stands still for a second and then turns slowly on the spot:
+// no parallax, so no map (the mount is not given: two-view initialisation only), but every frame
+// keeps its orientation relative to the first from its tracks' pure rotation, chained across the
+// initialisation references (replaced every 5 frames here, so that the chain is long).
+TEST(FrontEnd, BeforeAMapACameraTurningAboutItsCentreKeepsItsOrientation) {
+  SimOptions o;
+  o.camera.width = 320;
+  o.camera.height = 240;
+  o.camera.forward_m = 0.0;
+  auto sim = Simulator::Create(*ResolveWorld("default"), o);
+  ASSERT_TRUE(sim) << sim.error().message;
+  SimulatorFrameSource source(
+      std::move(*sim), std::make_unique<ScriptDriver>(std::vector<DriveSegment>{{0.0, 0.0, 1.0}, {0.0, 0.1, 8.0}}),
+      FaultSchedule(), 9.0, nullptr);
+  FrontEndOptions fo;
+  fo.init_max_frames = 5;
+  FrontEnd fe(source.camera(), fo);
+  std::optional<SE3> T_W_C0;
+  int oriented = 0, frames = 0;
+  double worst_deg = 0.0, turned_deg = 0.0;
+  ASSERT_TRUE(TrackAll(source, fe, [&](const Frame& f, const TrackResult& r) {
+    ++frames;
+    if (!T_W_C0) T_W_C0 = *f.T_W_C;
+    if (!r.R_first_C) return;
+    ++oriented;
+    const Eigen::Quaterniond truth = T_W_C0->rotation().inverse() * f.T_W_C->rotation();
+    turned_deg = Eigen::AngleAxisd(truth).angle() * 180.0 / M_PI;
+    worst_deg = std::max(worst_deg, Eigen::AngleAxisd(truth.inverse() * *r.R_first_C).angle() * 180.0 / M_PI);
+  }));
+  EXPECT_EQ(fe.stats().initializations, 0);
+  EXPECT_EQ(oriented, frames);
+  EXPECT_GT(turned_deg, 40.0);
+  EXPECT_LT(worst_deg, 1.5) << "over " << turned_deg << " deg of turn";
+}
+
 // Turning on the spot from the first frame: the camera, 0.1 m ahead of the axle, swings on a
 // circle of 0.1 m, and its views hold little parallax. With the camera's mount known, the first
 // frame's floor corners placed on the floor plane begin the map at once, in metres: every frame is
