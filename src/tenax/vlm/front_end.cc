@@ -561,8 +561,10 @@ TrackResult FrontEnd::Initialize(const cv::Mat& gray, double t, const cv::Mat& m
   r.inliers = r.tracked = tracked_at_last_kf_;
   r.reason = std::string(init->used_homography ? "homography" : "essential") + " initialisation, " +
              std::to_string(init->triangulated) + " points, parallax " + std::to_string(init->median_parallax_deg) +
-             " deg, model inliers " + std::to_string(init->used_homography ? init->inliers_h : init->inliers_e) + " of " +
-             std::to_string(x0.size()) + " tracks";
+             " deg, model inliers " + std::to_string(init->used_homography ? init->inliers_h : init->inliers_e) +
+             " of " + std::to_string(x0.size()) + " tracks" +
+             cv::format(", GRIC homography %.0f, essential %.0f, rotation %.0f", init->gric_h, init->gric_e,
+                        init->gric_rotation);
   r.times.init_ms = Ms(t0, Clock::now());
   return r;
 }

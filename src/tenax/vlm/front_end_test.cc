@@ -70,13 +70,15 @@ std::optional<Tracked> TrackAgainstTruth(SimulatorFrameSource& source, FrontEnd&
   return t;
 }
 
-// The default world at 320 x 240, driven by `script` for `seconds` with `faults`; null (and a
-// test failure) if the simulator cannot start.
+// The default world at 320 x 240, driven by `script` for `seconds` with `faults` (the camera this
+// far ahead of the wheel axle); null (and a test failure) if the simulator cannot start.
 std::unique_ptr<SimulatorFrameSource> ScriptedDrive(std::vector<DriveSegment> script, double seconds,
-                                                    FaultSchedule faults = FaultSchedule()) {
+                                                    FaultSchedule faults = FaultSchedule(),
+                                                    double camera_forward_m = SimOptions().camera.forward_m) {
   SimOptions o;
   o.camera.width = 320;
   o.camera.height = 240;
+  o.camera.forward_m = camera_forward_m;
   auto sim = Simulator::Create(*ResolveWorld("default"), o);
   EXPECT_TRUE(sim) << (sim ? "" : sim.error().message);
   if (!sim) return nullptr;
@@ -208,22 +210,15 @@ TEST(FrontEnd, TurningOnTheSpotLeavesTheScaleAlone) {
 // keeps its orientation relative to the first from its tracks' pure rotation, chained across the
 // initialisation references (replaced every 5 frames here, so that the chain is long).
 TEST(FrontEnd, BeforeAMapACameraTurningAboutItsCentreKeepsItsOrientation) {
-  SimOptions o;
-  o.camera.width = 320;
-  o.camera.height = 240;
-  o.camera.forward_m = 0.0;
-  auto sim = Simulator::Create(*ResolveWorld("default"), o);
-  ASSERT_TRUE(sim) << sim.error().message;
-  SimulatorFrameSource source(
-      std::move(*sim), std::make_unique<ScriptDriver>(std::vector<DriveSegment>{{0.0, 0.0, 1.0}, {0.0, 0.1, 8.0}}),
-      FaultSchedule(), 9.0, nullptr);
+  auto source = ScriptedDrive({{0.0, 0.0, 1.0}, {0.0, 0.1, 8.0}}, 9.0, FaultSchedule(), 0.0);  // the camera on the axle
+  ASSERT_TRUE(source);
   FrontEndOptions fo;
   fo.init_max_frames = 5;
-  FrontEnd fe(source.camera(), fo);
+  FrontEnd fe(source->camera(), fo);
   std::optional<SE3> T_W_C0;
   int oriented = 0, frames = 0;
   double worst_deg = 0.0, turned_deg = 0.0;
-  ASSERT_TRUE(TrackAll(source, fe, [&](const Frame& f, const TrackResult& r) {
+  ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame& f, const TrackResult& r) {
     ++frames;
     if (!T_W_C0) T_W_C0 = *f.T_W_C;
     if (!r.R_first_C) return;
@@ -236,6 +231,26 @@ TEST(FrontEnd, BeforeAMapACameraTurningAboutItsCentreKeepsItsOrientation) {
   EXPECT_EQ(oriented, frames);
   EXPECT_GT(turned_deg, 40.0);
   EXPECT_LT(worst_deg, 1.5) << "over " << turned_deg << " deg of turn";
+}
+
+// The same camera turning faster (0.5 rad/s, 90 degrees): its tracks move enough for a two-view
+// initialisation to be tried, and a homography "found" 1.5 degrees of median parallax in them
+// (noise, fitted by its 5 parameters beyond a rotation's) and began a map at 1.9 s. GRIC prefers
+// the pure rotation (two_view.h), so no map begins and every frame keeps its orientation.
+TEST(FrontEnd, AFastTurnAboutTheCameraBeginsNoMap) {
+  auto source = ScriptedDrive({{0.0, 0.0, 1.0}, {0.0, 0.5, 3.2}}, 4.2, FaultSchedule(), 0.0);  // the camera on the axle
+  ASSERT_TRUE(source);
+  FrontEnd fe(source->camera(), FrontEndOptions{});
+  int oriented = 0, frames = 0;
+  std::string refused;
+  ASSERT_TRUE(TrackAll(*source, fe, [&](const Frame&, const TrackResult& r) {
+    ++frames;
+    oriented += r.R_first_C.has_value();
+    if (r.reason.find("pure rotation") != std::string::npos) refused = r.reason;
+  }));
+  EXPECT_EQ(fe.stats().initializations, 0);
+  EXPECT_FALSE(refused.empty());  // the test was made, not skipped
+  EXPECT_EQ(oriented, frames);
 }
 
 // Turning on the spot from the first frame: the camera, 0.1 m ahead of the axle, swings on a

@@ -1,6 +1,7 @@
 #include "tenax/vlm/two_view.h"
 
 #include "tenax/vlm/bundle_adjustment.h"
+#include "tenax/vlm/pure_rotation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -83,6 +84,49 @@ SE3 FromCv(const cv::Mat& R, const cv::Mat& t) {
 
 }  // namespace
 
+namespace {
+
+// Torr's GRIC (Geometric Robust Information Criterion, 1998) for a relation of dimension d with k
+// parameters over n pairs of 2-D points (data dimension r = 4): the residuals squared over the
+// noise's variance, each capped at lambda3 (r - d) (an outlier costs that much), plus
+// lambda1 d n + lambda2 k with Torr's lambda1 = ln r, lambda2 = ln(r n), lambda3 = 2. Written by
+// hand: no library has it, and it is a sum.
+double Gric(const std::vector<double>& squared_px, double sigma_px, int d, int k) {
+  const double r = 4.0, n = static_cast<double>(squared_px.size());
+  const double cap = 2.0 * (r - d);
+  double sum = 0.0;
+  for (const double e2 : squared_px) sum += std::min(e2 / (sigma_px * sigma_px), cap);
+  return sum + std::log(r) * d * n + std::log(r * n) * k;
+}
+
+// Squared distances in pixels (at focal_px) of each pair to a model's variety, GRIC's residual:
+// for a homography x1 ~ H x0 (a rotation is one) half the squared transfer error into the second
+// view — to first order for a map near a rotation, as both images' noise lies in that error — and
+// for an essential matrix the Sampson distance.
+std::vector<double> TransferErrors(const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& x0,
+                                   const std::vector<Eigen::Vector2d>& x1, double focal_px) {
+  std::vector<double> e2(x0.size());
+  for (size_t i = 0; i < x0.size(); ++i) {
+    const Eigen::Vector3d p = H * x0[i].homogeneous();
+    e2[i] = std::abs(p.z()) < 1e-12 ? 1e12 : 0.5 * (p.hnormalized() - x1[i]).squaredNorm() * focal_px * focal_px;
+  }
+  return e2;
+}
+std::vector<double> SampsonErrors(const Eigen::Matrix3d& E, const std::vector<Eigen::Vector2d>& x0,
+                                  const std::vector<Eigen::Vector2d>& x1, double focal_px) {
+  std::vector<double> e2(x0.size());
+  for (size_t i = 0; i < x0.size(); ++i) {
+    const Eigen::Vector3d a = x0[i].homogeneous(), b = x1[i].homogeneous();
+    const Eigen::Vector3d Ea = E * a, Etb = E.transpose() * b;
+    const double num = b.dot(Ea);
+    const double den = Ea.head<2>().squaredNorm() + Etb.head<2>().squaredNorm();
+    e2[i] = den < 1e-24 ? 1e12 : num * num / den * focal_px * focal_px;
+  }
+  return e2;
+}
+
+}  // namespace
+
 Result<TwoViewResult> InitializeTwoView(const std::vector<Eigen::Vector2d>& x0, const std::vector<Eigen::Vector2d>& x1,
                                         const TwoViewOptions& o) {
   if (x0.size() != x1.size()) return Error{"two-view: point lists differ in size"};
@@ -106,6 +150,38 @@ Result<TwoViewResult> InitializeTwoView(const std::vector<Eigen::Vector2d>& x0, 
   r.inliers_h = H.empty() ? 0 : cv::countNonZero(in_h);
   if (r.inliers_e + r.inliers_h == 0) return Error{"two-view: neither a homography nor an essential matrix fits"};
   const bool use_h = r.inliers_h >= o.homography_ratio * (r.inliers_h + r.inliers_e) && !H.empty();
+  if (o.refuse_pure_rotation && !H.empty() && !E.empty()) {
+    std::vector<Eigen::Vector3d> b0, b1;
+    for (size_t i = 0; i < x0.size(); ++i) {
+      b0.push_back(x0[i].homogeneous());
+      b1.push_back(x1[i].homogeneous());
+    }
+    PureRotationOptions po;
+    po.threshold_rad = thr * std::sqrt(2.0 * 5.99 / 3.84);  // the homography's (a 2-D transfer error too)
+    po.min_inlier_share = 0.0;
+    po.min_inliers = 0;
+    const PureRotation turn = FitPureRotation(b0, b1, po);
+    Eigen::Matrix3d H_e, E_e;
+    cv::cv2eigen(H, H_e);
+    cv::cv2eigen(E.rowRange(0, 3), E_e);
+    // The tracks' noise as the RANSAC thresholds assume it: the essential matrix's is its 1-D
+    // residual's 95 % bound, 1.96 sigma. (Estimated from the essential matrix's residuals instead,
+    // sigma came out below the tracks' noise on a turn on the spot — an essential matrix fits a
+    // pure rotation's pairs with a free baseline direction — and the turn began a map again.)
+    const double sigma_px = o.ransac_threshold_px / 1.96;
+    r.gric_h = Gric(TransferErrors(H_e, x0, x1, o.focal_px), sigma_px, 2, 8);
+    r.gric_e = Gric(SampsonErrors(E_e, x0, x1, o.focal_px), sigma_px, 3, 5);
+    r.gric_rotation = Gric(TransferErrors(turn.R_C_R.toRotationMatrix(), x0, x1, o.focal_px), sigma_px, 2, 3);
+    // The model chosen to initialise must explain the pairs better than a rotation does. (An
+    // essential matrix fits a pure rotation's pairs exactly with any baseline, and its 1-D residual
+    // is the smaller, so against a model it was not chosen over it would decide on noise.)
+    if (r.gric_rotation < (use_h ? r.gric_h : r.gric_e)) {
+      return Error{
+          cv::format("two-view: a pure rotation explains the pairs better than the %s (GRIC %.0f against "
+                     "%.0f): no parallax",
+                     use_h ? "homography" : "essential matrix", r.gric_rotation, use_h ? r.gric_h : r.gric_e)};
+    }
+  }
 
   std::vector<Candidate> candidates;
   if (use_h) {

@@ -1,8 +1,9 @@
 #pragma once
 // Two-view initialisation of a monocular map: from matched normalized image points of two frames,
 // the relative pose by model selection between a homography (planar or low-parallax scenes) and
-// an essential matrix (general scenes), then triangulation with parallax, cheirality and
-// reprojection checks. The translation has unit length (monocular scale is arbitrary).
+// an essential matrix (general scenes) — neither, when a pure rotation explains the pairs better
+// by Torr's GRIC (no parallax) — then triangulation with parallax, cheirality and reprojection
+// checks. The translation has unit length (monocular scale is arbitrary).
 //
 //   auto init = InitializeTwoView(x0, x1, TwoViewOptions{});   // x*: normalized coords (z = 1)
 //   if (init) { SE3 T_C1_C0 = init->T_C1_C0; init->points_C0[i] valid when init->good[i]; }
@@ -26,6 +27,11 @@ struct TwoViewOptions {
   // Homography chosen when its inliers are at least this share of (H + E) inliers (as ORB-SLAM's
   // score ratio R_H > 0.45 with inlier counts).
   double homography_ratio = 0.45;
+  // Refused when a pure rotation about the camera's centre explains the pairs better than the
+  // chosen model by Torr's GRIC (a robust residual sum plus a penalty per parameter and per data
+  // dimension): a homography holds every rotation, so on a camera that only turned it fits noise
+  // with its 5 extra parameters, and its "parallax" is made of that noise.
+  bool refuse_pure_rotation = true;
 };
 
 struct TwoViewResult {
@@ -36,6 +42,7 @@ struct TwoViewResult {
   double median_parallax_deg = 0.0;
   bool used_homography = false;
   int inliers_h = 0, inliers_e = 0;
+  double gric_h = 0, gric_e = 0, gric_rotation = 0;  // Torr's GRIC of each model (lower is better)
 };
 
 // Fails (with the reason) when there are too few pairs, too little parallax, or no model explains

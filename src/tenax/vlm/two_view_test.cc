@@ -86,6 +86,25 @@ TEST(TwoView, TooLittleParallaxOrTooFewPointsIsRefused) {
   EXPECT_NE(few.error().message.find("10 matches"), std::string::npos);
 }
 
+// A camera that only turned (0.2 rad about its y axis): a homography fits, but no better than a
+// rotation once its 5 extra parameters are paid for (GRIC), so nothing is triangulated from
+// noise. (Here the parallax test would refuse it too; FrontEnd.AFastTurnAboutTheCameraBeginsNoMap
+// is a turn where only GRIC does.) The same turn with a short baseline (0.15 m at 4-6 m) is a map:
+// GRIC chooses the model whose residuals the baseline lowers. Tracks' noise 0.5 and 1 px.
+TEST(TwoView, APureRotationIsRefusedByGricAShortBaselineIsNot) {
+  const Eigen::Quaterniond R(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()));
+  for (const double noise_px : {0.5, 1.0}) {
+    const Scene turn = MakeScene(SE3(R, Eigen::Vector3d::Zero()), false, noise_px, 3);
+    auto refused = InitializeTwoView(turn.x0, turn.x1, TwoViewOptions{});
+    ASSERT_FALSE(refused) << noise_px << " px";
+    EXPECT_NE(refused.error().message.find("pure rotation"), std::string::npos) << refused.error().message;
+    const Scene moved = MakeScene(SE3(R, Eigen::Vector3d(-0.15, 0.0, 0.0)), false, noise_px, 3);
+    auto map = InitializeTwoView(moved.x0, moved.x1, TwoViewOptions{});
+    ASSERT_TRUE(map) << noise_px << " px: " << map.error().message;
+    EXPECT_LT(map->gric_e, map->gric_rotation);
+  }
+}
+
 TEST(TwoView, DltTriangulatesExactly) {
   const SE3 T0, T1(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY())), Eigen::Vector3d(-1, 0, 0));
   const Eigen::Vector3d p(0.3, -0.2, 5.0);
