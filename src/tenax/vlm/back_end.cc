@@ -507,7 +507,8 @@ void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bo
     return;
   }
   if (hold.since < 0 || hold.group != lead.group) {
-    hold = {k.id, lead.group};  // a new leader: its hold begins
+    hold = {k.id, lead.group, {}};  // a new leader: its hold begins
+    for (const Edge& x : lead.loops) hold.supporters.insert(x.edge.j);
   }
   if (!hold_over && k.id - hold.since < o_.merge_hold_keyframes) return;
   if (lead.rival_sources >= o_.merge_rival_ratio * lead.sources && lead.rival_sources > 0) {
@@ -515,9 +516,13 @@ void BackEnd::DecideMerge(std::pair<int, int> pair, const BackEndKeyframe& k, bo
     return;
   }
   if (o_.merge_hold_keyframes > 0 && o_.merge_hold_confirmations > 0) {
-    std::set<int> since;  // the leader's supporting keyframes after its hold began
+    // The leader's supporting keyframes since its hold began: live, keyframes made since; at the
+    // end of a run (AddLateLoops) also older ones of either submap, whose loops were only found
+    // then (a two_rooms walk's two submaps, rightly aligned by 3 keyframes' loops, stayed apart
+    // when 2 more were found from the other side: their ids are older than the hold's).
+    std::set<int> since;
     for (const Edge& x : lead.loops) {
-      if (x.edge.j > hold.since) since.insert(x.edge.j);
+      if (!hold.supporters.count(x.edge.j)) since.insert(x.edge.j);
     }
     if (static_cast<int>(since.size()) < o_.merge_hold_confirmations) {
       if (fresh) ++stats_.merges_held_unconfirmed;

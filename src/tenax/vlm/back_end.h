@@ -308,10 +308,12 @@ class BackEnd {
     std::vector<Edge> loops;
     int sources = 0, sources_span = 0, off_plane = 0, rival_sources = 0;
   };
-  // Where a ready merge's hold began: the keyframe id, and the group that led then.
+  // Where a ready merge's hold began: the keyframe id, the group that led then, and the keyframes
+  // that supported it then (a confirmation is a supporter not among them).
   struct MergeHold {
     int since = -1;
     size_t group = 0;
+    std::set<int> supporters;
   };
 
   void Run();

@@ -487,6 +487,31 @@ TEST(BackEnd, LoopsFoundAfterTheRunMergeASubmapLeftApartUnderTheLiveRules) {
   }
 }
 
+// Loops found after the run from both sides of the pair: 3 from the second submap's keyframes
+// 45-47 to the first's 5-7 make the alignment ready and begin its hold; 2 more from the first
+// submap's keyframes 8-9 (to 48-49) confirm it. Their ids are older than the hold's keyframe, and
+// counted by id they confirmed nothing: a two_rooms walk's submaps, rightly aligned, stayed apart
+// (docs/BENCHMARKS.md, back-end, session 34).
+TEST(BackEnd, LateLoopsFromTheOlderSubmapConfirmAHeldMerge) {
+  Scenario s;
+  const std::unique_ptr<BackEnd> apart = RunApart(true, &s);
+  BackEnd& be = *apart;
+  ASSERT_EQ(be.submaps().size(), 2u);
+  std::vector<std::pair<int, std::vector<Constraint>>> late;
+  const auto add = [&](int from, int to) {
+    Constraint c = LateLoop(s, from, to);
+    c.inlier_points.insert(c.inlier_points.begin(), {1000 + from, 1000 + to});
+    late.push_back({from, {c}});
+  };
+  for (int k = 5; k < 8; ++k) add(k + 40, k);
+  for (int k = 8; k < 10; ++k) add(k, k + 40);
+  be.AddLateLoops(late, 80.0);
+  EXPECT_EQ(be.stats().merge_candidates, 5);
+  EXPECT_EQ(be.stats().submaps_merged, 1);
+  ASSERT_EQ(be.submaps().size(), 1u);
+  EXPECT_LT(AlignedRmseOf(be.keyframes(), s.truth), 0.2);
+}
+
 // Three submaps, none merged live (no live loops): segments from keyframes 0, 30 and 55. Loops
 // found after the run for the third submap's keyframes: wrong ones from 60-64, each saying the
 // camera stood at keyframe k - 55 of the first submap (they agree with each other: 5 sources),
