@@ -562,11 +562,14 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   }
   if (!completeness.complete()) evaluate_completeness(last_t);  // the final map's grid
   const bool never_initialised = fe.stats().initializations == 0;
+  // A camera that never gave a map (it stood still or turned in place) still has its
+  // orientations: they are its trajectory, every frame at the first one's centre.
+  const bool orientations_only = never_initialised && !oriented_before_map.empty();
   if (o.progress)
     progress.Finish(cv::format("done: %d frames, %d localized, %d keyframes, %d losses, %.1f fps", n_frames, localized,
                                fe.stats().keyframes, fe.stats().losses, track_s > 0 ? n_frames / track_s : 0.0) +
                     (never_initialised ? "; never initialised: " + last_init_reason : std::string()) +
-                    (never_initialised && !oriented_before_map.empty()
+                    (orientations_only
                          ? cv::format(" (%zu frames with an orientation only)", oriented_before_map.size())
                          : std::string()));
   std::sort(records.begin(), records.end(), [](const FrameRecord& a, const FrameRecord& b) { return a.t < b.t; });
@@ -596,9 +599,6 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     ++frames_per_submap[it->second.submap];
     if (rec.truth) samples_merged.push_back({rec.t, it->second.submap, rec.metric, T_M_C, *rec.truth});
   }
-  // A camera that never gave a map (it stood still or turned in place) still has its
-  // orientations: they are its trajectory, every frame at the first one's centre.
-  const bool orientations_only = never_initialised && !oriented_before_map.empty();
   if (orientations_only) trajectory = front_end_trajectory = oriented_before_map;
   if (auto s = WriteTumTrajectory(out / "trajectory.txt", trajectory); !s) return s.error();
   if (auto s = WriteTumTrajectory(out / "trajectory_front_end.txt", front_end_trajectory); !s) return s.error();
@@ -672,8 +672,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   m["floor_points"] = st.floor_points;
   m["tracking_lost_count"] = st.losses;
   m["segments"] = st.initializations;
-  // A sequence that never gave a first map (a camera standing still has no parallax) has no
-  // trajectory to evaluate: the last reason the initialisation gave says why.
+  // A sequence that never gave a first map (a camera standing still has no parallax): the last
+  // reason the initialisation gave says why; its frames' orientations, if any, are its trajectory.
   if (never_initialised) m["never_initialised_reason"] = last_init_reason;
   // Its frames with an orientation only, and how its trajectory was aligned for the ATE.
   m["frames_orientation_only"] = orientations_only ? static_cast<int>(oriented_before_map.size()) : 0;

@@ -82,10 +82,6 @@ SE3 FromCv(const cv::Mat& R, const cv::Mat& t) {
   return SE3::FromMatrix(T);
 }
 
-}  // namespace
-
-namespace {
-
 // Torr's GRIC (Geometric Robust Information Criterion, 1998) for a relation of dimension d with k
 // parameters over n pairs of 2-D points (data dimension r = 4): the residuals squared over the
 // noise's variance, each capped at lambda3 (r - d) (an outlier costs that much), plus
@@ -163,11 +159,12 @@ Result<TwoViewResult> InitializeTwoView(const std::vector<Eigen::Vector2d>& x0, 
     const PureRotation turn = FitPureRotation(b0, b1, po);
     Eigen::Matrix3d H_e, E_e;
     cv::cv2eigen(H, H_e);
-    cv::cv2eigen(E.rowRange(0, 3), E_e);
+    cv::cv2eigen(E.rowRange(0, 3), E_e);  // the first of the solutions findEssentialMat may stack
     // The tracks' noise as the RANSAC thresholds assume it: the essential matrix's is its 1-D
     // residual's 95 % bound, 1.96 sigma. (Estimated from the essential matrix's residuals instead,
-    // sigma came out below the tracks' noise on a turn on the spot — an essential matrix fits a
-    // pure rotation's pairs with a free baseline direction — and the turn began a map again.)
+    // as Torr does, the turn of FrontEnd.AFastTurnAboutTheCameraBeginsNoMap began a map again —
+    // presumably because an essential matrix fits a pure rotation's pairs with a free baseline
+    // direction, so that its residuals understate the noise.)
     const double sigma_px = o.ransac_threshold_px / 1.96;
     r.gric_h = Gric(TransferErrors(H_e, x0, x1, o.focal_px), sigma_px, 2, 8);
     r.gric_e = Gric(SampsonErrors(E_e, x0, x1, o.focal_px), sigma_px, 3, 5);
