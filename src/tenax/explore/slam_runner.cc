@@ -917,7 +917,8 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
     }
     std::vector<Marker> marks;
     for (double t : lost_times) marks.push_back({t - first_t, {40, 40, 220}, "tracking lost"});
-    for (double t : loop_times) marks.push_back({t - first_t, {200, 200, 60}, "loop closure"});
+    // Loop closures come by the hundred: ticks along the top, so that the curves stay visible.
+    for (double t : loop_times) marks.push_back({t - first_t, {200, 200, 60}, "loop closure", 0.06});
     for (double t : merge_times) marks.push_back({t - first_t, {40, 170, 40}, "submaps merged"});
     double worst = 0.0;
     for (const Series& c : curves) {

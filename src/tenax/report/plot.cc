@@ -64,7 +64,10 @@ cv::Mat PlotSeries(const std::vector<Series>& series, const std::string& title, 
     cv::putText(img, Format(y), px(x0, y) + cv::Point(-45, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
   }
   cv::rectangle(img, area, ink, 1);
-  for (const auto& m : markers) cv::line(img, px(m.x, y0), px(m.x, y1), m.colour, 1, cv::LINE_AA);
+  for (const auto& m : markers) {
+    const double y_from = y1 - std::clamp(m.height, 0.0, 1.0) * (y1 - y0);
+    cv::line(img, px(m.x, y_from), px(m.x, y1), m.colour, 1, cv::LINE_AA);
+  }
   for (const auto& s : series) {
     for (size_t i = 1; i < s.x.size() && i < s.y.size(); ++i) {
       if (s.max_gap > 0 && s.x[i] - s.x[i - 1] > s.max_gap) continue;

@@ -20,6 +20,10 @@ struct Marker {
   double x = 0.0;
   cv::Scalar colour{0, 0, 200};
   std::string label;
+  // The share of the plot's height the line spans from the top: 1, across it; less, a tick along
+  // the top edge (for events so many — hundreds of loop closures — that full lines would hide the
+  // curves).
+  double height = 1.0;
 };
 
 // A plot of the series on shared axes with ticks, labels and a legend. y_min/y_max fix the y range
