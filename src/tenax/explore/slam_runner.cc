@@ -61,6 +61,20 @@ struct Evaluation {
   std::vector<Group> groups;
 };
 
+// RPE's terms for one aligned group (time-ordered): the translation error of the motion over about
+// one second, the estimate's in the aligned scale; added to *sum, counted in *n.
+void AddRelativeErrors(const std::vector<const Sample*>& list, double scale, double* sum, int* n) {
+  size_t j = 0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    while (j < list.size() && list[j]->t < list[i]->t + 1.0) ++j;
+    if (j >= list.size()) break;
+    const SE3 d_est = list[i]->T_est.Inverse() * list[j]->T_est;
+    const SE3 d_true = list[i]->T_truth.Inverse() * list[j]->T_truth;
+    *sum += (scale * d_est.translation() - d_true.translation()).squaredNorm();
+    ++*n;
+  }
+}
+
 // Aligns each segment on its own (Sim(3), and SE(3) when metric) and pools the squared errors.
 Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
   Evaluation ev;
@@ -114,16 +128,7 @@ Evaluation Evaluate(const std::vector<Sample>& samples, bool metric) {
         sum_se3 += rmse * rmse * static_cast<double>(est_m.size());
       }
     }
-    // RPE: translation error of the motion over about one second, in the aligned scale.
-    size_t j = 0;
-    for (size_t i = 0; i < list.size(); ++i) {
-      while (j < list.size() && list[j]->t < list[i]->t + 1.0) ++j;
-      if (j >= list.size()) break;
-      const SE3 d_est = list[i]->T_est.Inverse() * list[j]->T_est;
-      const SE3 d_true = list[i]->T_truth.Inverse() * list[j]->T_truth;
-      sum_rpe += (S->scale() * d_est.translation() - d_true.translation()).squaredNorm();
-      ++n_rpe;
-    }
+    AddRelativeErrors(list, S->scale(), &sum_rpe, &n_rpe);
     ev.evaluated += static_cast<int>(est.size());
   }
   if (ev.evaluated > 0) {
@@ -174,15 +179,12 @@ Evaluation EvaluateOrientationsOnly(const std::vector<Sample>& samples, double* 
   ev.segments_aligned = 1;
   ev.groups.push_back(g);
   *rotation_rmse_deg = std::sqrt(sum_rot / ev.evaluated);
-  // RPE over about one second: the estimate did not move, so the true motion is the error.
+  // RPE: the estimate did not move, so the true motion is the error.
+  std::vector<const Sample*> list;
+  for (const Sample& s : samples) list.push_back(&s);
   double sum_rpe = 0.0;
   int n_rpe = 0;
-  for (size_t i = 0, j = 0; i < samples.size(); ++i) {
-    while (j < samples.size() && samples[j].t < samples[i].t + 1.0) ++j;
-    if (j >= samples.size()) break;
-    sum_rpe += (samples[j].T_truth.translation() - samples[i].T_truth.translation()).squaredNorm();
-    ++n_rpe;
-  }
+  AddRelativeErrors(list, 1.0, &sum_rpe, &n_rpe);
   if (n_rpe > 0) ev.rpe_trans = std::sqrt(sum_rpe / n_rpe);
   return ev;
 }

@@ -1628,9 +1628,9 @@ bool FrontEnd::ReacquireLostMap(double t, TrackResult* r) {
   const Features f = DetectGridOrb(feature_image_, o_.features);
   const Radii radii = MatchRadii();
   // The frame's bag of words, once for the place candidates and the rivals.
-  const BowVector bow =
-      vocabulary_ && o_.reacquire_place_candidates > 0 ? vocabulary_->Transform(f.descriptors) : RivalQuery(f);
-  if (vocabulary_ && o_.reacquire_place_candidates > 0) {
+  const bool by_place = vocabulary_ && o_.reacquire_place_candidates > 0;
+  const BowVector bow = by_place ? vocabulary_->Transform(f.descriptors) : RivalQuery(f);
+  if (by_place) {
     const auto hits = places_.Query(bow, o_.reacquire_place_candidates, [&](int k) {
       const Keyframe* kf = map_.keyframe(k);
       return kf && !chosen.count(k) && radii.Near(*kf);
