@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -14,6 +15,8 @@ const char* ControlCommand::ModeName() const {
     case Mode::kRecovery: return "recovery";
     case Mode::kLoop:
       return "loop";
+    case Mode::kWall:
+      return "wall";
   }
   return "?";
 }
@@ -50,6 +53,20 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   if (confined_window_s > 0 && !(confined_radius_m > 0)) return fail("confined_radius_m must be positive");
   if (!(escape_free_ahead_m >= 0 && escape_drive_m >= 0))
     return fail("escape_free_ahead_m and escape_drive_m must be >= 0");
+  if (!(wall_after_min_s >= 0 && wall_after_max_s >= wall_after_min_s))
+    return fail("wall_after_max_s must be >= wall_after_min_s >= 0");
+  if (wall_after_max_s > 0) {
+    if (!(wall_spell_min_s > 0 && wall_spell_max_s >= wall_spell_min_s))
+      return fail("wall_spell_max_s must be >= wall_spell_min_s > 0");
+    if (!(wall_speed > 0 && wall_speed <= v_max)) return fail("wall_speed must be in (0, v_max]");
+    if (!(wall_kp > 0 && wall_approach_s >= 0)) return fail("wall_kp must be positive and wall_approach_s >= 0");
+    if (!(wall.distance_m > robot_radius_m && wall.range_m > wall.distance_m && wall.gain >= 0 && wall.away_gain >= 0 &&
+          wall.max_toward_rad >= 0 && wall.max_away_rad >= 0 && wall.side_tolerance_m >= 0)) {
+      return fail(
+          "wall: distance_m must exceed robot_radius_m, range_m distance_m; gain, away_gain, max_toward_rad, "
+          "max_away_rad, side_tolerance_m >= 0");
+    }
+  }
   return true;
 }
 
@@ -113,6 +130,21 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("confined_radius_m", &o->confined_radius_m);
   f.Get("escape_free_ahead_m", &o->escape_free_ahead_m);
   f.Get("escape_drive_m", &o->escape_drive_m);
+  YamlFields& w = f.Child("wall");
+  w.Get("distance_m", &o->wall.distance_m);
+  w.Get("range_m", &o->wall.range_m);
+  w.Get("gain", &o->wall.gain);
+  w.Get("away_gain", &o->wall.away_gain);
+  w.Get("max_toward_rad", &o->wall.max_toward_rad);
+  w.Get("max_away_rad", &o->wall.max_away_rad);
+  w.Get("side_tolerance_m", &o->wall.side_tolerance_m);
+  f.Get("wall_after_min_s", &o->wall_after_min_s);
+  f.Get("wall_after_max_s", &o->wall_after_max_s);
+  f.Get("wall_spell_min_s", &o->wall_spell_min_s);
+  f.Get("wall_spell_max_s", &o->wall_spell_max_s);
+  f.Get("wall_approach_s", &o->wall_approach_s);
+  f.Get("wall_speed", &o->wall_speed);
+  f.Get("wall_kp", &o->wall_kp);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
   f.Get("weak_omega_max", &o->weak_omega_max);
@@ -286,6 +318,13 @@ void ActiveController::StartTurn(TurnKind kind) {
   escape_left_m_ = 0.0;
 }
 
+void ActiveController::EndWallSpell(ControlCommand* c, const char* reason) {
+  wall_left_s_ = 0.0;
+  wall_corner_turn_ = false;
+  c->wall_ended = true;
+  c->wall_end_reason = reason;
+}
+
 double ActiveController::TurnOnTheSpot(double* side, double toward, double omega, double omega_cap) const {
   if (*side == 0.0) *side = toward >= 0 ? 1.0 : -1.0;
   return *side * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
@@ -349,8 +388,31 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     ++confined_turns_;
     c.confined_turn_started = true;
   }
+  if (wall_left_s_ > 0.0 && (c.recovery_started || c.stuck_turn_started || c.confined_turn_started)) {
+    EndWallSpell(&c, "turn");
+  }
+  // A wall-following spell (see the options) after a random spell of goal driving.
+  if (o_.wall_after_max_s > 0.0 && wall_left_s_ <= 0.0 && recovery_left_ <= 0.0 && loop_left_ <= 0.0 &&
+      c.plan.has_goal) {
+    if (wall_after_ < 0.0) {
+      std::uniform_real_distribution<double> spell(o_.wall_after_min_s, o_.wall_after_max_s);
+      wall_after_ = spell(rng_);
+    }
+    if (wall_time_ >= wall_after_) {
+      std::uniform_real_distribution<double> length(o_.wall_spell_min_s, o_.wall_spell_max_s);
+      std::bernoulli_distribution left(0.5);
+      wall_left_s_ = length(rng_);
+      wall_side_ = left(rng_) ? 1.0 : -1.0;
+      wall_approach_left_s_ = o_.wall_approach_s;
+      wall_time_ = 0.0;
+      wall_after_ = -1.0;
+      ++wall_spells_;
+      c.wall_started = true;
+    }
+  }
+  const bool wall_spell = wall_left_s_ > 0.0;
   // Random re-orientation after a random spell of goal driving (see the options).
-  if (o_.reorient_max_s > 0.0 && c.plan.has_goal && recovery_left_ <= 0.0) {
+  if (o_.reorient_max_s > 0.0 && c.plan.has_goal && recovery_left_ <= 0.0 && !wall_spell) {
     if (reorient_after_ < 0.0) {
       std::uniform_real_distribution<double> spell(o_.reorient_min_s, o_.reorient_max_s);
       reorient_after_ = spell(rng_);
@@ -366,7 +428,8 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // A look-around loop (see the options): begun after a random spell of goal driving with room
   // ahead and tracking not weak, driven as one circle, given up for any turn, weak tracking, a
   // lost goal, a closing way or a remembered obstacle on the arc.
-  if (o_.loop_max_s > 0.0 && loop_left_ <= 0.0 && recovery_left_ <= 0.0 && c.plan.has_goal && !c.weak_tracking) {
+  if (o_.loop_max_s > 0.0 && loop_left_ <= 0.0 && recovery_left_ <= 0.0 && c.plan.has_goal && !c.weak_tracking &&
+      !wall_spell) {
     if (loop_after_ < 0.0) {
       std::uniform_real_distribution<double> spell(o_.loop_min_s, o_.loop_max_s);
       loop_after_ = spell(rng_);
@@ -439,6 +502,42 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
 
   const double goal_distance = (c.plan.goal - c.plan.origin).norm() / mask.rows;
   double v = o_.v_max * std::min(1.0, goal_distance / o_.goal_full_speed) * std::max(0.0, std::cos(error));
+  // Following a wall: the follower's heading error steers instead of the goal's bearing (the
+  // PID's memory is of the goal and starts afresh after the spell).
+  double toward = error;  // the side a turn on the spot takes
+  if (wall_left_s_ > 0.0) {
+    c.wall_side = static_cast<int>(wall_side_);
+    const std::optional<double> e =
+        WallFollowingError(o_.use_memory ? memory_.Points() : ObstacleFeet(obstacles), wall_side_, o_.wall);
+    if (e) {
+      toward = -wall_side_;
+      // An inside corner: blocked by the wall ahead, the robot turns away from the followed side
+      // until the way is free and the follower no longer asks for more of a turn back towards the
+      // wall than its distance term; otherwise the wall it just left (now behind it on that side)
+      // turned it straight back into the corner: blocked, turn, back, blocked, stuck.
+      if (c.free_ahead < o_.min_free_ahead_m) {
+        wall_corner_turn_ = true;
+      } else if (wall_side_ * *e <= o_.wall.max_toward_rad + 0.05) {
+        wall_corner_turn_ = false;
+      }
+      if (wall_corner_turn_) {
+        c.mode = ControlCommand::Mode::kBlocked;
+        v = 0.0;
+        omega = TurnOnTheSpot(&blocked_sign_, toward, 0.0, omega_cap);
+      } else {
+        c.mode = ControlCommand::Mode::kWall;
+        omega = std::clamp(o_.wall_kp * *e, -omega_cap, omega_cap);
+        v = o_.wall_speed * std::max(0.0, std::cos(*e));
+      }
+      have_last_error_ = false;
+      integral_ = 0.0;
+      wall_left_s_ -= dt;
+      if (wall_left_s_ <= 0.0) EndWallSpell(&c, "time");
+    } else if ((wall_approach_left_s_ -= dt) <= 0.0) {
+      ++wall_spells_no_wall_;
+      EndWallSpell(&c, "no wall");
+    }
+  }
   // Never faster than the free corridor allows.
   v *= CorridorSpeedFactor(c.free_ahead);
   if (c.free_ahead < o_.min_free_ahead_m) {
@@ -447,7 +546,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     v = 0.0;
     // The direction is chosen once, towards the goal, and kept until the way is free: a goal on the
     // edge of an obstacle would otherwise flip sides from frame to frame and the robot dither.
-    omega = TurnOnTheSpot(&blocked_sign_, error, omega, omega_cap);
+    omega = TurnOnTheSpot(&blocked_sign_, toward, omega, omega_cap);
     if (c.weak_tracking) v = -0.5 * o_.arc_speed;  // back off along an arc rather than spin in place
   } else {
     blocked_sign_ = 0.0;
@@ -478,11 +577,11 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     // The side is chosen once and kept while the memory refuses the arc, as when blocked: the
     // goal's bearing flips sides as the robot turns, and following it the robot dithered in place
     // for 7 s at a time (generated world 500, session 10).
-    omega = TurnOnTheSpot(&memory_sign_, std::abs(omega) >= 0.3 ? omega : error, omega, omega_cap);
+    omega = TurnOnTheSpot(&memory_sign_, std::abs(omega) >= 0.3 ? omega : toward, omega, omega_cap);
   } else if (v != 0.0) {
     memory_sign_ = 0.0;
   }
-  if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt;
+  if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt, wall_time_ += dt;
   if (escape_left_m_ > 0.0) escape_left_m_ = std::max(0.0, escape_left_m_ - std::abs(v) * dt);
   c.memory_nearest = memory_.NearestDistance();
   c.v = v;

@@ -24,6 +24,7 @@
 #include "tenax/control/goal_planner.h"
 #include "tenax/control/obstacle_memory.h"
 #include "tenax/control/stuck_detector.h"
+#include "tenax/control/wall_follower.h"
 
 namespace tenax {
 
@@ -120,6 +121,24 @@ struct ActiveControllerOptions {
   double confined_radius_m = 0.25;
   double escape_free_ahead_m = 1.2;
   double escape_drive_m = 1.0;
+  // Beyond the paper: wall-following spells (wall_follower.h). After a random spell of goal
+  // driving, uniform in [wall_after_min_s, wall_after_max_s] (seeded), the robot follows the
+  // nearest wall (remembered obstacle edges, ObstacleMemory) on a random side for a random time
+  // uniform in [wall_spell_min_s, wall_spell_max_s] of following, at wall_speed, steering
+  // wall_kp x the follower's heading error; blocked, it turns away from the wall's side. Until a
+  // wall comes within wall.range_m it drives towards the goal; a spell that finds none in
+  // wall_approach_s ends. Any turn (recovery, stuck, confined) ends a spell; no random
+  // re-orientation or look-around loop begins during one. The goal planner turns back about a
+  // metre from walls, so a doorway in a long wall is found only when faced; a wall followed
+  // leads through it (docs/CONTROL.md). wall_after_max_s 0 disables.
+  WallFollowerOptions wall;
+  double wall_after_min_s = 90.0;
+  double wall_after_max_s = 180.0;
+  double wall_spell_min_s = 60.0;
+  double wall_spell_max_s = 180.0;
+  double wall_approach_s = 30.0;
+  double wall_speed = 0.2;
+  double wall_kp = 1.5;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak
   double weak_omega_max = 0.45;    // rad/s cap while weak (arcs, not spins)
@@ -133,7 +152,7 @@ struct ActiveControllerOptions {
 void ReadActiveControllerOptions(YamlFields& fields, ActiveControllerOptions* options);
 
 struct ControlCommand {
-  enum class Mode { kGoal, kBlocked, kRecovery, kLoop } mode = Mode::kGoal;
+  enum class Mode { kGoal, kBlocked, kRecovery, kLoop, kWall } mode = Mode::kGoal;
   double v = 0.0;        // m/s
   double omega = 0.0;    // rad/s, positive = left
   double bearing = 0.0;  // the goal's bearing, rad, positive = left
@@ -148,6 +167,10 @@ struct ControlCommand {
   bool loop_wanted = false;        // it began because the place was reported incomplete
   bool loop_abandoned = false;     // the loop under way was given up at this step
   const char* loop_abandon_reason = "";  // why: "turn", "weak tracking", "no goal", "way ahead", "remembered obstacle"
+  bool wall_started = false;             // a wall-following spell began at this step
+  bool wall_ended = false;               // the spell under way ended at this step
+  const char* wall_end_reason = "";      // why: "time", "no wall", "turn"
+  int wall_side = 0;                     // the followed wall's side during a spell: +1 left, -1 right (0: none)
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
@@ -169,6 +192,8 @@ class ActiveController {
   int loops() const { return loops_; }                      // look-around loops begun
   int loops_wanted() const { return loops_wanted_; }        // of them, begun for an incomplete place
   int loops_abandoned() const { return loops_abandoned_; }  // of them, given up
+  int wall_spells() const { return wall_spells_; }          // wall-following spells begun
+  int wall_spells_no_wall() const { return wall_spells_no_wall_; }  // of them, ended finding no wall
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
   // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
@@ -199,6 +224,8 @@ class ActiveController {
   enum class TurnKind { kRecovery, kWhole, kEscape };
   // Starts a rotation by a seeded random angle (recovery_min_deg..max, random side).
   void StartTurn(TurnKind kind);
+  // Ends the wall-following spell under way (if any), recording why in c.
+  void EndWallSpell(ControlCommand* c, const char* reason);
   // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
   // obstacle pixel.
   std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles) const;
@@ -238,6 +265,13 @@ class ActiveController {
   double loop_time_ = 0.0;    // seconds driven towards goals since the last loop
   double loop_after_ = -1.0;  // the current random interval (< 0: not drawn yet)
   int loops_ = 0, loops_abandoned_ = 0, loops_wanted_ = 0;
+  double wall_left_s_ = 0.0;           // seconds of wall following still to drive (<= 0: no spell)
+  double wall_approach_left_s_ = 0.0;  // seconds left to find a wall
+  double wall_side_ = 1.0;
+  bool wall_corner_turn_ = false;  // turning away from the followed side at an inside corner
+  double wall_time_ = 0.0;         // seconds driven towards goals since the last spell
+  double wall_after_ = -1.0;       // the current random interval (< 0: not drawn yet)
+  int wall_spells_ = 0, wall_spells_no_wall_ = 0;
   StuckDetector stuck_;
   ConfinementDetector confined_;
 };

@@ -90,6 +90,13 @@ bool ObstacleMemory::ArcIsFree(double v, double omega, double horizon_s, double 
   return true;
 }
 
+std::vector<Eigen::Vector2d> ObstacleMemory::Points() const {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(points_.size());
+  for (const auto& q : points_) out.push_back(q.p);
+  return out;
+}
+
 double ObstacleMemory::NearestDistance() const {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& q : points_) best = std::min(best, q.p.norm());

@@ -55,6 +55,8 @@ class ObstacleMemory {
   // The nearest stored point's distance from the base centre (infinity when empty).
   double NearestDistance() const;
 
+  // The stored points (base frame).
+  std::vector<Eigen::Vector2d> Points() const;
   size_t size() const { return points_.size(); }
   void Clear() { points_.clear(); }
 

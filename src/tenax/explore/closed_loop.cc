@@ -39,16 +39,31 @@ void AddControllerCounts(const ActiveController& controller, nlohmann::json* m) 
   (*m)["look_around_loops"] = controller.loops();
   (*m)["look_around_abandoned"] = controller.loops_abandoned();
   (*m)["look_around_wanted"] = controller.loops_wanted();
+  (*m)["wall_follow_spells"] = controller.wall_spells();
+  (*m)["wall_follow_spells_no_wall"] = controller.wall_spells_no_wall();
 }
 
-void WriteLookAroundEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p) {
+void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p) {
+  auto at = [&](nlohmann::json fields) {
+    fields["x"] = p.x();
+    fields["y"] = p.y();
+    return fields;
+  };
+  if (c.reorient_started) {
+    events.Write(t, "reorient_start", at({{"reason", "random re-orientation after a spell of goal driving"}}));
+  }
+  if (c.stuck_turn_started) {
+    events.Write(t, "stuck_turn_start", at({{"reason", "under 5 cm and 90 deg net motion in the stuck window"}}));
+  }
+  if (c.confined_turn_started) {
+    events.Write(t, "confined_turn_start", at({{"reason", "every position of the confined window within its radius"}}));
+  }
   if (c.loop_started) {
-    events.Write(t, "look_around_loop",
-                 {{"x", p.x()}, {"y", p.y()}, {"reason", c.loop_wanted ? "incomplete place" : "random spell"}});
+    events.Write(t, "look_around_loop", at({{"reason", c.loop_wanted ? "incomplete place" : "random spell"}}));
   }
-  if (c.loop_abandoned) {
-    events.Write(t, "look_around_abandoned", {{"reason", c.loop_abandon_reason}, {"x", p.x()}, {"y", p.y()}});
-  }
+  if (c.loop_abandoned) events.Write(t, "look_around_abandoned", at({{"reason", c.loop_abandon_reason}}));
+  if (c.wall_started) events.Write(t, "wall_follow_start", at({{"side", c.wall_side > 0 ? "left" : "right"}}));
+  if (c.wall_ended) events.Write(t, "wall_follow_end", at({{"reason", c.wall_end_reason}}));
 }
 
 }  // namespace tenax

@@ -40,8 +40,10 @@ ActiveControllerOptions MountedController(ActiveControllerOptions controller, co
 // look_around_loops, look_around_abandoned.
 void AddControllerCounts(const ActiveController& controller, nlohmann::json* metrics);
 
-// The look-around loop events of one control step (look_around_loop, look_around_abandoned
-// with its reason), at the robot's true position p_W.
-void WriteLookAroundEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p_W);
+// The controller's events of one control step but the recovery's (reorient_start,
+// stuck_turn_start, confined_turn_start, look_around_loop, look_around_abandoned,
+// wall_follow_start with its side, wall_follow_end), each with its reason, at the robot's true
+// position p_W.
+void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p_W);
 
 }  // namespace tenax

@@ -83,17 +83,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     control_s += Seconds(t1, t2);
     ++frames;
     const Eigen::Vector3d p = truth.T_W_B.translation();
-    if (c.reorient_started) {
-      events.Write(f.t, "reorient_start", {{"reason", "random re-orientation after a spell of goal driving"},
-                                           {"x", p.x()},
-                                           {"y", p.y()}});
-    }
-    WriteLookAroundEvents(events, f.t, c, p);
-    if (c.stuck_turn_started) {
-      events.Write(f.t, "stuck_turn_start", {{"reason", "under 5 cm and 90 deg net motion in the stuck window"},
-                                             {"x", p.x()},
-                                             {"y", p.y()}});
-    }
+    WriteControllerEvents(events, f.t, c, p);
     if (c.recovery_started) {
       events.Write(f.t, "recovery_start", {{"reason", "no ground"}, {"x", p.x()}, {"y", p.y()}});
       markers.push_back({p.x(), p.y(), PlanMarker::Kind::kRecovery});

@@ -218,10 +218,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
       events.Write(f.t, "recovery_start", {{"reason", "no ground"}, {"x", p.x()}, {"y", p.y()}});
       markers.push_back({p.x(), p.y(), PlanMarker::Kind::kRecovery});
     }
-    if (c.reorient_started) events.Write(f.t, "reorient_start", {{"x", p.x()}, {"y", p.y()}});
-    if (c.stuck_turn_started) events.Write(f.t, "stuck_turn_start", {{"x", p.x()}, {"y", p.y()}});
-    if (c.confined_turn_started) events.Write(f.t, "confined_turn_start", {{"x", p.x()}, {"y", p.y()}});
-    WriteLookAroundEvents(events, f.t, c, p);
+    WriteControllerEvents(events, f.t, c, p);
     coverage.AddView(truth.ground_mask, truth.depth_m, camera, truth.T_W_C, o.coverage_range_m);
     coverage.AddVisit(p.head<2>(), sim_options.robot.body_radius_m);
     if (frames % static_cast<int>(sim_options.camera.fps) == 1) {
