@@ -404,6 +404,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       wall_left_s_ = length(rng_);
       wall_side_ = left(rng_) ? 1.0 : -1.0;
       wall_approach_left_s_ = o_.wall_approach_s;
+      wall_turned_ = 0.0;
       wall_time_ = 0.0;
       wall_after_ = -1.0;
       ++wall_spells_;
@@ -507,9 +508,9 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   double toward = error;  // the side a turn on the spot takes
   if (wall_left_s_ > 0.0) {
     c.wall_side = static_cast<int>(wall_side_);
-    const std::optional<double> e =
-        WallFollowingError(o_.use_memory ? memory_.Points() : ObstacleFeet(obstacles), wall_side_, o_.wall);
-    if (e) {
+    const std::optional<WallFollowing> w =
+        FollowWall(o_.use_memory ? memory_.Points() : ObstacleFeet(obstacles), wall_side_, o_.wall);
+    if (w) {
       toward = -wall_side_;
       // An inside corner: blocked by the wall ahead, the robot turns away from the followed side
       // until the way is free and the follower no longer asks for more of a turn back towards the
@@ -517,7 +518,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       // turned it straight back into the corner: blocked, turn, back, blocked, stuck.
       if (c.free_ahead < o_.min_free_ahead_m) {
         wall_corner_turn_ = true;
-      } else if (wall_side_ * *e <= o_.wall.max_toward_rad + 0.05) {
+      } else if (wall_side_ * w->error <= o_.wall.max_toward_rad + 0.05) {
         wall_corner_turn_ = false;
       }
       if (wall_corner_turn_) {
@@ -526,13 +527,21 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
         omega = TurnOnTheSpot(&blocked_sign_, toward, 0.0, omega_cap);
       } else {
         c.mode = ControlCommand::Mode::kWall;
-        omega = std::clamp(o_.wall_kp * *e, -omega_cap, omega_cap);
-        v = o_.wall_speed * std::max(0.0, std::cos(*e));
+        omega = std::clamp(o_.wall_kp * w->error, -omega_cap, omega_cap);
+        v = o_.wall_speed * std::max(0.0, std::cos(w->error));
       }
       have_last_error_ = false;
       integral_ = 0.0;
       wall_left_s_ -= dt;
-      if (wall_left_s_ <= 0.0) EndWallSpell(&c, "time");
+      // The lap: the command held over the last period, counted at the wall (a robot that sets
+      // out from the middle of a small room, walls within range on every side, turns a circle
+      // before it gets there).
+      if (w->clearance_m <= o_.wall.distance_m + 0.3) wall_turned_ += last_omega_ * dt;
+      if (std::abs(wall_turned_) >= 2.0 * M_PI) {
+        EndWallSpell(&c, "lap");
+      } else if (wall_left_s_ <= 0.0) {
+        EndWallSpell(&c, "time");
+      }
     } else if ((wall_approach_left_s_ -= dt) <= 0.0) {
       ++wall_spells_no_wall_;
       EndWallSpell(&c, "no wall");

@@ -123,8 +123,9 @@ struct ActiveControllerOptions {
   double escape_drive_m = 1.0;
   // Beyond the paper: wall-following spells (wall_follower.h). After a random spell of goal
   // driving, uniform in [wall_after_min_s, wall_after_max_s] (seeded), the robot follows the
-  // nearest wall (remembered obstacle edges, ObstacleMemory) on a random side for a random time
-  // uniform in [wall_spell_min_s, wall_spell_max_s] of following, at wall_speed, steering
+  // nearest wall (remembered obstacle edges, ObstacleMemory) on a random side for one lap (its
+  // heading turned a whole circle net while following: round a room, or an obstacle, once) or a
+  // random time uniform in [wall_spell_min_s, wall_spell_max_s] of following, at wall_speed, steering
   // wall_kp x the follower's heading error; blocked, it turns away from the wall's side. Until a
   // wall comes within wall.range_m it drives towards the goal; a spell that finds none in
   // wall_approach_s ends. Any turn (recovery, stuck, confined) ends a spell; no random
@@ -169,7 +170,7 @@ struct ControlCommand {
   const char* loop_abandon_reason = "";  // why: "turn", "weak tracking", "no goal", "way ahead", "remembered obstacle"
   bool wall_started = false;             // a wall-following spell began at this step
   bool wall_ended = false;               // the spell under way ended at this step
-  const char* wall_end_reason = "";      // why: "time", "no wall", "turn"
+  const char* wall_end_reason = "";      // why: "lap", "time", "no wall", "turn"
   int wall_side = 0;                     // the followed wall's side during a spell: +1 left, -1 right (0: none)
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
@@ -267,6 +268,7 @@ class ActiveController {
   int loops_ = 0, loops_abandoned_ = 0, loops_wanted_ = 0;
   double wall_left_s_ = 0.0;           // seconds of wall following still to drive (<= 0: no spell)
   double wall_approach_left_s_ = 0.0;  // seconds left to find a wall
+  double wall_turned_ = 0.0;           // net heading change while following, rad
   double wall_side_ = 1.0;
   bool wall_corner_turn_ = false;  // turning away from the followed side at an inside corner
   double wall_time_ = 0.0;         // seconds driven towards goals since the last spell

@@ -6,8 +6,8 @@
 
 namespace tenax {
 
-std::optional<double> WallFollowingError(const std::vector<Eigen::Vector2d>& points_B, double side,
-                                         const WallFollowerOptions& o) {
+std::optional<WallFollowing> FollowWall(const std::vector<Eigen::Vector2d>& points_B, double side,
+                                        const WallFollowerOptions& o) {
   const Eigen::Vector2d c(o.lookahead_m, 0.0);
   std::optional<Eigen::Vector2d> nearest;  // to c, from c
   double best = std::numeric_limits<double>::infinity();
@@ -25,7 +25,7 @@ std::optional<double> WallFollowingError(const std::vector<Eigen::Vector2d>& poi
   const double error_m = clearance - o.distance_m;
   const double correction =
       std::clamp((error_m > 0 ? o.gain : o.away_gain) * error_m, -o.max_away_rad, o.max_toward_rad);
-  return tangent + side * correction;
+  return WallFollowing{tangent + side * correction, clearance};
 }
 
 }  // namespace tenax

@@ -7,8 +7,8 @@
 // a doorway's jamb (an outside corner) the nearest point swings behind the robot, so the robot
 // turns round the jamb into the opening: the boundary of the free space is walked, rooms included.
 //
-//   std::optional<double> e = WallFollowingError(memory.Points(), -1.0, WallFollowerOptions{});
-//   if (e) omega = gain * *e;   // the wall on the right (side -1)
+//   std::optional<WallFollowing> w = FollowWall(memory.Points(), -1.0, WallFollowerOptions{});
+//   if (w) omega = gain * w->error;   // the wall on the right (side -1)
 //
 // The law, for the point p on the side nearest to a point lookahead_m ahead of the base centre
 // (bearing theta from there) and the side's nearest point to the base centre (range r): the
@@ -52,10 +52,14 @@ struct WallFollowerOptions {
   double lookahead_m = 0.4;
 };
 
-// The heading error (rad, positive: turn left) that follows a wall on `side` (+1 left, -1 right)
-// among `points_B` (x forward, y left, metres, base frame); none when no point on that side lies
-// within range_m.
-std::optional<double> WallFollowingError(const std::vector<Eigen::Vector2d>& points_B, double side,
-                                         const WallFollowerOptions& options);
+struct WallFollowing {
+  double error = 0.0;        // heading error, rad, positive: turn left
+  double clearance_m = 0.0;  // the side's nearest point from the base centre
+};
+
+// The steering that follows a wall on `side` (+1 left, -1 right) among `points_B` (x forward, y
+// left, metres, base frame); none when no point on that side lies within range_m.
+std::optional<WallFollowing> FollowWall(const std::vector<Eigen::Vector2d>& points_B, double side,
+                                        const WallFollowerOptions& options);
 
 }  // namespace tenax

@@ -85,7 +85,8 @@ TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
     auto m = RunDrive(o, out);
     ASSERT_TRUE(m) << m.error().message;
     EXPECT_EQ((*m)["collisions"].get<int>(), 0) << "seed " << seed;
-    EXPECT_EQ((*m)["wall_follow_spells"].get<int>(), 1) << "seed " << seed;
+    EXPECT_GE((*m)["wall_follow_spells"].get<int>(), 1) << "seed " << seed;
+    EXPECT_EQ((*m)["wall_follow_spells_no_wall"].get<int>(), 0) << "seed " << seed;
     std::ifstream events(out / "events.jsonl");
     for (std::string line; std::getline(events, line);) {
       const auto e = nlohmann::json::parse(line);
