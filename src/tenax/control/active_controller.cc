@@ -61,10 +61,10 @@ bool ActiveControllerOptions::Check(std::string* why) const {
     if (!(wall_speed > 0 && wall_speed <= v_max)) return fail("wall_speed must be in (0, v_max]");
     if (!(wall_kp > 0 && wall_approach_s >= 0)) return fail("wall_kp must be positive and wall_approach_s >= 0");
     if (!(wall.distance_m > robot_radius_m && wall.range_m > wall.distance_m && wall.gain >= 0 && wall.away_gain >= 0 &&
-          wall.max_toward_rad >= 0 && wall.max_away_rad >= 0 && wall.side_tolerance_m >= 0)) {
+          wall.max_toward_rad >= 0 && wall.max_away_rad >= 0 && wall.side_tolerance_m >= 0 && wall.lookahead_m >= 0)) {
       return fail(
-          "wall: distance_m must exceed robot_radius_m, range_m distance_m; gain, away_gain, max_toward_rad, "
-          "max_away_rad, side_tolerance_m >= 0");
+          "wall distance_m must exceed robot_radius_m, range_m distance_m; gain, away_gain, max_toward_rad, "
+          "max_away_rad, side_tolerance_m, lookahead_m >= 0");
     }
   }
   return true;
@@ -138,6 +138,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   w.Get("max_toward_rad", &o->wall.max_toward_rad);
   w.Get("max_away_rad", &o->wall.max_away_rad);
   w.Get("side_tolerance_m", &o->wall.side_tolerance_m);
+  w.Get("lookahead_m", &o->wall.lookahead_m);
   f.Get("wall_after_min_s", &o->wall_after_min_s);
   f.Get("wall_after_max_s", &o->wall_after_max_s);
   f.Get("wall_spell_min_s", &o->wall_spell_min_s);
@@ -325,6 +326,52 @@ void ActiveController::EndWallSpell(ControlCommand* c, const char* reason) {
   c->wall_end_reason = reason;
 }
 
+bool ActiveController::SteerAlongWall(const cv::Mat& obstacles, double dt, double omega_cap, ControlCommand* c,
+                                      double* v, double* omega) {
+  c->wall_side = static_cast<int>(wall_side_);
+  const std::optional<WallFollowing> w =
+      FollowWall(o_.use_memory ? memory_.Points() : ObstacleFeet(obstacles), wall_side_, o_.wall);
+  if (!w) {
+    if ((wall_approach_left_s_ -= dt) <= 0.0) {
+      ++wall_spells_no_wall_;
+      EndWallSpell(c, "no wall");
+    }
+    return false;
+  }
+  // An inside corner: blocked by the wall ahead, the robot turns away from the followed side
+  // until the way is free and the follower no longer asks for more of a turn back towards the
+  // wall than its distance term; otherwise the wall it just left (now behind it on that side)
+  // turned it straight back into the corner: blocked, turn, back, blocked, stuck.
+  if (c->free_ahead < o_.min_free_ahead_m) {
+    wall_corner_turn_ = true;
+  } else if (wall_side_ * w->error <= o_.wall.max_toward_rad + 0.05) {
+    wall_corner_turn_ = false;
+  }
+  if (wall_corner_turn_) {
+    c->mode = ControlCommand::Mode::kBlocked;
+    *v = 0.0;
+    *omega = TurnOnTheSpot(&blocked_sign_, -wall_side_, 0.0, omega_cap);
+  } else {
+    c->mode = ControlCommand::Mode::kWall;
+    *omega = std::clamp(o_.wall_kp * w->error, -omega_cap, omega_cap);
+    *v = o_.wall_speed * std::max(0.0, std::cos(w->error));
+  }
+  // The PID's memory is of the goal: it starts afresh after the spell.
+  have_last_error_ = false;
+  integral_ = 0.0;
+  wall_left_s_ -= dt;
+  // The lap: the command held over the last period, counted at the wall (a robot that sets out
+  // from the middle of a small room, walls within range on every side, turns a circle before it
+  // gets there).
+  if (w->clearance_m <= o_.wall.distance_m + 0.3) wall_turned_ += last_omega_ * dt;
+  if (std::abs(wall_turned_) >= 2.0 * M_PI) {
+    EndWallSpell(c, "lap");
+  } else if (wall_left_s_ <= 0.0) {
+    EndWallSpell(c, "time");
+  }
+  return true;
+}
+
 double ActiveController::TurnOnTheSpot(double* side, double toward, double omega, double omega_cap) const {
   if (*side == 0.0) *side = toward >= 0 ? 1.0 : -1.0;
   return *side * std::max(std::abs(omega), std::min(o_.blocked_turn_rate, omega_cap));
@@ -503,50 +550,9 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
 
   const double goal_distance = (c.plan.goal - c.plan.origin).norm() / mask.rows;
   double v = o_.v_max * std::min(1.0, goal_distance / o_.goal_full_speed) * std::max(0.0, std::cos(error));
-  // Following a wall: the follower's heading error steers instead of the goal's bearing (the
-  // PID's memory is of the goal and starts afresh after the spell).
+  // Following a wall: the follower's heading error steers instead of the goal's bearing.
   double toward = error;  // the side a turn on the spot takes
-  if (wall_left_s_ > 0.0) {
-    c.wall_side = static_cast<int>(wall_side_);
-    const std::optional<WallFollowing> w =
-        FollowWall(o_.use_memory ? memory_.Points() : ObstacleFeet(obstacles), wall_side_, o_.wall);
-    if (w) {
-      toward = -wall_side_;
-      // An inside corner: blocked by the wall ahead, the robot turns away from the followed side
-      // until the way is free and the follower no longer asks for more of a turn back towards the
-      // wall than its distance term; otherwise the wall it just left (now behind it on that side)
-      // turned it straight back into the corner: blocked, turn, back, blocked, stuck.
-      if (c.free_ahead < o_.min_free_ahead_m) {
-        wall_corner_turn_ = true;
-      } else if (wall_side_ * w->error <= o_.wall.max_toward_rad + 0.05) {
-        wall_corner_turn_ = false;
-      }
-      if (wall_corner_turn_) {
-        c.mode = ControlCommand::Mode::kBlocked;
-        v = 0.0;
-        omega = TurnOnTheSpot(&blocked_sign_, toward, 0.0, omega_cap);
-      } else {
-        c.mode = ControlCommand::Mode::kWall;
-        omega = std::clamp(o_.wall_kp * w->error, -omega_cap, omega_cap);
-        v = o_.wall_speed * std::max(0.0, std::cos(w->error));
-      }
-      have_last_error_ = false;
-      integral_ = 0.0;
-      wall_left_s_ -= dt;
-      // The lap: the command held over the last period, counted at the wall (a robot that sets
-      // out from the middle of a small room, walls within range on every side, turns a circle
-      // before it gets there).
-      if (w->clearance_m <= o_.wall.distance_m + 0.3) wall_turned_ += last_omega_ * dt;
-      if (std::abs(wall_turned_) >= 2.0 * M_PI) {
-        EndWallSpell(&c, "lap");
-      } else if (wall_left_s_ <= 0.0) {
-        EndWallSpell(&c, "time");
-      }
-    } else if ((wall_approach_left_s_ -= dt) <= 0.0) {
-      ++wall_spells_no_wall_;
-      EndWallSpell(&c, "no wall");
-    }
-  }
+  if (wall_left_s_ > 0.0 && SteerAlongWall(obstacles, dt, omega_cap, &c, &v, &omega)) toward = -wall_side_;
   // Never faster than the free corridor allows.
   v *= CorridorSpeedFactor(c.free_ahead);
   if (c.free_ahead < o_.min_free_ahead_m) {

@@ -225,8 +225,13 @@ class ActiveController {
   enum class TurnKind { kRecovery, kWhole, kEscape };
   // Starts a rotation by a seeded random angle (recovery_min_deg..max, random side).
   void StartTurn(TurnKind kind);
-  // Ends the wall-following spell under way (if any), recording why in c.
+  // Ends the wall-following spell under way, recording why in c.
   void EndWallSpell(ControlCommand* c, const char* reason);
+  // One step of the spell under way: with a wall in range, *v and *omega follow it (or turn away
+  // at an inside corner) and c's mode says which, true; without one, false and nothing set (the
+  // goal steers). Ends the spell after a lap, its time, or wall_approach_s without a wall.
+  bool SteerAlongWall(const cv::Mat& obstacles, double dt, double omega_cap, ControlCommand* c, double* v,
+                      double* omega);
   // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
   // obstacle pixel.
   std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles) const;

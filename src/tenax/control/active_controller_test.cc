@@ -126,6 +126,22 @@ TEST(ActiveController, TheUncertainFootRowsAreReadFromTheConfigAndChecked) {
       << s.error().message;
 }
 
+TEST(ActiveController, TheWallFollowersOptionsAreReadFromTheConfigAndChecked) {
+  ActiveControllerOptions o;
+  YamlFields good(YAML::Load("wall_after_max_s: 200\nwall:\n  distance_m: 0.7\n  lookahead_m: 0.3\n"), "cfg.yaml");
+  ReadActiveControllerOptions(good, &o);
+  EXPECT_TRUE(good.Finish());
+  EXPECT_DOUBLE_EQ(o.wall_after_max_s, 200.0);
+  EXPECT_DOUBLE_EQ(o.wall.distance_m, 0.7);
+  EXPECT_DOUBLE_EQ(o.wall.lookahead_m, 0.3);
+  YamlFields bad(YAML::Load("wall:\n  distance_m: 0.1\n"), "cfg.yaml");  // inside the body
+  ReadActiveControllerOptions(bad, &o);
+  const Status s = bad.Finish();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("cfg.yaml:2: wall: wall distance_m must exceed robot_radius_m"), std::string::npos)
+      << s.error().message;
+}
+
 // The memory is for what the camera does not see: a remembered obstacle whose place is in view
 // and free is forgotten (it moved, or dead reckoning put it there); one below the view is kept.
 TEST(ActiveController, WhatTheCameraSeesFreeIsForgotten) {
