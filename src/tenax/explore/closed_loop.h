@@ -37,7 +37,8 @@ Result<ClosedLoopParts> MakeClosedLoopParts(const std::filesystem::path& world, 
 ActiveControllerOptions MountedController(ActiveControllerOptions controller, const SimOptions& sim);
 
 // The controller's behaviour counts as metrics: recoveries, reorientations, stuck_turns, confined_turns,
-// look_around_loops, look_around_abandoned.
+// look_around_loops, look_around_abandoned, look_around_wanted, wall_follow_spells,
+// wall_follow_spells_no_wall.
 void AddControllerCounts(const ActiveController& controller, nlohmann::json* metrics);
 
 // The controller's events of one control step but the recovery's (reorient_start,
