@@ -4,8 +4,8 @@
 
 #include <fstream>
 #include <set>
-#include <sstream>
 
+#include "tenax/geometry/trajectory.h"
 #include "tenax/sim/simulator.h"
 
 namespace tenax {
@@ -92,13 +92,10 @@ TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
       const auto e = nlohmann::json::parse(line);
       if (e["type"] == "wall_follow_start") sides.insert(e["side"].get<std::string>());
     }
-    std::ifstream trajectory(out / "trajectory.txt");
+    const auto trajectory = ReadTumTrajectory(out / "trajectory.txt");
+    ASSERT_TRUE(trajectory) << trajectory.error().message;
     double max_x = -1e9;
-    for (std::string line; std::getline(trajectory, line);) {
-      std::istringstream in(line);
-      double t, x;
-      if (in >> t >> x) max_x = std::max(max_x, x);
-    }
+    for (const StampedPose& p : *trajectory) max_x = std::max(max_x, p.T_W_X.translation().x());
     EXPECT_GT(max_x, 0.5) << "seed " << seed << ": the robot stayed in the west room";
   }
   EXPECT_EQ(sides.size(), 2u) << "both sides followed";
