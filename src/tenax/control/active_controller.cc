@@ -37,6 +37,7 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   if (loop_max_s > 0 && !(loop_radius_m > 0 && loop_speed > 0 && loop_speed <= v_max)) {
     return fail("loop_speed must be in (0, v_max] and loop_radius_m positive for look-around loops");
   }
+  if (!(loop_weak_features <= weak_features)) return fail("loop_weak_features must be <= weak_features");
   if (!(loop_keep_free_m >= 0 && loop_free_ahead_m >= loop_keep_free_m)) {
     return fail("loop_free_ahead_m must be >= loop_keep_free_m >= 0");
   }
@@ -125,6 +126,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("loop_free_ahead_m", &o->loop_free_ahead_m);
   f.Get("loop_keep_free_m", &o->loop_keep_free_m);
   f.Get("loop_wanted_min_s", &o->loop_wanted_min_s);
+  f.Get("loop_weak_features", &o->loop_weak_features);
   f.Get("stuck_window_s", &o->stuck_window_s);
   f.Get("confined_window_s", &o->confined_window_s);
   f.Get("confined_radius_m", &o->confined_radius_m);
@@ -146,6 +148,8 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("wall_approach_s", &o->wall_approach_s);
   f.Get("wall_speed", &o->wall_speed);
   f.Get("wall_kp", &o->wall_kp);
+  f.Get("wall_loops", &o->wall_loops);
+  f.Get("wall_alternate_sides", &o->wall_alternate_sides);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
   f.Get("weak_omega_max", &o->weak_omega_max);
@@ -449,7 +453,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       std::uniform_real_distribution<double> length(o_.wall_spell_min_s, o_.wall_spell_max_s);
       std::bernoulli_distribution left(0.5);
       wall_left_s_ = length(rng_);
-      wall_side_ = left(rng_) ? 1.0 : -1.0;
+      wall_side_ = o_.wall_alternate_sides && wall_spells_ > 0 ? -wall_side_ : left(rng_) ? 1.0 : -1.0;
       wall_approach_left_s_ = o_.wall_approach_s;
       wall_turned_ = 0.0;
       wall_time_ = 0.0;
@@ -477,7 +481,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // ahead and tracking not weak, driven as one circle, given up for any turn, weak tracking, a
   // lost goal, a closing way or a remembered obstacle on the arc.
   if (o_.loop_max_s > 0.0 && loop_left_ <= 0.0 && recovery_left_ <= 0.0 && c.plan.has_goal && !c.weak_tracking &&
-      !wall_spell) {
+      (!wall_spell || o_.wall_loops)) {
     if (loop_after_ < 0.0) {
       std::uniform_real_distribution<double> spell(o_.loop_min_s, o_.loop_max_s);
       loop_after_ = spell(rng_);
@@ -489,6 +493,9 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       std::bernoulli_distribution left(0.5);
       loop_left_ = 2.0 * M_PI;
       loop_sign_ = left(rng_) ? 1.0 : -1.0;
+      if (wall_spell) loop_sign_ = -wall_side_, ++wall_loops_;  // away from the wall: the room is on that side
+      c.loop_side = static_cast<int>(loop_sign_);
+      c.loop_at_wall = wall_spell;
       loop_time_ = 0.0;
       loop_after_ = -1.0;
       ++loops_;
@@ -500,13 +507,18 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     const double omega = loop_sign_ * std::min(v / o_.loop_radius_m, omega_cap);
     const bool free =
         !o_.use_memory || memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m);
+    const bool loop_weak = health.tracked_features >= 0 && health.tracked_features < o_.loop_weak_features;
     const char* why = recovery_left_ > 0.0                 ? "turn"
-                      : c.weak_tracking                    ? "weak tracking"
+                      : loop_weak                          ? "weak tracking"
                       : !c.plan.has_goal                   ? "no goal"
                       : c.free_ahead < o_.loop_keep_free_m ? "way ahead"
                       : !free                              ? "remembered obstacle"
                                                            : nullptr;
     if (why) {
+      // The lap count is of the heading's net change at the wall: a loop given up part way left
+      // the heading turned by what it drove (a whole loop, by nothing), and the follower will
+      // turn that back the short way.
+      if (wall_left_s_ > 0.0) wall_turned_ += loop_sign_ * std::remainder(2.0 * M_PI - loop_left_, 2.0 * M_PI);
       loop_left_ = 0.0;
       ++loops_abandoned_;
       c.loop_abandoned = true;
@@ -597,6 +609,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     memory_sign_ = 0.0;
   }
   if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt, wall_time_ += dt;
+  if (c.mode == ControlCommand::Mode::kWall && v > 0.0) loop_time_ += dt;
   if (escape_left_m_ > 0.0) escape_left_m_ = std::max(0.0, escape_left_m_ - std::abs(v) * dt);
   c.memory_nearest = memory_.NearestDistance();
   c.v = v;

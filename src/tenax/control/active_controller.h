@@ -104,6 +104,11 @@ struct ActiveControllerOptions {
   double loop_free_ahead_m = 1.2;
   double loop_keep_free_m = 0.6;
   double loop_wanted_min_s = -1.0;
+  // A loop begins only while tracking is not weak (weak_features) and is given up only once the
+  // tracked features fall below loop_weak_features: turning drops features at the image's edge
+  // until the next keyframe, and with one threshold for both a loop begun just above it was given
+  // up within a second or two (docs/CONTROL.md). The default is the front-end's ok_inliers.
+  int loop_weak_features = 60;
   // Stuck: over the last stuck_window_s the robot went less than 5 cm and its heading moved less
   // than 90 deg net (dithering between "blocked" and "held by the memory", turning left and right
   // in turn). It then turns whole by a random angle (90-270 deg) to look elsewhere. 0 disables.
@@ -129,9 +134,14 @@ struct ActiveControllerOptions {
   // wall_kp x the follower's heading error; blocked, it turns away from the wall's side. Until a
   // wall comes within wall.range_m it drives towards the goal; a spell that finds none in
   // wall_approach_s ends. Any turn (recovery, stuck, confined) ends a spell; no random
-  // re-orientation or look-around loop begins during one. The goal planner turns back about a
-  // metre from walls, so a doorway in a long wall is found only when faced; a wall followed
-  // leads through it (docs/CONTROL.md). wall_after_max_s 0 disables.
+  // re-orientation begins during one. The goal planner turns back about a metre from walls, so a
+  // doorway in a long wall is found only when faced; a wall followed leads through it
+  // (docs/CONTROL.md). wall_after_max_s 0 disables.
+  // Followed once, a wall's strip of cells is seen along it one way only, which the termination's
+  // distribution test rightly calls incomplete. So with wall_loops the look-around loops go on
+  // during a spell (timed by the following as by goal driving), each turned away from the wall,
+  // where its circle has room; with wall_alternate_sides each spell after the first follows the
+  // other side from the one before (round a room the other way) instead of a random one.
   WallFollowerOptions wall;
   double wall_after_min_s = 90.0;
   double wall_after_max_s = 180.0;
@@ -140,6 +150,8 @@ struct ActiveControllerOptions {
   double wall_approach_s = 30.0;
   double wall_speed = 0.2;
   double wall_kp = 1.5;
+  bool wall_loops = true;
+  bool wall_alternate_sides = true;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak
   double weak_omega_max = 0.45;    // rad/s cap while weak (arcs, not spins)
@@ -166,6 +178,8 @@ struct ControlCommand {
   bool escaping = false;               // holding the heading found by that turn
   bool loop_started = false;       // a look-around loop began at this step
   bool loop_wanted = false;        // it began because the place was reported incomplete
+  int loop_side = 0;               // the side it turns to: +1 left, -1 right (set when it begins)
+  bool loop_at_wall = false;       // it began during a wall-following spell (turned away from the wall)
   bool loop_abandoned = false;     // the loop under way was given up at this step
   const char* loop_abandon_reason = "";  // why: "turn", "weak tracking", "no goal", "way ahead", "remembered obstacle"
   bool wall_started = false;             // a wall-following spell began at this step
@@ -194,6 +208,7 @@ class ActiveController {
   int loops_wanted() const { return loops_wanted_; }        // of them, begun for an incomplete place
   int loops_abandoned() const { return loops_abandoned_; }  // of them, given up
   int wall_spells() const { return wall_spells_; }          // wall-following spells begun
+  int wall_loops() const { return wall_loops_; }            // look-around loops begun during them
   int wall_spells_no_wall() const { return wall_spells_no_wall_; }  // of them, ended finding no wall
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
@@ -278,7 +293,7 @@ class ActiveController {
   bool wall_corner_turn_ = false;  // turning away from the followed side at an inside corner
   double wall_time_ = 0.0;         // seconds driven towards goals since the last spell
   double wall_after_ = -1.0;       // the current random interval (< 0: not drawn yet)
-  int wall_spells_ = 0, wall_spells_no_wall_ = 0;
+  int wall_spells_ = 0, wall_spells_no_wall_ = 0, wall_loops_ = 0;
   StuckDetector stuck_;
   ConfinementDetector confined_;
 };

@@ -265,20 +265,73 @@ TEST(ActiveController, DrivesOneLookAroundLoopAfterARandomSpellAndGivesItUpWitho
   }
   EXPECT_TRUE(abandoned);
   EXPECT_EQ(c.loops_abandoned(), 1);
-  // And one whose tracking turns weak is given up for that.
+  // And one whose tracking turns weak is given up for that: not as soon as it is weak for the
+  // controller (below weak_features), but below loop_weak_features.
   ActiveController w(Camera(), o);
-  TrackingHealth weak;
-  weak.tracked_features = 10;
+  TrackingHealth weakish, weak;
+  weakish.tracked_features = (o.weak_features + o.loop_weak_features) / 2;
+  weak.tracked_features = o.loop_weak_features - 1;
   const char* why = "";
-  for (int i = 0; i < 15 * 20 && w.loops_abandoned() == 0; ++i) {
-    const ControlCommand cmd = w.Step(open, w.loops() == 1 ? weak : TrackingHealth{}, kDt);
+  bool looping = false;
+  for (int i = 0; i < 15 * 60 && w.loops_abandoned() == 0; ++i) {
+    const TrackingHealth health = !looping ? TrackingHealth{} : w.loops() == 1 ? weakish : weak;
+    const ControlCommand cmd = w.Step(open, health, kDt);
+    looping = cmd.mode == ControlCommand::Mode::kLoop;
     if (cmd.loop_abandoned) why = cmd.loop_abandon_reason;
   }
+  EXPECT_EQ(w.loops(), 2) << "the first loop, tracking weak but above loop_weak_features, was given up";
   EXPECT_STREQ(why, "weak tracking");
   ActiveControllerOptions off = o;
   off.loop_max_s = off.loop_min_s = 0.0;
   ActiveController never(Camera(), off);
   for (int i = 0; i < 15 * 30; ++i) EXPECT_FALSE(never.Step(open, {}, kDt).loop_started);
+}
+
+// Wall-following spells: each after the first follows the other side from the one before, and a
+// look-around loop during one turns away from the followed side (the room is there). Open floor
+// with no wall in view: every spell ends "no wall" after its approach time.
+TEST(ActiveController, WallSpellsTakeTheSidesInTurnAndLoopAwayFromTheWall) {
+  ActiveControllerOptions o;
+  o.use_memory = false;
+  o.reorient_max_s = o.reorient_min_s = 0.0;
+  o.wall_after_min_s = o.wall_after_max_s = 1.0;
+  o.wall_approach_s = 8.0;
+  o.loop_min_s = o.loop_max_s = 4.0;
+  o.loop_free_ahead_m = 1.0;
+  const cv::Mat open = Floor(10);
+  auto run = [&](const ActiveControllerOptions& options, std::vector<int>* sides, std::vector<int>* loop_sides) {
+    ActiveController c(Camera(), options);
+    int side = 0;
+    for (int i = 0; i < 15 * 150; ++i) {
+      const ControlCommand cmd = c.Step(open, {}, kDt);
+      if (cmd.wall_started) sides->push_back(side = cmd.wall_side);
+      if (cmd.wall_ended) side = 0;
+      if (cmd.loop_started && cmd.loop_at_wall) loop_sides->push_back(cmd.loop_side * side);
+    }
+    return c.wall_loops();
+  };
+  std::vector<int> sides, loop_sides;
+  EXPECT_GE(run(o, &sides, &loop_sides), 2);
+  ASSERT_GE(sides.size(), 4u);
+  for (size_t i = 1; i < sides.size(); ++i) EXPECT_EQ(sides[i], -sides[i - 1]) << "spell " << i;
+  ASSERT_GE(loop_sides.size(), 2u);
+  for (int s : loop_sides) EXPECT_EQ(s, -1) << "a loop turned towards the followed side";
+  // Random sides: over a few seeds, some spell follows the same side as the one before.
+  ActiveControllerOptions random = o;
+  random.wall_alternate_sides = false;
+  bool repeated = false;
+  for (random.seed = 0; random.seed < 4; ++random.seed) {
+    sides.clear();
+    run(random, &sides, &loop_sides);
+    for (size_t i = 1; i < sides.size(); ++i) repeated |= sides[i] == sides[i - 1];
+  }
+  EXPECT_TRUE(repeated);
+  // Without wall_loops no loop begins during a spell.
+  ActiveControllerOptions no_loops = o;
+  no_loops.wall_loops = false;
+  loop_sides.clear();
+  EXPECT_EQ(run(no_loops, &sides, &loop_sides), 0);
+  EXPECT_TRUE(loop_sides.empty());
 }
 
 // The VLM reports the place incomplete: the loop begins after loop_wanted_min_s of goal driving

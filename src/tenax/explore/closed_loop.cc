@@ -41,6 +41,7 @@ void AddControllerCounts(const ActiveController& controller, nlohmann::json* m) 
   (*m)["look_around_wanted"] = controller.loops_wanted();
   (*m)["wall_follow_spells"] = controller.wall_spells();
   (*m)["wall_follow_spells_no_wall"] = controller.wall_spells_no_wall();
+  (*m)["look_around_loops_at_wall"] = controller.wall_loops();
 }
 
 void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p) {
@@ -59,7 +60,10 @@ void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, 
     events.Write(t, "confined_turn_start", at({{"reason", "every position of the confined window within its radius"}}));
   }
   if (c.loop_started) {
-    events.Write(t, "look_around_loop", at({{"reason", c.loop_wanted ? "incomplete place" : "random spell"}}));
+    events.Write(t, "look_around_loop",
+                 at({{"reason", c.loop_wanted ? "incomplete place" : "random spell"},
+                     {"side", c.loop_side > 0 ? "left" : "right"},
+                     {"at_wall", c.loop_at_wall}}));
   }
   if (c.loop_abandoned) events.Write(t, "look_around_abandoned", at({{"reason", c.loop_abandon_reason}}));
   if (c.wall_started) events.Write(t, "wall_follow_start", at({{"side", c.wall_side > 0 ? "left" : "right"}}));

@@ -38,13 +38,13 @@ ActiveControllerOptions MountedController(ActiveControllerOptions controller, co
 
 // The controller's behaviour counts as metrics: recoveries, reorientations, stuck_turns, confined_turns,
 // look_around_loops, look_around_abandoned, look_around_wanted, wall_follow_spells,
-// wall_follow_spells_no_wall.
+// wall_follow_spells_no_wall, look_around_loops_at_wall.
 void AddControllerCounts(const ActiveController& controller, nlohmann::json* metrics);
 
 // The controller's events of one control step but the recovery's (reorient_start,
-// stuck_turn_start, confined_turn_start, look_around_loop, look_around_abandoned,
-// wall_follow_start with its side, wall_follow_end), each with its reason, at the robot's true
-// position p_W.
+// stuck_turn_start, confined_turn_start, look_around_loop with its side and whether it began at a
+// wall, look_around_abandoned, wall_follow_start with its side, wall_follow_end), each with its reason, at the robot's
+// true position p_W.
 void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p_W);
 
 }  // namespace tenax

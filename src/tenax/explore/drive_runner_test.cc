@@ -63,14 +63,15 @@ std::filesystem::path TwoSmallRooms() {
 }
 
 // Wall following (wall_follower.h) finds the doorway: following a wall from the start, the robot
-// is in the east room within 90 s, without a collision, whichever side it follows (the two seeds
-// draw both): the boundary of the free space leads through the doorway either way.
+// is in the east room within 120 s, without a collision, whichever side it follows (the two seeds
+// draw both): the boundary of the free space leads through the doorway either way. The look-around
+// loops on the way (about 18 s each) turn away from the followed wall.
 TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
   std::set<std::string> sides;
   for (uint64_t seed : {1u, 3u}) {
     DriveOptions o;
     o.world = TwoSmallRooms();
-    o.seconds = 90.0;
+    o.seconds = 120.0;
     o.segmenter = "oracle";
     o.sim.camera.width = 160;
     o.sim.camera.height = 120;
@@ -88,9 +89,13 @@ TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
     EXPECT_GE((*m)["wall_follow_spells"].get<int>(), 1) << "seed " << seed;
     EXPECT_EQ((*m)["wall_follow_spells_no_wall"].get<int>(), 0) << "seed " << seed;
     std::ifstream events(out / "events.jsonl");
+    std::string followed;
     for (std::string line; std::getline(events, line);) {
       const auto e = nlohmann::json::parse(line);
-      if (e["type"] == "wall_follow_start") sides.insert(e["side"].get<std::string>());
+      if (e["type"] == "wall_follow_start") sides.insert(followed = e["side"].get<std::string>());
+      if (e["type"] == "look_around_loop" && e["at_wall"].get<bool>()) {
+        EXPECT_NE(e["side"].get<std::string>(), followed) << "seed " << seed << ": a loop turned into the wall";
+      }
     }
     const auto trajectory = ReadTumTrajectory(out / "trajectory.txt");
     ASSERT_TRUE(trajectory) << trajectory.error().message;
