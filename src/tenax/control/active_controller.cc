@@ -61,6 +61,7 @@ bool ActiveControllerOptions::Check(std::string* why) const {
       return fail("wall_spell_max_s must be >= wall_spell_min_s > 0");
     if (!(wall_speed > 0 && wall_speed <= v_max)) return fail("wall_speed must be in (0, v_max]");
     if (!(wall_kp > 0 && wall_approach_s >= 0)) return fail("wall_kp must be positive and wall_approach_s >= 0");
+    if (!(wall_island_turn_rad >= 0)) return fail("wall_island_turn_rad must be >= 0");
     if (!(wall.distance_m > robot_radius_m && wall.range_m > wall.distance_m && wall.gain >= 0 && wall.away_gain >= 0 &&
           wall.max_toward_rad >= 0 && wall.max_away_rad >= 0 && wall.side_tolerance_m >= 0 && wall.lookahead_m >= 0)) {
       return fail(
@@ -150,6 +151,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("wall_kp", &o->wall_kp);
   f.Get("wall_loops", &o->wall_loops);
   f.Get("wall_alternate_sides", &o->wall_alternate_sides);
+  f.Get("wall_island_turn_rad", &o->wall_island_turn_rad);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
   f.Get("weak_omega_max", &o->weak_omega_max);
@@ -368,7 +370,9 @@ bool ActiveController::SteerAlongWall(const cv::Mat& obstacles, double dt, doubl
   // from the middle of a small room, walls within range on every side, turns a circle before it
   // gets there).
   if (w->clearance_m <= o_.wall.distance_m + 0.3) wall_turned_ += last_omega_ * dt;
-  if (std::abs(wall_turned_) >= 2.0 * M_PI) {
+  if (o_.wall_island_turn_rad > 0.0 && wall_side_ * wall_turned_ >= o_.wall_island_turn_rad) {
+    EndWallSpell(c, "island");
+  } else if (std::abs(wall_turned_) >= 2.0 * M_PI) {
     EndWallSpell(c, "lap");
   } else if (wall_left_s_ <= 0.0) {
     EndWallSpell(c, "time");

@@ -152,6 +152,14 @@ struct ActiveControllerOptions {
   double wall_kp = 1.5;
   bool wall_loops = true;
   bool wall_alternate_sides = true;
+  // An island: a spell also ends once the heading has turned wall_island_turn_rad net towards the
+  // followed side. Along a room's boundary the net turn towards the wall stays within about pi (a
+  // doorway's jamb is pi; inside corners turn the other way), while round a free-standing obstacle
+  // it grows to 2 pi. Going round, the obstacle's near side stays at a bearing of some 70 deg, out
+  // of the camera's view: the memory holds only what was seen before (behind the body by then),
+  // the clearance it gives overstates the true one, and at 2 pi a lap round a cylinder had closed
+  // in to touch it (generated 502, docs/CONTROL.md). 0 disables.
+  double wall_island_turn_rad = 1.5 * M_PI;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak
   double weak_omega_max = 0.45;    // rad/s cap while weak (arcs, not spins)
@@ -184,7 +192,7 @@ struct ControlCommand {
   const char* loop_abandon_reason = "";  // why: "turn", "weak tracking", "no goal", "way ahead", "remembered obstacle"
   bool wall_started = false;             // a wall-following spell began at this step
   bool wall_ended = false;               // the spell under way ended at this step
-  const char* wall_end_reason = "";      // why: "lap", "time", "no wall", "turn"
+  const char* wall_end_reason = "";      // why: "lap", "island", "time", "no wall", "turn"
   int wall_side = 0;                     // the followed wall's side during a spell: +1 left, -1 right (0: none)
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "tenax/geometry/trajectory.h"
 #include "tenax/sim/simulator.h"
@@ -35,10 +36,10 @@ TEST(DriveRunner, OneMinuteWithTheOracleDoesNotCollide) {
   EXPECT_TRUE(std::filesystem::exists(out / "trajectory.txt"));
 }
 
-// Two empty 3 m x 3 m rooms: the divider at x = 0 has a 1.2 m doorway for y in [0, 1.2]; the
-// robot starts in the west room facing away from it.
-std::filesystem::path TwoSmallRooms() {
-  const auto p = std::filesystem::temp_directory_path() / "tenax_two_small_rooms.xml";
+// A test world in the temporary folder: flat textures, one light, and `bodies` (the worldbody's
+// geoms and the spawn site).
+std::filesystem::path WriteTestWorld(const std::string& file, const std::string& bodies) {
+  const auto p = std::filesystem::temp_directory_path() / file;
   std::ofstream(p) << R"(<mujoco>
   <asset>
     <texture name="gen_carpet_1" type="2d" builtin="flat" width="512" height="512"/>
@@ -48,18 +49,54 @@ std::filesystem::path TwoSmallRooms() {
   </asset>
   <worldbody>
     <light pos="0 0 2.8" dir="0 0 -1"/>
-    <geom name="floor" type="plane" pos="0 0 0" size="3 1.5 0.1" material="floor"/>
-    <geom name="wall_north" type="box" pos="0 1.55 0.75" size="3.1 0.05 0.75" material="wall"/>
-    <geom name="wall_south" type="box" pos="0 -1.55 0.75" size="3.1 0.05 0.75" material="wall"/>
-    <geom name="wall_west" type="box" pos="-3.05 0 0.75" size="0.05 1.5 0.75" material="wall"/>
-    <geom name="wall_east" type="box" pos="3.05 0 0.75" size="0.05 1.5 0.75" material="wall"/>
-    <geom name="divider_south" type="box" pos="0 -0.75 0.75" size="0.05 0.75 0.75" material="wall"/>
-    <geom name="divider_north" type="box" pos="0 1.35 0.75" size="0.05 0.15 0.75" material="wall"/>
-    <site name="spawn" pos="-1.5 -0.5 0" euler="0 0 180"/>
-  </worldbody>
+)" << bodies << R"(  </worldbody>
 </mujoco>
 )";
   return p;
+}
+
+// The floor of a room spanning [-hx, hx] x [-hy, hy] and its four walls, 5 cm thick, 1.5 m high.
+std::string FloorAndWalls(double hx, double hy) {
+  std::ostringstream xml;
+  xml << "    <geom name=\"floor\" type=\"plane\" pos=\"0 0 0\" size=\"" << hx << " " << hy
+      << " 0.1\" material=\"floor\"/>\n";
+  auto wall = [&](const char* name, double x, double y, double sx, double sy) {
+    xml << "    <geom name=\"" << name << "\" type=\"box\" pos=\"" << x << " " << y << " 0.75\" size=\"" << sx << " "
+        << sy << " 0.75\" material=\"wall\"/>\n";
+  };
+  wall("wall_north", 0.0, hy + 0.05, hx + 0.1, 0.05);
+  wall("wall_south", 0.0, -hy - 0.05, hx + 0.1, 0.05);
+  wall("wall_west", -hx - 0.05, 0.0, 0.05, hy);
+  wall("wall_east", hx + 0.05, 0.0, 0.05, hy);
+  return xml.str();
+}
+
+// Two empty 3 m x 3 m rooms: the divider at x = 0 has a 1.2 m doorway for y in [0, 1.2]; the
+// robot starts in the west room facing away from it.
+std::filesystem::path TwoSmallRooms() {
+  return WriteTestWorld("tenax_two_small_rooms.xml", FloorAndWalls(3.0, 1.5) + R"(
+    <geom name="divider_south" type="box" pos="0 -0.75 0.75" size="0.05 0.75 0.75" material="wall"/>
+    <geom name="divider_north" type="box" pos="0 1.35 0.75" size="0.05 0.15 0.75" material="wall"/>
+    <site name="spawn" pos="-1.5 -0.5 0" euler="0 0 180"/>
+)");
+}
+
+// A drive with the oracle's masks at 160 x 120 whose first wall-following spell begins at once
+// and outlasts the drive.
+DriveOptions WallSpellFromTheStart(const std::filesystem::path& world, double seconds, uint64_t seed) {
+  DriveOptions o;
+  o.world = world;
+  o.seconds = seconds;
+  o.segmenter = "oracle";
+  o.sim.camera.width = 160;
+  o.sim.camera.height = 120;
+  o.controller.seed = seed;
+  o.controller.wall_after_min_s = 0.0;
+  o.controller.wall_after_max_s = 0.5;
+  o.controller.wall_spell_min_s = o.controller.wall_spell_max_s = 300.0;
+  o.progress = false;
+  o.write_plots = false;
+  return o;
 }
 
 // Wall following (wall_follower.h) finds the doorway: following a wall from the start, the robot
@@ -69,18 +106,7 @@ std::filesystem::path TwoSmallRooms() {
 TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
   std::set<std::string> sides;
   for (uint64_t seed : {1u, 3u}) {
-    DriveOptions o;
-    o.world = TwoSmallRooms();
-    o.seconds = 120.0;
-    o.segmenter = "oracle";
-    o.sim.camera.width = 160;
-    o.sim.camera.height = 120;
-    o.controller.seed = seed;
-    o.controller.wall_after_min_s = 0.0;
-    o.controller.wall_after_max_s = 0.5;
-    o.controller.wall_spell_min_s = o.controller.wall_spell_max_s = 300.0;
-    o.progress = false;
-    o.write_plots = false;
+    const DriveOptions o = WallSpellFromTheStart(TwoSmallRooms(), 120.0, seed);
     const auto out = std::filesystem::temp_directory_path() / ("tenax_drive_wall_test_" + std::to_string(seed));
     std::filesystem::remove_all(out);
     auto m = RunDrive(o, out);
@@ -104,6 +130,39 @@ TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
     EXPECT_GT(max_x, 0.5) << "seed " << seed << ": the robot stayed in the west room";
   }
   EXPECT_EQ(sides.size(), 2u) << "both sides followed";
+}
+
+// A 6 m x 6 m room with a cylinder in the middle; the robot starts beside it, the cylinder on its
+// left and every wall beyond the follower's range.
+std::filesystem::path RoomWithAnIsland() {
+  return WriteTestWorld("tenax_room_with_an_island.xml", FloorAndWalls(3.0, 3.0) + R"(
+    <geom name="island" type="cylinder" pos="0 0 0.5" size="0.27 0.5" material="wall"/>
+    <site name="spawn" pos="-1.2 -0.7 0" euler="0 0 0"/>
+)");
+}
+
+// Following a free-standing obstacle is not following the room's boundary: the spell ends
+// ("island") once the heading has turned wall_island_turn_rad towards it, before a whole lap, and
+// the robot does not touch it.
+TEST(DriveRunner, AWallFollowingSpellRoundAnIslandEndsBeforeALap) {
+  DriveOptions o = WallSpellFromTheStart(RoomWithAnIsland(), 40.0, 1);  // seed 1: the left side first
+  o.controller.loop_min_s = o.controller.loop_max_s = 0.0;
+  const auto out = std::filesystem::temp_directory_path() / "tenax_drive_island_test";
+  std::filesystem::remove_all(out);
+  auto m = RunDrive(o, out);
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ((*m)["collisions"].get<int>(), 0);
+  std::vector<std::string> starts, ends;
+  std::ifstream events(out / "events.jsonl");
+  for (std::string line; std::getline(events, line);) {
+    const auto e = nlohmann::json::parse(line);
+    if (e["type"] == "wall_follow_start") starts.push_back(e["side"].get<std::string>());
+    if (e["type"] == "wall_follow_end") ends.push_back(e["reason"].get<std::string>());
+  }
+  ASSERT_FALSE(starts.empty());
+  ASSERT_EQ(starts.front(), "left") << "the test's seed no longer draws the island's side";
+  ASSERT_FALSE(ends.empty());
+  EXPECT_EQ(ends.front(), "island");
 }
 
 }  // namespace
