@@ -129,7 +129,8 @@ struct ActiveControllerOptions {
   // Beyond the paper: wall-following spells (wall_follower.h). After a random spell of goal
   // driving, uniform in [wall_after_min_s, wall_after_max_s] (seeded), the robot follows the
   // nearest wall (remembered obstacle edges, ObstacleMemory) on a random side for one lap (its
-  // heading turned a whole circle net while following: round a room, or an obstacle, once) or a
+  // heading turned a whole circle net while following: round a room once; round an obstacle the
+  // island rule below ends it first) or a
   // random time uniform in [wall_spell_min_s, wall_spell_max_s] of following, at wall_speed, steering
   // wall_kp x the follower's heading error; blocked, it turns away from the wall's side. Until a
   // wall comes within wall.range_m it drives towards the goal; a spell that finds none in
@@ -252,7 +253,8 @@ class ActiveController {
   void EndWallSpell(ControlCommand* c, const char* reason);
   // One step of the spell under way: with a wall in range, *v and *omega follow it (or turn away
   // at an inside corner) and c's mode says which, true; without one, false and nothing set (the
-  // goal steers). Ends the spell after a lap, its time, or wall_approach_s without a wall.
+  // goal steers). Ends the spell after a lap, an island's turn, its time, or wall_approach_s
+  // without a wall.
   bool SteerAlongWall(const cv::Mat& obstacles, double dt, double omega_cap, ControlCommand* c, double* v,
                       double* omega);
   // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
