@@ -132,8 +132,8 @@ TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
   EXPECT_EQ(sides.size(), 2u) << "both sides followed";
 }
 
-// A 6 m x 6 m room with a cylinder in the middle; the robot starts beside it, the cylinder on its
-// left and every wall beyond the follower's range.
+// A 6 m x 6 m room with a cylinder in the middle; the robot starts with the cylinder in view
+// ahead on its left (30 deg, 1.4 m) and every wall beyond the follower's range.
 std::filesystem::path RoomWithAnIsland() {
   return WriteTestWorld("tenax_room_with_an_island.xml", FloorAndWalls(3.0, 3.0) + R"(
     <geom name="island" type="cylinder" pos="0 0 0.5" size="0.27 0.5" material="wall"/>
