@@ -418,7 +418,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // The motion commanded over the last period enters the stuck window.
   const bool stuck = stuck_.Update(last_v_, last_omega_, dt);
   const bool confined = confined_.Update(last_v_, last_omega_, dt);
-  c.weak_tracking = health.tracked_features >= 0 && health.tracked_features < o_.weak_features;
+  c.weak_tracking = health.TrackedBelow(o_.weak_features);
   const double omega_cap = c.weak_tracking ? std::min(o_.omega_max, o_.weak_omega_max) : o_.omega_max;
   c.plan = planner_.Plan(mask);
   c.free_ahead = FreeAheadOf(obstacles);
@@ -496,8 +496,11 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       loops_wanted_ += c.loop_wanted;
       std::bernoulli_distribution left(0.5);
       loop_left_ = 2.0 * M_PI;
-      loop_sign_ = left(rng_) ? 1.0 : -1.0;
-      if (wall_spell) loop_sign_ = -wall_side_, ++wall_loops_;  // away from the wall: the room is on that side
+      loop_sign_ = left(rng_) ? 1.0 : -1.0;  // drawn at a wall too: the seeded sequence stays the same
+      if (wall_spell) {
+        loop_sign_ = -wall_side_;  // away from the wall: the room is on that side
+        ++wall_loops_;
+      }
       c.loop_side = static_cast<int>(loop_sign_);
       c.loop_at_wall = wall_spell;
       loop_time_ = 0.0;
@@ -511,13 +514,12 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     const double omega = loop_sign_ * std::min(v / o_.loop_radius_m, omega_cap);
     const bool free =
         !o_.use_memory || memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m);
-    const bool loop_weak = health.tracked_features >= 0 && health.tracked_features < o_.loop_weak_features;
-    const char* why = recovery_left_ > 0.0                 ? "turn"
-                      : loop_weak                          ? "weak tracking"
-                      : !c.plan.has_goal                   ? "no goal"
-                      : c.free_ahead < o_.loop_keep_free_m ? "way ahead"
-                      : !free                              ? "remembered obstacle"
-                                                           : nullptr;
+    const char* why = recovery_left_ > 0.0                         ? "turn"
+                      : health.TrackedBelow(o_.loop_weak_features) ? "weak tracking"
+                      : !c.plan.has_goal                           ? "no goal"
+                      : c.free_ahead < o_.loop_keep_free_m         ? "way ahead"
+                      : !free                                      ? "remembered obstacle"
+                                                                   : nullptr;
     if (why) {
       // The lap count is of the heading's net change at the wall: a loop given up part way left
       // the heading turned by what it drove (a whole loop, by nothing), and the follower will

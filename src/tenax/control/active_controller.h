@@ -34,6 +34,8 @@ namespace tenax {
 struct TrackingHealth {
   int tracked_features = -1;
   bool place_incomplete = false;
+  // Known to track fewer than n features (unknown is never below).
+  bool TrackedBelow(int n) const { return tracked_features >= 0 && tracked_features < n; }
 };
 
 struct ActiveControllerOptions {

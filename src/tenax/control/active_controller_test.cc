@@ -109,17 +109,20 @@ TEST(ActiveController, AnObstacleWhoseFootIsInTheLowestRowsIsRememberedDownToThe
   EXPECT_GT(ActiveController(Camera(), o).Step(far_foot, {}, kDt).memory_nearest, 0.6);
 }
 
+// Reads controller options from YAML text (file name cfg.yaml) into *o: the file's status.
+Status ReadOptions(const char* yaml, ActiveControllerOptions* o) {
+  YamlFields fields(YAML::Load(yaml), "cfg.yaml");
+  ReadActiveControllerOptions(fields, o);
+  return fields.Finish();
+}
+
 // The foot rule is a controller option of the config file (`controller:` in tenax drive and
 // explore); a share outside [0, 1) is an error of the file.
 TEST(ActiveController, TheUncertainFootRowsAreReadFromTheConfigAndChecked) {
   ActiveControllerOptions o;
-  YamlFields good(YAML::Load("uncertain_foot_rows: 0.2\n"), "cfg.yaml");
-  ReadActiveControllerOptions(good, &o);
-  EXPECT_TRUE(good.Finish());
+  EXPECT_TRUE(ReadOptions("uncertain_foot_rows: 0.2\n", &o));
   EXPECT_DOUBLE_EQ(o.uncertain_foot_rows, 0.2);
-  YamlFields bad(YAML::Load("uncertain_foot_rows: 1.5\n"), "cfg.yaml");
-  ReadActiveControllerOptions(bad, &o);
-  const Status s = bad.Finish();
+  const Status s = ReadOptions("uncertain_foot_rows: 1.5\n", &o);
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("cfg.yaml:1: uncertain_foot_rows: uncertain_foot_rows must be in [0, 1)"),
             std::string::npos)
@@ -128,15 +131,11 @@ TEST(ActiveController, TheUncertainFootRowsAreReadFromTheConfigAndChecked) {
 
 TEST(ActiveController, TheWallFollowersOptionsAreReadFromTheConfigAndChecked) {
   ActiveControllerOptions o;
-  YamlFields good(YAML::Load("wall_after_max_s: 200\nwall:\n  distance_m: 0.7\n  lookahead_m: 0.3\n"), "cfg.yaml");
-  ReadActiveControllerOptions(good, &o);
-  EXPECT_TRUE(good.Finish());
+  EXPECT_TRUE(ReadOptions("wall_after_max_s: 200\nwall:\n  distance_m: 0.7\n  lookahead_m: 0.3\n", &o));
   EXPECT_DOUBLE_EQ(o.wall_after_max_s, 200.0);
   EXPECT_DOUBLE_EQ(o.wall.distance_m, 0.7);
   EXPECT_DOUBLE_EQ(o.wall.lookahead_m, 0.3);
-  YamlFields bad(YAML::Load("wall:\n  distance_m: 0.1\n"), "cfg.yaml");  // inside the body
-  ReadActiveControllerOptions(bad, &o);
-  const Status s = bad.Finish();
+  const Status s = ReadOptions("wall:\n  distance_m: 0.1\n", &o);  // inside the body
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("cfg.yaml:2: wall: wall distance_m must exceed robot_radius_m"), std::string::npos)
       << s.error().message;
