@@ -21,7 +21,13 @@ namespace tenax {
 // driven max_travel_m or turned max_turn_rad since it was seen, and in any case after max_age_s
 // (a robot turning on the spot for a while must still remember the obstacle beside it).
 struct ObstacleMemoryOptions {
-  double max_travel_m = 3.0;
+  // A lap round a jamb or a pillar at the wall follower's distance (0.6 m) is 3.8 m, the obstacle
+  // out of view beside the body all the way. At 3 m the memory forgot a doorway's jamb while the
+  // robot rounded it, and the follower turned into it (generated world 508 by night, session 37).
+  // Dead reckoning on the commands was measured 1.6 cm off at the median after 2-3 m (session 10,
+  // docs/CONTROL.md), so 6 m keeps a point within a few centimetres; what comes into view again is
+  // checked against the camera (ForgetIf).
+  double max_travel_m = 6.0;
   double max_turn_rad = 4.0 * M_PI;  // two full turns
   double max_age_s = 60.0;
   double max_range_m = 3.0;    // ... or when this far from the robot

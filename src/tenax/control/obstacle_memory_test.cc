@@ -1,5 +1,7 @@
 #include "tenax/control/obstacle_memory.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace tenax {
@@ -40,6 +42,20 @@ TEST(ObstacleMemory, PointsAreForgottenByMotionNotByStandingStill) {
   EXPECT_EQ(d.size(), 1u);
   d.Move(0.5, 0.0, 0.2);  // 1.05 m driven
   EXPECT_EQ(d.size(), 0u);
+}
+
+TEST(ObstacleMemory, AnObstacleRoundedAtTheWallFollowersDistanceIsRememberedForALap) {
+  // Session 37's bug: rounding a doorway's jamb, out of view beside the body, the memory forgot it
+  // after 3 m of travel and the wall follower turned into it. A lap at 0.6 m is 3.8 m.
+  ObstacleMemory m;
+  m.Add({{0.0, 0.6}});
+  const double v = 0.2, omega = v / 0.6;
+  const int steps = static_cast<int>(std::ceil(2.0 * M_PI / omega * 15));
+  for (int i = 0; i < steps; ++i) m.Move(v, omega, 1.0 / 15);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_NEAR(m.NearestDistance(), 0.6, 1e-9);
+  m.Move(0.2, 0.0, 12.0);  // then 2.4 m straight on: over 6 m since it was seen
+  EXPECT_EQ(m.size(), 0u);
 }
 
 TEST(ObstacleMemory, AWallInViewDoesNotCrowdOutWhatIsBesideTheBody) {
