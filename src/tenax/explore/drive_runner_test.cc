@@ -81,6 +81,14 @@ std::filesystem::path TwoSmallRooms() {
 )");
 }
 
+// The run's events.jsonl, one JSON object per line.
+std::vector<nlohmann::json> ReadEvents(const std::filesystem::path& out) {
+  std::vector<nlohmann::json> events;
+  std::ifstream in(out / "events.jsonl");
+  for (std::string line; std::getline(in, line);) events.push_back(nlohmann::json::parse(line));
+  return events;
+}
+
 // A drive with the oracle's masks at 160 x 120 whose first wall-following spell begins at once
 // and outlasts the drive.
 DriveOptions WallSpellFromTheStart(const std::filesystem::path& world, double seconds, uint64_t seed) {
@@ -114,10 +122,8 @@ TEST(DriveRunner, FollowingAWallLeadsThroughTheDoorwayIntoTheNextRoom) {
     EXPECT_EQ((*m)["collisions"].get<int>(), 0) << "seed " << seed;
     EXPECT_GE((*m)["wall_follow_spells"].get<int>(), 1) << "seed " << seed;
     EXPECT_EQ((*m)["wall_follow_spells_no_wall"].get<int>(), 0) << "seed " << seed;
-    std::ifstream events(out / "events.jsonl");
     std::string followed;
-    for (std::string line; std::getline(events, line);) {
-      const auto e = nlohmann::json::parse(line);
+    for (const nlohmann::json& e : ReadEvents(out)) {
       if (e["type"] == "wall_follow_start") sides.insert(followed = e["side"].get<std::string>());
       if (e["type"] == "look_around_loop" && e["at_wall"].get<bool>()) {
         EXPECT_NE(e["side"].get<std::string>(), followed) << "seed " << seed << ": a loop turned into the wall";
@@ -153,9 +159,7 @@ TEST(DriveRunner, AWallFollowingSpellRoundAnIslandEndsBeforeALap) {
   ASSERT_TRUE(m) << m.error().message;
   EXPECT_EQ((*m)["collisions"].get<int>(), 0);
   std::vector<std::string> starts, ends;
-  std::ifstream events(out / "events.jsonl");
-  for (std::string line; std::getline(events, line);) {
-    const auto e = nlohmann::json::parse(line);
+  for (const nlohmann::json& e : ReadEvents(out)) {
     if (e["type"] == "wall_follow_start") starts.push_back(e["side"].get<std::string>());
     if (e["type"] == "wall_follow_end") ends.push_back(e["reason"].get<std::string>());
   }
