@@ -41,6 +41,12 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "parallax to triangulate them")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  cmd->add_option("--faint-floor-corners", f->faint_floor_corners,
+                  "and such a keyframe looks for corners as an initialisation frame does: at a low FAST threshold "
+                  "in the cells short of them when the frame is sparse (a faint floor, a dark carpet); off: the "
+                  "usual thresholds only")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--min-submap-keyframes", f->min_submap_keyframes,
                   "a submap lost before it held this many keyframes, merged with no other, is discarded when the "
                   "next one begins (its frames count as not localised; 0: every submap is kept)")
@@ -67,6 +73,7 @@ void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* fro
   front_end->klt_photometric_retry = f.klt_photometric_retry;
   front_end->floor_initialisation = f.floor_init == "on";
   front_end->floor_points_at_keyframes = f.floor_points == "on";
+  front_end->weak_keyframe_corners_like_initialisation = f.faint_floor_corners == "on";
   back_end->min_submap_keyframes = f.min_submap_keyframes;
   back_end->leftover_merge_search = f.leftover_merges == "on";
   back_end->blind_gap_speed_factor = f.blind_gap_speed_factor;

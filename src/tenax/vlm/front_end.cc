@@ -1981,7 +1981,11 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     ++stats_.layer1_passed;
     // Layer 2: the frame's global descriptor (bag of words) against every keyframe.
     const auto t1 = Clock::now();
-    Features features = DetectGridOrb(feature_image_, o_.features);
+    // Short of points on a known floor: corners as an initialisation frame finds them (a faint
+    // floor's), for the floor points (AddNewTracks).
+    const bool short_of_points = o_.weak_keyframe_corners_like_initialisation && metric_ &&
+                                 inliers < o_.floor_points_below_inliers && FloorPlaneKnown(ground_mask);
+    Features features = short_of_points ? DetectInitializationFeatures() : DetectGridOrb(feature_image_, o_.features);
     BowVector bow = vocabulary_ ? vocabulary_->Transform(features.descriptors) : BowVector{};
     bool novel = true;
     if (vocabulary_ && !needed) {

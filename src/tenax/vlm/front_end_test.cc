@@ -86,6 +86,21 @@ std::unique_ptr<SimulatorFrameSource> ScriptedDrive(std::vector<DriveSegment> sc
                                                 std::move(faults), seconds, nullptr);
 }
 
+// The front-end as a simulator recording configures it: the camera's mount on the robot known
+// (height, forward offset, pitch), so the floor plane, the ground motion prior and metric floor
+// points are available.
+FrontEndOptions MountKnownOptions() {
+  const SimCameraOptions camera = SimOptions().camera;
+  FrontEndOptions fo;
+  fo.camera_height_m = camera.height_m;
+  fo.camera_mount_known = true;
+  fo.ground_motion.enabled = true;
+  fo.ground_motion.height_m = camera.height_m;
+  fo.ground_motion.forward_m = camera.forward_m;
+  fo.ground_motion.pitch_deg = camera.pitch_deg;
+  return fo;
+}
+
 // A short drive in the default world (a forward arc), tracked frame by frame; the estimate is
 // compared with the truth after Sim(3) alignment, and the map's metric scale with 1.
 TEST(FrontEnd, TracksASimulatedDriveWithinItsErrorBoundAndMetricScale) {
@@ -262,14 +277,7 @@ TEST(FrontEnd, AFastTurnAboutTheCameraBeginsNoMap) {
 // initialisation must wait for parallax, and its map has no metric scale until a scale check.
 TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   const std::vector<DriveSegment> turn = {{0.0, 0.6, 3.0}};
-  const SimCameraOptions camera = SimOptions().camera;
-  FrontEndOptions fo;
-  fo.camera_height_m = camera.height_m;
-  fo.camera_mount_known = true;
-  fo.ground_motion.enabled = true;
-  fo.ground_motion.height_m = camera.height_m;
-  fo.ground_motion.forward_m = camera.forward_m;
-  fo.ground_motion.pitch_deg = camera.pitch_deg;
+  FrontEndOptions fo = MountKnownOptions();
   struct Run {
     int frames = 0, first_localised = -1;
     double worst_first_2s = 0.0;  // metres, unaligned
@@ -324,6 +332,38 @@ TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   EXPECT_EQ(parallax.stats.floor_initializations, 0);
   EXPECT_EQ(parallax.stats.floor_points, 0);
   EXPECT_GT(parallax.first_localised, 0) << "two views need parallax first";
+}
+
+// A faint floor (the contrast cut to a quarter, and not stretched back): a keyframe whose frame is
+// short of points looks for corners as an initialisation frame does (at init_floor_fast_threshold
+// in the cells short of them), and its floor corners become floor points. The first frame's floor
+// initialisation looks that way in both runs, so the difference is the keyframes'.
+TEST(FrontEnd, AKeyframeShortOfPointsLooksForFaintFloorCornersAsAnInitialisationFrameDoes) {
+  const ImageChange faint = [](const cv::Mat& gray) {
+    cv::Mat out;
+    gray.convertTo(out, CV_8U, 1.0 / 4.0, 96.0);
+    return out;
+  };
+  FrontEndOptions fo = MountKnownOptions();
+  fo.floor_points_below_inliers = 100000;  // every keyframe short of points
+  fo.stretch.below_stddev = 0.0;
+  auto run = [&](bool like_initialisation) {
+    auto source = ScriptedDrive({{0.2, 0.4, 4.0}}, 4.0);
+    FrontEndStats stats;
+    if (!source) return stats;
+    FrontEndOptions o = fo;
+    o.weak_keyframe_corners_like_initialisation = like_initialisation;
+    FrontEnd fe(source->camera(), o);
+    EXPECT_TRUE(TrackAll(*source, fe, nullptr, faint));
+    EXPECT_TRUE(fe.metric());
+    return fe.stats();
+  };
+  const FrontEndStats low = run(true), usual = run(false);
+  EXPECT_EQ(low.floor_initializations, 1);
+  EXPECT_EQ(usual.floor_initializations, 1);
+  // 236 against 151 when written, 53 of them the first frame's in both.
+  EXPECT_GT(low.floor_points, usual.floor_points + 50) << low.floor_points << " against " << usual.floor_points;
+  EXPECT_EQ(low.losses, 0);
 }
 
 // A place met again: one lap and a bit of a circle. Without the local-map search no point seen
