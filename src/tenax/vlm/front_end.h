@@ -119,7 +119,7 @@ struct FrontEndOptions {
   // the cells still short of them when the frame is sparse (init_sparse_fraction). On a faint floor
   // (a generated world's dark carpet) the keyframes' corners at the usual thresholds were too few to
   // keep a map: maps begun there on hundreds of floor points (floor initialisation, which already
-  // looks this way) were lost again 3-15 s later, 9 times in 290 s (docs/VLM.md, step 10).
+  // looks this way) were lost again 3-30 s later, 9 times in 290 s (docs/VLM.md, step 10).
   // false: the keyframe's corners at the usual thresholds only.
   bool weak_keyframe_corners_like_initialisation = true;
   int floor_init_min_points = 50;
