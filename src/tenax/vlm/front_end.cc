@@ -1983,8 +1983,8 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     const auto t1 = Clock::now();
     // Short of points on a known floor: corners as an initialisation frame finds them (a faint
     // floor's), for the floor points (AddNewTracks).
-    const bool short_of_points = o_.weak_keyframe_corners_like_initialisation && metric_ &&
-                                 inliers < o_.floor_points_below_inliers && FloorPlaneKnown(ground_mask);
+    const bool short_of_points = o_.weak_keyframe_corners_like_initialisation && o_.floor_points_at_keyframes &&
+                                 metric_ && inliers < o_.floor_points_below_inliers && FloorPlaneKnown(ground_mask);
     Features features = short_of_points ? DetectInitializationFeatures() : DetectGridOrb(feature_image_, o_.features);
     BowVector bow = vocabulary_ ? vocabulary_->Transform(features.descriptors) : BowVector{};
     bool novel = true;

@@ -114,13 +114,13 @@ struct FrontEndOptions {
   // (docs/BENCHMARKS.md, session 29). false: candidates only.
   bool floor_points_at_keyframes = true;
   int floor_points_below_inliers = 60;
-  // Such a keyframe (fewer than floor_points_below_inliers inliers, the map metric, the floor
-  // known) also looks for corners as an initialisation frame does: at init_floor_fast_threshold in
-  // the cells still short of them when the frame is sparse (init_sparse_fraction). On a faint floor
-  // (a generated world's dark carpet) the keyframes' corners at the usual thresholds were too few to
-  // keep a map: maps begun there on hundreds of floor points (floor initialisation, which already
-  // looks this way) were lost again 3-30 s later, 9 times in 290 s (docs/VLM.md, step 10).
-  // false: the keyframe's corners at the usual thresholds only.
+  // Such a keyframe (with floor_points_at_keyframes: fewer than floor_points_below_inliers
+  // inliers, the map metric, the floor known) also looks for corners as an initialisation frame
+  // does: at init_floor_fast_threshold in the cells still short of them when the frame is sparse
+  // (init_sparse_fraction). On a faint floor (a generated world's dark carpet) the keyframes'
+  // corners at the usual thresholds were too few to keep a map: maps begun there on hundreds of
+  // floor points (floor initialisation, which already looks this way) were lost again 3-30 s
+  // later, 9 times in 290 s (docs/VLM.md, step 10). false: the usual thresholds only.
   bool weak_keyframe_corners_like_initialisation = true;
   int floor_init_min_points = 50;
   double floor_margin_px = 4.0;

@@ -277,7 +277,7 @@ TEST(FrontEnd, AFastTurnAboutTheCameraBeginsNoMap) {
 // initialisation must wait for parallax, and its map has no metric scale until a scale check.
 TEST(FrontEnd, WithTheMountKnownAMapBeginsOnTheFloorOfTheFirstFrame) {
   const std::vector<DriveSegment> turn = {{0.0, 0.6, 3.0}};
-  FrontEndOptions fo = MountKnownOptions();
+  const FrontEndOptions fo = MountKnownOptions();
   struct Run {
     int frames = 0, first_localised = -1;
     double worst_first_2s = 0.0;  // metres, unaligned
