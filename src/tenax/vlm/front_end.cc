@@ -357,6 +357,10 @@ bool FrontEnd::FloorPlaneKnown(const cv::Mat& mask) const {
   return o_.camera_mount_known && o_.camera_height_m > 0 && !mask.empty();
 }
 
+bool FrontEnd::MakesFloorPoints(int inliers, const cv::Mat& mask) const {
+  return o_.floor_points_at_keyframes && metric_ && inliers < o_.floor_points_below_inliers && FloorPlaneKnown(mask);
+}
+
 std::vector<FloorPoint> FrontEnd::FloorCorners(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& mask) const {
   const int margin = std::max(1, static_cast<int>(std::lround(o_.floor_margin_px * mask.cols / 640.0)));
   return PointsOnFloor(keypoints, FloorInterior(mask, margin), camera_, o_.ground_motion.FloorNormalInCamera(),
@@ -1055,7 +1059,7 @@ void FrontEnd::MakeKeyframe(const cv::Mat& gray, double t, const cv::Mat& mask, 
   stats_.points_created += created + from_neighbours;
   // Floor points only while the map's points run out: in steady tracking the floor's corners
   // are triangulated as before (floor points at every keyframe cost the walks' scale, docs/VLM.md).
-  AddNewTracks(k, r->inliers < o_.floor_points_below_inliers ? mask : cv::Mat());
+  AddNewTracks(k, MakesFloorPoints(r->inliers, mask) ? mask : cv::Mat());
   // Snapshot, place recognition, and the mapping job: the constraint to the last keyframe and
   // loop constraints to the reference keyframes, with the local bundle adjustment.
   const bool sequential = view(last_kf) != nullptr;
@@ -1981,11 +1985,10 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     ++stats_.layer1_passed;
     // Layer 2: the frame's global descriptor (bag of words) against every keyframe.
     const auto t1 = Clock::now();
-    // Short of points on a known floor: corners as an initialisation frame finds them (a faint
-    // floor's), for the floor points (AddNewTracks).
-    const bool short_of_points = o_.weak_keyframe_corners_like_initialisation && o_.floor_points_at_keyframes &&
-                                 metric_ && inliers < o_.floor_points_below_inliers && FloorPlaneKnown(ground_mask);
-    Features features = short_of_points ? DetectInitializationFeatures() : DetectGridOrb(feature_image_, o_.features);
+    // A keyframe that will make floor points finds corners as an initialisation frame does (a
+    // faint floor's too).
+    const bool faint = o_.weak_keyframe_corners_like_initialisation && MakesFloorPoints(inliers, ground_mask);
+    Features features = faint ? DetectInitializationFeatures() : DetectGridOrb(feature_image_, o_.features);
     BowVector bow = vocabulary_ ? vocabulary_->Transform(features.descriptors) : BowVector{};
     bool novel = true;
     if (vocabulary_ && !needed) {

@@ -470,6 +470,10 @@ class FrontEnd {
   // The floor plane is known in the camera (the mount and the camera height) and `mask` says
   // where the floor is (floor_initialisation, floor_points_at_keyframes).
   bool FloorPlaneKnown(const cv::Mat& mask) const;
+  // A keyframe whose frame had `inliers` makes floor points of its new floor corners
+  // (floor_points_at_keyframes: the map metric, the floor known, fewer than
+  // floor_points_below_inliers inliers).
+  bool MakesFloorPoints(int inliers, const cv::Mat& mask) const;
   // The map's up direction in its frame (the ground motion prior's level term): keyframe 0's
   // camera up axis.
   Eigen::Vector3d MapUp() const;
