@@ -61,7 +61,8 @@ bool ActiveControllerOptions::Check(std::string* why) const {
       return fail("wall_spell_max_s must be >= wall_spell_min_s > 0");
     if (!(wall_speed > 0 && wall_speed <= v_max)) return fail("wall_speed must be in (0, v_max]");
     if (!(wall_kp > 0 && wall_approach_s >= 0)) return fail("wall_kp must be positive and wall_approach_s >= 0");
-    if (!(wall_island_turn_rad >= 0)) return fail("wall_island_turn_rad must be >= 0");
+    if (!(wall_island_turn_rad >= 0 && wall_lap_return_m >= 0))
+      return fail("wall_island_turn_rad and wall_lap_return_m must be >= 0");
     if (!(wall.distance_m > robot_radius_m && wall.range_m > wall.distance_m && wall.gain >= 0 && wall.away_gain >= 0 &&
           wall.max_toward_rad >= 0 && wall.max_away_rad >= 0 && wall.side_tolerance_m >= 0 && wall.lookahead_m >= 0)) {
       return fail(
@@ -152,6 +153,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("wall_loops", &o->wall_loops);
   f.Get("wall_alternate_sides", &o->wall_alternate_sides);
   f.Get("wall_island_turn_rad", &o->wall_island_turn_rad);
+  f.Get("wall_lap_return_m", &o->wall_lap_return_m);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
   f.Get("weak_omega_max", &o->weak_omega_max);
@@ -330,6 +332,8 @@ void ActiveController::EndWallSpell(ControlCommand* c, const char* reason) {
   wall_corner_turn_ = false;
   c->wall_ended = true;
   c->wall_end_reason = reason;
+  if (wall_contact_) c->wall_from_contact_m = (odometry_.position() - *wall_contact_).norm();
+  wall_contact_.reset();
 }
 
 bool ActiveController::SteerAlongWall(const cv::Mat& obstacles, double dt, double omega_cap, ControlCommand* c,
@@ -369,10 +373,15 @@ bool ActiveController::SteerAlongWall(const cv::Mat& obstacles, double dt, doubl
   // The lap: the command held over the last period, counted at the wall (a robot that sets out
   // from the middle of a small room, walls within range on every side, turns a circle before it
   // gets there).
-  if (w->clearance_m <= o_.wall.distance_m + 0.3) wall_turned_ += last_omega_ * dt;
+  if (w->clearance_m <= o_.wall.distance_m + 0.3) {
+    wall_turned_ += last_omega_ * dt;
+    if (!wall_contact_) wall_contact_ = odometry_.position();
+  }
+  const bool back = o_.wall_lap_return_m <= 0.0 ||
+                    (wall_contact_ && (odometry_.position() - *wall_contact_).norm() <= o_.wall_lap_return_m);
   if (o_.wall_island_turn_rad > 0.0 && wall_side_ * wall_turned_ >= o_.wall_island_turn_rad) {
     EndWallSpell(c, "island");
-  } else if (std::abs(wall_turned_) >= 2.0 * M_PI) {
+  } else if (std::abs(wall_turned_) >= 2.0 * M_PI && back) {
     EndWallSpell(c, "lap");
   } else if (wall_left_s_ <= 0.0) {
     EndWallSpell(c, "time");
@@ -409,6 +418,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     cv::morphologyEx(mask_in, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
   }
   const cv::Mat obstacles = StandingObstacles(mask);
+  odometry_.Move(last_v_, last_omega_, dt);
   if (o_.use_memory) {
     memory_.Move(last_v_, last_omega_, dt);
     // What the camera sees is known now; the memory is for what it does not see.
@@ -460,6 +470,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
       wall_side_ = o_.wall_alternate_sides && wall_spells_ > 0 ? -wall_side_ : left(rng_) ? 1.0 : -1.0;
       wall_approach_left_s_ = o_.wall_approach_s;
       wall_turned_ = 0.0;
+      wall_contact_.reset();
       wall_time_ = 0.0;
       wall_after_ = -1.0;
       ++wall_spells_;

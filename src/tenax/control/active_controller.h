@@ -12,6 +12,7 @@
 // Stateful (PID memory, an ongoing recovery), deterministic per seed; one caller.
 
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "tenax/camera/pinhole_camera.h"
 #include "tenax/common/yaml_fields.h"
 #include "tenax/control/confinement_detector.h"
+#include "tenax/control/dead_reckoning.h"
 #include "tenax/control/goal_planner.h"
 #include "tenax/control/obstacle_memory.h"
 #include "tenax/control/stuck_detector.h"
@@ -163,6 +165,13 @@ struct ActiveControllerOptions {
   // the clearance it gives overstates the true one, and at 2 pi a lap round a cylinder had closed
   // in to touch it (generated 502, docs/CONTROL.md). 0 disables.
   double wall_island_turn_rad = 1.5 * M_PI;
+  // A lap also asks the robot to be back, by dead reckoning, within wall_lap_return_m of where
+  // it first came to the wall: a room's boundary followed once returns there, while the net
+  // turn alone reaches a whole circle elsewhere too — a look-around loop given up part way, or a
+  // wall lost and another met across the room, adds its turn without a lap (generated 4 by night
+  // and gen34: "lap" 6 m and 3 m from where the spell began, in the first room, its door never
+  // reached; docs/CONTROL.md). 0: the turn alone closes a lap.
+  double wall_lap_return_m = 1.0;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak
   double weak_omega_max = 0.45;    // rad/s cap while weak (arcs, not spins)
@@ -196,6 +205,7 @@ struct ControlCommand {
   bool wall_started = false;             // a wall-following spell began at this step
   bool wall_ended = false;               // the spell under way ended at this step
   const char* wall_end_reason = "";      // why: "lap", "island", "time", "no wall", "turn"
+  double wall_from_contact_m = -1.0;     // then: dead-reckoned distance from the first wall contact (< 0: none)
   int wall_side = 0;                     // the followed wall's side during a spell: +1 left, -1 right (0: none)
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
@@ -270,6 +280,7 @@ class ActiveController {
   bool FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const;
   ObstacleMemory memory_;
   double last_v_ = 0.0, last_omega_ = 0.0;
+  DeadReckoning odometry_;  // the commanded motion since the start
   PinholeCamera camera_;
   mutable int rows_w_ = 0, rows_h_ = 0;
   mutable int row_first_floor_ = 0;  // the first row below the horizon (rows_h_: none)
@@ -301,6 +312,7 @@ class ActiveController {
   double wall_left_s_ = 0.0;           // seconds of wall following still to drive (<= 0: no spell)
   double wall_approach_left_s_ = 0.0;  // seconds left to find a wall
   double wall_turned_ = 0.0;           // net heading change while following, rad
+  std::optional<Eigen::Vector2d> wall_contact_;  // where the spell first came to the wall (odometry_)
   double wall_side_ = 1.0;
   bool wall_corner_turn_ = false;  // turning away from the followed side at an inside corner
   double wall_time_ = 0.0;         // seconds driven towards goals since the last spell

@@ -333,6 +333,53 @@ TEST(ActiveController, WallSpellsTakeTheSidesInTurnAndLoopAwayFromTheWall) {
   EXPECT_TRUE(loop_sides.empty());
 }
 
+// A lap is a whole turn at the wall that ends back, by dead reckoning, near where the spell first
+// came to the wall. Here the robot turns on the spot at a wall ahead (an inside corner) by half a
+// turn, drives on over open floor with no wall in view, and turns another half at a wall there:
+// a whole turn net at the wall, metres from its first contact — no lap, unless wall_lap_return_m
+// is 0. A whole turn in one place closes a lap either way.
+TEST(ActiveController, AWallSpellsLapEndsOnlyBackWhereItFirstCameToTheWall) {
+  ActiveControllerOptions o;
+  o.use_memory = false;
+  o.reorient_max_s = o.reorient_min_s = 0.0;
+  o.loop_min_s = o.loop_max_s = 0.0;
+  o.wall_after_min_s = o.wall_after_max_s = 1.0;
+  o.wall_spell_min_s = o.wall_spell_max_s = 120.0;
+  const cv::Mat open = Floor(10), wall_ahead = Floor(100);
+  struct Spell {
+    std::string end_reason;
+    double from_contact_m = -1.0;
+  };
+  // Turns at the wall by `first` rad, drives `open_s` seconds in the open, then turns at a wall
+  // until `total` rad or the spell ends.
+  auto run = [&](const ActiveControllerOptions& options, double first, double open_s, double total) {
+    ActiveController c(Camera(), options);
+    Spell spell;
+    bool started = false;
+    double turned = 0.0, open_left = open_s;
+    for (int i = 0; i < 15 * 200 && spell.end_reason.empty(); ++i) {
+      const bool at_wall = started && (turned < first || open_left <= 0.0);
+      const ControlCommand cmd = c.Step(at_wall ? wall_ahead : open, {}, kDt);
+      started |= cmd.wall_started;
+      if (cmd.wall_ended) spell = {cmd.wall_end_reason, cmd.wall_from_contact_m};
+      if (at_wall) turned += std::abs(cmd.omega) * kDt;
+      if (started && !at_wall) open_left -= kDt;
+      if (turned > total) break;
+    }
+    return spell;
+  };
+  const Spell away = run(o, M_PI, 8.0, 2.0 * M_PI + 0.5);
+  EXPECT_TRUE(away.end_reason.empty()) << away.end_reason << " " << away.from_contact_m << " m from the contact";
+  ActiveControllerOptions turn_alone = o;
+  turn_alone.wall_lap_return_m = 0.0;
+  const Spell elsewhere = run(turn_alone, M_PI, 8.0, 2.0 * M_PI + 0.5);
+  EXPECT_EQ(elsewhere.end_reason, "lap");
+  EXPECT_GT(elsewhere.from_contact_m, 2.0 * o.wall_lap_return_m);
+  const Spell in_place = run(o, 2.0 * M_PI + 0.5, 0.0, 2.0 * M_PI + 0.5);
+  EXPECT_EQ(in_place.end_reason, "lap");
+  EXPECT_LT(in_place.from_contact_m, 0.05);
+}
+
 // The VLM reports the place incomplete: the loop begins after loop_wanted_min_s of goal driving
 // instead of the random spell, and is counted as wanted; a negative loop_wanted_min_s ignores it.
 TEST(ActiveController, BeginsALookAroundLoopSoonWhereThePlaceIsIncomplete) {

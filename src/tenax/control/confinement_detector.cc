@@ -1,17 +1,12 @@
 #include "tenax/control/confinement_detector.h"
 
-#include <cmath>
-
 namespace tenax {
 
 bool ConfinementDetector::Update(double v, double omega, double dt) {
   if (window_s_ <= 0.0 || dt <= 0.0) return false;
-  // Midpoint heading over the step: exact for a constant-curvature arc's chord direction.
-  const double mid = heading_ + 0.5 * omega * dt;
-  p_ += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
-  heading_ += omega * dt;
-  samples_.push_back({p_, dt});
-  sum_ += p_;
+  odometry_.Move(v, omega, dt);
+  samples_.push_back({odometry_.position(), dt});
+  sum_ += odometry_.position();
   time_ += dt;
   while (samples_.size() > 1 && time_ - samples_.front().dt >= window_s_) {
     time_ -= samples_.front().dt;

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "tenax/control/dead_reckoning.h"
+
 namespace tenax {
 
 class ConfinementDetector {
@@ -32,8 +34,7 @@ class ConfinementDetector {
     double dt;
   };
   double window_s_, radius_m_;
-  Eigen::Vector2d p_ = Eigen::Vector2d::Zero();  // dead-reckoned position, in the start's frame
-  double heading_ = 0.0;
+  DeadReckoning odometry_;      // in the start's frame
   std::deque<Sample> samples_;  // the window, oldest first
   double time_ = 0.0;
   Eigen::Vector2d sum_ = Eigen::Vector2d::Zero();

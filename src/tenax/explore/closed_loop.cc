@@ -67,7 +67,11 @@ void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, 
   }
   if (c.loop_abandoned) events.Write(t, "look_around_abandoned", at({{"reason", c.loop_abandon_reason}}));
   if (c.wall_started) events.Write(t, "wall_follow_start", at({{"side", c.wall_side > 0 ? "left" : "right"}}));
-  if (c.wall_ended) events.Write(t, "wall_follow_end", at({{"reason", c.wall_end_reason}}));
+  if (c.wall_ended) {
+    nlohmann::json e = {{"reason", c.wall_end_reason}};
+    if (c.wall_from_contact_m >= 0.0) e["from_contact_m"] = c.wall_from_contact_m;
+    events.Write(t, "wall_follow_end", at(e));
+  }
 }
 
 }  // namespace tenax

@@ -1,0 +1,33 @@
+#pragma once
+// The base's planar pose integrated from its own motion (commanded or wheel-odometry velocities),
+// in the frame of where the integration began: dead reckoning, not a localization — it drifts,
+// and the controller uses it only over a spell (a confinement window, one wall-following lap).
+//
+//   DeadReckoning odometry;
+//   odometry.Move(v, omega, dt);
+//   if ((odometry.position() - start).norm() < 1.0) ...
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace tenax {
+
+class DeadReckoning {
+ public:
+  // Adds the motion (v m/s forward, omega rad/s left) held for dt.
+  void Move(double v, double omega, double dt) {
+    // Midpoint heading over the step: exact for a constant-curvature arc's chord direction.
+    const double mid = heading_ + 0.5 * omega * dt;
+    position_ += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+    heading_ += omega * dt;
+  }
+  const Eigen::Vector2d& position() const { return position_; }
+  double heading() const { return heading_; }  // rad, unwrapped
+
+ private:
+  Eigen::Vector2d position_ = Eigen::Vector2d::Zero();
+  double heading_ = 0.0;
+};
+
+}  // namespace tenax
