@@ -169,7 +169,7 @@ struct ActiveControllerOptions {
   // it first came to the wall: a room's boundary followed once returns there, while the net
   // turn alone reaches a whole circle elsewhere too — a look-around loop given up part way, or a
   // wall lost and another met across the room, adds its turn without a lap (generated 4 by night
-  // and gen34: "lap" 6 m and 3 m from where the spell began, in the first room, its door never
+  // and gen34: "lap" 6 m and 2 m from where the spell began, in the first room, its door never
   // reached; docs/CONTROL.md). 0: the turn alone closes a lap.
   double wall_lap_return_m = 1.0;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
