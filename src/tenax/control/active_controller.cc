@@ -154,6 +154,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("wall_alternate_sides", &o->wall_alternate_sides);
   f.Get("wall_island_turn_rad", &o->wall_island_turn_rad);
   f.Get("wall_lap_return_m", &o->wall_lap_return_m);
+  f.Get("wall_search_arc", &o->wall_search_arc);
   f.Get("weak_features", &o->weak_features);
   f.Get("weak_speed_scale", &o->weak_speed_scale);
   f.Get("weak_omega_max", &o->weak_omega_max);
@@ -345,8 +346,16 @@ bool ActiveController::SteerAlongWall(const cv::Mat& obstacles, double dt, doubl
     if ((wall_approach_left_s_ -= dt) <= 0.0) {
       ++wall_spells_no_wall_;
       EndWallSpell(c, "no wall");
+      return false;
     }
-    return false;
+    if (!o_.wall_search_arc || !wall_contact_) return false;
+    c->mode = ControlCommand::Mode::kWall;
+    *v = o_.wall_speed;
+    *omega = std::clamp(wall_side_ * o_.wall_speed / o_.wall.distance_m, -omega_cap, omega_cap);
+    wall_turned_ += last_omega_ * dt;  // still the spell's heading, as at the wall
+    have_last_error_ = false;
+    integral_ = 0.0;
+    return true;
   }
   // An inside corner: blocked by the wall ahead, the robot turns away from the followed side
   // until the way is free and the follower no longer asks for more of a turn back towards the

@@ -333,18 +333,26 @@ TEST(ActiveController, WallSpellsTakeTheSidesInTurnAndLoopAwayFromTheWall) {
   EXPECT_TRUE(loop_sides.empty());
 }
 
+// A wall-following spell a second into the drive, with the camera's view alone for the wall (no
+// memory), and neither re-orientations nor look-around loops.
+ActiveControllerOptions WallSpellSoon() {
+  ActiveControllerOptions o;
+  o.use_memory = false;
+  o.reorient_max_s = o.reorient_min_s = 0.0;
+  o.loop_min_s = o.loop_max_s = 0.0;
+  o.wall_after_min_s = o.wall_after_max_s = 1.0;
+  return o;
+}
+
 // A lap is a whole turn at the wall that ends back, by dead reckoning, near where the spell first
 // came to the wall. Here the robot turns on the spot at a wall ahead (an inside corner) by half a
 // turn, drives on over open floor with no wall in view, and turns another half at a wall there:
 // a whole turn net at the wall, metres from its first contact — no lap, unless wall_lap_return_m
 // is 0. A whole turn in one place closes a lap either way.
 TEST(ActiveController, AWallSpellsLapEndsOnlyBackWhereItFirstCameToTheWall) {
-  ActiveControllerOptions o;
-  o.use_memory = false;
-  o.reorient_max_s = o.reorient_min_s = 0.0;
-  o.loop_min_s = o.loop_max_s = 0.0;
-  o.wall_after_min_s = o.wall_after_max_s = 1.0;
+  ActiveControllerOptions o = WallSpellSoon();
   o.wall_spell_min_s = o.wall_spell_max_s = 120.0;
+  o.wall_search_arc = false;  // in the open, straight on to the goal: away from the contact
   const cv::Mat open = Floor(10), wall_ahead = Floor(100);
   struct Spell {
     std::string end_reason;
@@ -378,6 +386,37 @@ TEST(ActiveController, AWallSpellsLapEndsOnlyBackWhereItFirstCameToTheWall) {
   const Spell in_place = run(o, 2.0 * M_PI + 0.5, 0.0, 2.0 * M_PI + 0.5);
   EXPECT_EQ(in_place.end_reason, "lap");
   EXPECT_LT(in_place.from_contact_m, 0.05);
+}
+
+// A wall lost once the spell came to it is searched for by an arc towards the followed side (radius
+// wall.distance_m at wall_speed); before the first contact, and with wall_search_arc off, the
+// robot drives to the goal.
+TEST(ActiveController, AWallLostAfterTheSpellCameToItIsSearchedForByAnArcTowardsItsSide) {
+  ActiveControllerOptions o = WallSpellSoon();
+  const cv::Mat open = Floor(10), wall_ahead = Floor(100);
+  // The command two seconds into a spell on open floor, and two seconds after a second at a wall.
+  auto run = [&](const ActiveControllerOptions& options, bool touch_first) {
+    ActiveController c(Camera(), options);
+    ControlCommand cmd;
+    int side = 0, at_wall = 0, open_after = 0;
+    for (int i = 0; i < 15 * 20 && open_after < 30; ++i) {
+      const bool wall = side != 0 && touch_first && at_wall < 15;
+      cmd = c.Step(wall ? wall_ahead : open, {}, kDt);
+      if (cmd.wall_started) side = cmd.wall_side;
+      if (wall) ++at_wall;
+      if (side != 0 && !wall) ++open_after;
+    }
+    EXPECT_NE(side, 0) << "no spell began";
+    return std::make_pair(cmd, side);
+  };
+  const auto [searching, side] = run(o, true);
+  EXPECT_EQ(searching.mode, ControlCommand::Mode::kWall);
+  EXPECT_NEAR(searching.v, o.wall_speed, 1e-9);
+  EXPECT_NEAR(searching.omega, side * o.wall_speed / o.wall.distance_m, 1e-9);
+  EXPECT_EQ(run(o, false).first.mode, ControlCommand::Mode::kGoal) << "searched before the first contact";
+  ActiveControllerOptions to_the_goal = o;
+  to_the_goal.wall_search_arc = false;
+  EXPECT_EQ(run(to_the_goal, true).first.mode, ControlCommand::Mode::kGoal);
 }
 
 // The VLM reports the place incomplete: the loop begins after loop_wanted_min_s of goal driving
