@@ -348,7 +348,11 @@ bool ActiveController::SteerAlongWall(const cv::Mat& obstacles, double dt, doubl
       EndWallSpell(c, "no wall");
       return false;
     }
-    if (!o_.wall_search_arc || !wall_contact_) return false;
+    // Searched for only until the spell's net turn towards the wall reaches pi: along a room's
+    // boundary it stays within that (see wall_island_turn_rad), and beyond it the robot is
+    // rounding an island whose near side the memory no longer holds — an arc towards it ran into
+    // it (generated 507 by day, docs/CONTROL.md).
+    if (!o_.wall_search_arc || !wall_contact_ || wall_side_ * wall_turned_ >= M_PI) return false;
     c->mode = ControlCommand::Mode::kWall;
     *v = o_.wall_speed;
     *omega = std::clamp(wall_side_ * o_.wall_speed / o_.wall.distance_m, -omega_cap, omega_cap);

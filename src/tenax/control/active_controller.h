@@ -177,7 +177,8 @@ struct ActiveControllerOptions {
   // for by an arc towards the followed side, of radius wall.distance_m at wall_speed, as a wall
   // follower rounds a corner, instead of by driving to the goal: in gen34 the goal led across the
   // room, away from the wall and the door beyond it (docs/CONTROL.md). The search counts against
-  // wall_approach_s as the approach does. false: to the goal.
+  // wall_approach_s as the approach does, and only until the spell's net turn towards the wall
+  // reaches pi (beyond that it rounds an island; see wall_island_turn_rad). false: to the goal.
   bool wall_search_arc = true;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak

@@ -389,34 +389,46 @@ TEST(ActiveController, AWallSpellsLapEndsOnlyBackWhereItFirstCameToTheWall) {
 }
 
 // A wall lost once the spell came to it is searched for by an arc towards the followed side (radius
-// wall.distance_m at wall_speed); before the first contact, and with wall_search_arc off, the
-// robot drives to the goal.
+// wall.distance_m at wall_speed) until the spell's net turn towards it reaches pi (an island's
+// turn); before the first contact, and with wall_search_arc off, the robot drives to the goal.
 TEST(ActiveController, AWallLostAfterTheSpellCameToItIsSearchedForByAnArcTowardsItsSide) {
   ActiveControllerOptions o = WallSpellSoon();
   const cv::Mat open = Floor(10), wall_ahead = Floor(100);
-  // The command two seconds into a spell on open floor, and two seconds after a second at a wall.
+  // The commands over 20 s of open floor, after a second at a wall ahead (touch_first) or not,
+  // and the followed side.
   auto run = [&](const ActiveControllerOptions& options, bool touch_first) {
     ActiveController c(Camera(), options);
-    ControlCommand cmd;
-    int side = 0, at_wall = 0, open_after = 0;
-    for (int i = 0; i < 15 * 20 && open_after < 30; ++i) {
+    std::vector<ControlCommand> in_the_open;
+    int side = 0, at_wall = 0;
+    for (int i = 0; i < 15 * 40 && in_the_open.size() < 15 * 20; ++i) {
       const bool wall = side != 0 && touch_first && at_wall < 15;
-      cmd = c.Step(wall ? wall_ahead : open, {}, kDt);
+      const ControlCommand cmd = c.Step(wall ? wall_ahead : open, {}, kDt);
       if (cmd.wall_started) side = cmd.wall_side;
       if (wall) ++at_wall;
-      if (side != 0 && !wall) ++open_after;
+      if (side != 0 && !wall) in_the_open.push_back(cmd);
     }
     EXPECT_NE(side, 0) << "no spell began";
-    return std::make_pair(cmd, side);
+    return std::make_pair(in_the_open, side);
   };
   const auto [searching, side] = run(o, true);
-  EXPECT_EQ(searching.mode, ControlCommand::Mode::kWall);
-  EXPECT_NEAR(searching.v, o.wall_speed, 1e-9);
-  EXPECT_NEAR(searching.omega, side * o.wall_speed / o.wall.distance_m, 1e-9);
-  EXPECT_EQ(run(o, false).first.mode, ControlCommand::Mode::kGoal) << "searched before the first contact";
+  ASSERT_EQ(searching.size(), 15u * 20);
+  const ControlCommand& two_s = searching[30];
+  EXPECT_EQ(two_s.mode, ControlCommand::Mode::kWall);
+  EXPECT_NEAR(two_s.v, o.wall_speed, 1e-9);
+  EXPECT_NEAR(two_s.omega, side * o.wall_speed / o.wall.distance_m, 1e-9);
+  // The turn towards the side: the second at the wall turned away from it, then the search's arc
+  // up to pi net, then to the goal.
+  double toward = 0.0;
+  for (const ControlCommand& cmd : searching) {
+    if (cmd.mode == ControlCommand::Mode::kWall) toward += side * cmd.omega * kDt;
+  }
+  EXPECT_EQ(searching.back().mode, ControlCommand::Mode::kGoal) << "still searching after turning " << toward;
+  EXPECT_GT(toward, M_PI);
+  EXPECT_LT(toward, M_PI + 1.0);
+  EXPECT_EQ(run(o, false).first[30].mode, ControlCommand::Mode::kGoal) << "searched before the first contact";
   ActiveControllerOptions to_the_goal = o;
   to_the_goal.wall_search_arc = false;
-  EXPECT_EQ(run(to_the_goal, true).first.mode, ControlCommand::Mode::kGoal);
+  EXPECT_EQ(run(to_the_goal, true).first[30].mode, ControlCommand::Mode::kGoal);
 }
 
 // The VLM reports the place incomplete: the loop begins after loop_wanted_min_s of goal driving
