@@ -170,16 +170,20 @@ struct ActiveControllerOptions {
   // turn alone reaches a whole circle elsewhere too — a look-around loop given up part way, or a
   // wall lost and another met across the room, adds its turn without a lap (generated 4 by night
   // and gen34: "lap" 6 m and 2 m from where the spell began, in the first room, its door never
-  // reached; docs/CONTROL.md). 0: the turn alone closes a lap.
-  double wall_lap_return_m = 1.0;
+  // reached; docs/CONTROL.md). 0 (the default): the turn alone closes a lap. Measured at 1 m with
+  // wall_search_arc (session 39, docs/BENCHMARKS.md): more doors found, but a spell kept going
+  // where the turn alone had ended it crept round a box, and the goal driving after it ran into
+  // the box (3 collisions, generated 4 by day); off until that is understood.
+  double wall_lap_return_m = 0.0;
   // A wall lost after the spell came to it (no edge of the side in range: a look-around loop given
   // up part way left it behind, or the memory no longer holds a jamb being rounded) is searched
   // for by an arc towards the followed side, of radius wall.distance_m at wall_speed, as a wall
   // follower rounds a corner, instead of by driving to the goal: in gen34 the goal led across the
   // room, away from the wall and the door beyond it (docs/CONTROL.md). The search counts against
   // wall_approach_s as the approach does, and only until the spell's net turn towards the wall
-  // reaches pi (beyond that it rounds an island; see wall_island_turn_rad). false: to the goal.
-  bool wall_search_arc = true;
+  // reaches pi (beyond that it rounds an island; see wall_island_turn_rad). false (the default,
+  // with wall_lap_return_m, above): to the goal.
+  bool wall_search_arc = false;
   int weak_features = 80;          // fewer tracked features than this is weak tracking
   double weak_speed_scale = 0.5;   // v scale while weak
   double weak_omega_max = 0.45;    // rad/s cap while weak (arcs, not spins)

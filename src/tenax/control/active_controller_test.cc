@@ -352,6 +352,7 @@ ActiveControllerOptions WallSpellSoon() {
 TEST(ActiveController, AWallSpellsLapEndsOnlyBackWhereItFirstCameToTheWall) {
   ActiveControllerOptions o = WallSpellSoon();
   o.wall_spell_min_s = o.wall_spell_max_s = 120.0;
+  o.wall_lap_return_m = 1.0;
   o.wall_search_arc = false;  // in the open, straight on to the goal: away from the contact
   const cv::Mat open = Floor(10), wall_ahead = Floor(100);
   struct Spell {
@@ -393,6 +394,7 @@ TEST(ActiveController, AWallSpellsLapEndsOnlyBackWhereItFirstCameToTheWall) {
 // turn); before the first contact, and with wall_search_arc off, the robot drives to the goal.
 TEST(ActiveController, AWallLostAfterTheSpellCameToItIsSearchedForByAnArcTowardsItsSide) {
   ActiveControllerOptions o = WallSpellSoon();
+  o.wall_search_arc = true;
   const cv::Mat open = Floor(10), wall_ahead = Floor(100);
   // The commands over 20 s of open floor, after a second at a wall ahead (touch_first) or not,
   // and the followed side.
