@@ -133,8 +133,8 @@ struct ActiveControllerOptions {
   // Beyond the paper: wall-following spells (wall_follower.h). After a random spell of goal
   // driving, uniform in [wall_after_min_s, wall_after_max_s] (seeded), the robot follows the
   // nearest wall (remembered obstacle edges, ObstacleMemory) on a random side for one lap (its
-  // heading turned a whole circle net while following, back where it came to the wall: round a
-  // room once; round an obstacle the island rule below ends it first) or a
+  // heading turned a whole circle net while following — with wall_lap_return_m also back where it
+  // came to the wall: round a room once; round an obstacle the island rule below ends it first) or a
   // random time uniform in [wall_spell_min_s, wall_spell_max_s] of following, at wall_speed, steering
   // wall_kp x the follower's heading error; blocked, it turns away from the wall's side. Until a
   // wall comes within wall.range_m it drives towards the goal; a spell that finds none in
