@@ -115,6 +115,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("slow_free_ahead_m", &o->slow_free_ahead_m);
   f.Get("fill_holes_px", &o->fill_holes_px);
   f.Get("uncertain_foot_rows", &o->uncertain_foot_rows);
+  f.Get("use_free_floor", &o->use_free_floor);
   f.Get("blocked_turn_rate", &o->blocked_turn_rate);
   f.Get("recovery_rate", &o->recovery_rate);
   f.Get("recovery_min_deg", &o->recovery_min_deg);
@@ -168,6 +169,7 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
 
 ActiveController::ActiveController(const PinholeCamera& camera, ActiveControllerOptions options)
     : memory_(options.memory),
+      floor_(options.free_floor),
       camera_(camera),
       o_(options),
       planner_(options.planner),
@@ -291,7 +293,8 @@ bool ActiveController::SeenFree(const cv::Mat& obstacles, const Eigen::Vector2d&
   return true;
 }
 
-std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obstacle) const {
+std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obstacle,
+                                                            std::vector<Eigen::Vector2d>* seen_feet) const {
   std::vector<Eigen::Vector2d> feet;
   PrepareRows(obstacle.cols, obstacle.rows);
   const int lowest_certain = obstacle.rows - 1 - static_cast<int>(std::lround(o_.uncertain_foot_rows * obstacle.rows));
@@ -302,6 +305,7 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
     Eigen::Vector2d p;
     if (!FloorPoint(obstacle, u, v, &p) || p.x() >= 2.5) continue;
     feet.push_back(p);
+    if (seen_feet) seen_feet->push_back(p);
     // An obstacle in the bottom row goes on below the view: its foot is somewhere in the blind
     // zone between the body and that row's floor point (a crate approached from the side and then
     // faced from 0.33 m, when the bottom row sees the floor at 0.43 m, was remembered 10 cm too
@@ -315,6 +319,47 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
     }
   }
   return feet;
+}
+
+std::vector<Eigen::Vector2d> ActiveController::SeenFloor(const cv::Mat& obstacles) const {
+  PrepareRows(obstacles.cols, obstacles.rows);
+  std::vector<Eigen::Vector2d> floor;
+  const int bottom = obstacles.rows - 1;
+  for (int u = 0; u < obstacles.cols; u += 2) {
+    for (int v = bottom; v >= row_first_floor_; --v) {
+      Eigen::Vector2d p;
+      if (!FloorPoint(obstacles, u, v, &p) || p.x() >= 2.5) break;
+      if (!obstacles.at<uint8_t>(v, u)) floor.push_back(p);
+    }
+    Eigen::Vector2d p;
+    if (obstacles.at<uint8_t>(bottom, u) || !FloorPoint(obstacles, u, bottom, &p)) continue;
+    // Below a clear bottom row: anything standing there taller than a small step would hide that
+    // row (the camera is 0.35 m up), so the stretch back to below the camera is seen free as well.
+    const Eigen::Vector2d camera_B(o_.camera_forward_m, 0.0);
+    const double range = (p - camera_B).norm();
+    for (double d = range - 0.05; d > 0.0; d -= 0.05) floor.push_back(camera_B + (p - camera_B) * (d / range));
+  }
+  return floor;
+}
+
+bool ActiveController::ArcOnSeenFloor(double v, double omega) const {
+  const double radius = o_.robot_radius_m + o_.memory_margin_m;
+  const double horizon = o_.memory_horizon_s;
+  const int steps =
+      std::max(1, static_cast<int>(std::ceil(std::max(v * horizon / 0.05, std::abs(omega) * horizon / 0.1))));
+  for (int i = 1; i <= steps; ++i) {
+    const double t = horizon * i / steps, th = omega * t;
+    const Eigen::Vector2d pos = std::abs(omega) < 1e-9
+                                    ? Eigen::Vector2d(v * t, 0.0)
+                                    : Eigen::Vector2d(v / omega * std::sin(th), v / omega * (1.0 - std::cos(th)));
+    // The front half of the body's rim, every 30 deg.
+    for (int k = -2; k <= 2; ++k) {
+      const double a = th + k * M_PI / 6.0;
+      const Eigen::Vector2d p = pos + radius * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (p.norm() > radius && !floor_.IsFree(odometry_, p)) return false;
+    }
+  }
+  return true;
 }
 
 void ActiveController::StartTurn(TurnKind kind) {
@@ -436,7 +481,29 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     memory_.Move(last_v_, last_omega_, dt);
     // What the camera sees is known now; the memory is for what it does not see.
     memory_.ForgetIf([&](const Eigen::Vector2d& p) { return SeenFree(obstacles, p); });
-    memory_.Add(ObstacleFeet(obstacles));
+  }
+  if (o_.use_memory || o_.use_free_floor) {
+    std::vector<Eigen::Vector2d> seen_feet;
+    const std::vector<Eigen::Vector2d> feet = ObstacleFeet(obstacles, &seen_feet);
+    if (o_.use_memory) memory_.Add(feet);
+    if (o_.use_free_floor) {
+      if (!floor_seeded_) {
+        // Nothing is known of the blind zone at the start: taken as free, as it must be to move.
+        const double r = row_distance_.empty() ? 0.0 : row_distance_.back();
+        std::vector<Eigen::Vector2d> disc;
+        for (double x = -r; x <= r; x += 0.5 * o_.free_floor.cell_m) {
+          for (double y = -r; y <= r; y += 0.5 * o_.free_floor.cell_m) {
+            if (x * x + y * y <= r * r) disc.emplace_back(x, y);
+          }
+        }
+        floor_.MarkFree(odometry_, disc);
+        floor_seeded_ = true;
+      }
+      floor_.MarkFree(odometry_, SeenFloor(obstacles));
+      // Only where a foot is seen: the stretch down to the body that a foot in the lowest rows
+      // adds (ObstacleFeet) is the obstacle memory's guess, and may have been seen free before.
+      floor_.MarkUnknown(odometry_, seen_feet);
+    }
   }
   // The motion commanded over the last period enters the stuck window.
   const bool stuck = stuck_.Update(last_v_, last_omega_, dt);
@@ -638,6 +705,24 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   } else if (v != 0.0) {
     memory_sign_ = 0.0;
   }
+  // Nor onto floor never seen free (see use_free_floor): slower, and at last a turn on the spot
+  // towards the arc's side, which brings that floor into view.
+  bool unseen = false;
+  if (o_.use_free_floor && v > 0.0 && !ArcOnSeenFloor(v, omega)) {
+    unseen = true;
+    if (ArcOnSeenFloor(0.5 * v, omega)) {
+      v *= 0.5;
+    } else if (ArcOnSeenFloor(0.25 * v, omega)) {
+      v *= 0.25;
+    } else {
+      v = 0.0;
+      escape_left_m_ = 0.0;
+      omega = TurnOnTheSpot(&memory_sign_, std::abs(omega) >= 0.3 ? omega : toward, omega, omega_cap);
+    }
+  }
+  c.unseen_floor_slow = unseen;
+  unseen_floor_slowdowns_ += unseen && !unseen_floor_last_;
+  unseen_floor_last_ = unseen;
   if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt, wall_time_ += dt;
   if (c.mode == ControlCommand::Mode::kWall && v > 0.0) loop_time_ += dt;
   if (escape_left_m_ > 0.0) escape_left_m_ = std::max(0.0, escape_left_m_ - std::abs(v) * dt);

@@ -23,6 +23,7 @@
 #include "tenax/common/yaml_fields.h"
 #include "tenax/control/confinement_detector.h"
 #include "tenax/control/dead_reckoning.h"
+#include "tenax/control/free_floor_memory.h"
 #include "tenax/control/goal_planner.h"
 #include "tenax/control/obstacle_memory.h"
 #include "tenax/control/stuck_detector.h"
@@ -79,6 +80,18 @@ struct ActiveControllerOptions {
   ObstacleMemoryOptions memory;
   double memory_horizon_s = 1.0;
   double memory_margin_m = 0.05;
+  // Floor never seen is not free (free_floor_memory.h): a forward arc is driven only while the
+  // front half of the body (radius + memory_margin_m) stays, for memory_horizon_s, on floor seen
+  // free — in view now, or earlier and not yet forgotten (the obstacle memory's travel and turn
+  // bounds), or straight below a bottom row that shows ground — or within where the body is now.
+  // Otherwise v is halved, then quartered, and then the robot turns on the spot towards the
+  // arc's side, which brings that floor into view. The camera sees the floor from 0.43 m ahead
+  // and 37 deg to each side: an obstacle's far side is hidden behind it on the approach and
+  // beside the body once reached, so it is never an edge in the obstacle memory, and turning
+  // round the obstacle's corner onto it the robot hit it (generated 4 by day, docs/CONTROL.md).
+  // The disc out to the bottom row's floor distance is taken as free at the start.
+  bool use_free_floor = true;
+  FreeFloorMemoryOptions free_floor;
   double blocked_turn_rate = 0.6;  // rad/s when turning towards the goal without moving forward
   double recovery_rate = 0.8;      // rad/s of the recovery rotation
   double recovery_min_deg = 90.0;  // the random recovery angle is uniform in [min, max], random sign
@@ -220,6 +233,7 @@ struct ControlCommand {
   double wall_from_contact_m = -1.0;     // then: dead-reckoned distance from the first wall contact (< 0: none)
   int wall_side = 0;                     // the followed wall's side during a spell: +1 left, -1 right (0: none)
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
+  bool unseen_floor_slow = false;  // forward motion slowed or refused because of floor never seen free
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
   const char* ModeName() const;
@@ -243,6 +257,7 @@ class ActiveController {
   int wall_spells() const { return wall_spells_; }          // wall-following spells begun
   int wall_loops() const { return wall_loops_; }            // look-around loops begun during them
   int wall_spells_no_wall() const { return wall_spells_no_wall_; }  // of them, ended finding no wall
+  int unseen_floor_slowdowns() const { return unseen_floor_slowdowns_; }  // spells of unseen_floor_slow
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
   // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
@@ -255,6 +270,10 @@ class ActiveController {
   // to be the front of an object min_obstacle_height_m tall), as a CV_8UC1 mask (255 = obstacle).
   // Flat non-ground blobs inside the floor are segmentation errors or floor marks and are left out.
   cv::Mat StandingObstacles(const cv::Mat& mask) const;
+
+  // Whether the front half of the body stays on floor seen free (or under the body now) while
+  // it follows the arc (v > 0, omega) for memory_horizon_s (see use_free_floor).
+  bool ArcOnSeenFloor(double v, double omega) const;
 
  private:
   // A motion the controller drives by script (a recovery turn, a look-around loop) instead of the
@@ -282,15 +301,25 @@ class ActiveController {
   bool SteerAlongWall(const cv::Mat& obstacles, double dt, double omega_cap, ControlCommand* c, double* v,
                       double* omega);
   // Floor points (base frame) of the standing obstacles' lower edges: per column, the lowest
-  // obstacle pixel.
-  std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles) const;
+  // obstacle pixel, and for one in the lowest rows its bearing down to the body (see
+  // uncertain_foot_rows). The feet alone, without those stretches, also go to *seen_feet if given.
+  std::vector<Eigen::Vector2d> ObstacleFeet(const cv::Mat& obstacles,
+                                            std::vector<Eigen::Vector2d>* seen_feet = nullptr) const;
   // Whether floor point p_B is in view and seen free: its pixel and the two beyond it (farther
   // along its column) hold no standing obstacle. A point in the blind zone, beyond the horizon or
   // outside the image is not seen.
   bool SeenFree(const cv::Mat& obstacles, const Eigen::Vector2d& p_B) const;
   // The floor point under a mask pixel (base frame), if the pixel's row is below the horizon.
   bool FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const;
+  // Floor points (base frame) seen free in a frame: the pixels clear of standing obstacles below
+  // the horizon within 2.5 m (every other column), and below each bottom-row pixel that is clear,
+  // its bearing down to the body every 5 cm (see use_free_floor).
+  std::vector<Eigen::Vector2d> SeenFloor(const cv::Mat& obstacles) const;
   ObstacleMemory memory_;
+  FreeFloorMemory floor_;
+  bool floor_seeded_ = false;  // the start's disc marked free
+  int unseen_floor_slowdowns_ = 0;
+  bool unseen_floor_last_ = false;  // the last step was slowed for unseen floor
   double last_v_ = 0.0, last_omega_ = 0.0;
   DeadReckoning odometry_;  // the commanded motion since the start
   PinholeCamera camera_;

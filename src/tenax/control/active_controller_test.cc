@@ -556,5 +556,91 @@ TEST(ActiveController, TurnsWholeWhenItKeepsMovingWithoutGettingAnywhere) {
   EXPECT_EQ(off.confined_turns(), 0);
 }
 
+// A ground mask rendered by ray casting from the default camera (0.35 m up, 0.10 m ahead of the
+// base centre, pitched 17 deg down) at base pose (x, y, yaw) over an endless floor with upright
+// boxes (footprint [x0, x1] x [y0, y1], height h).
+struct Box {
+  double x0, x1, y0, y1, h;
+};
+cv::Mat Render(const Eigen::Vector3d& pose, const std::vector<Box>& boxes) {
+  const PinholeCamera cam = Camera();
+  const double pitch = 17.0 * M_PI / 180.0, c = std::cos(pose.z()), s = std::sin(pose.z());
+  const Eigen::Vector3d origin(pose.x() + 0.10 * c, pose.y() + 0.10 * s, 0.35);
+  cv::Mat m(kH, kW, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < kH; ++v) {
+    for (int u = 0; u < kW; ++u) {
+      const Eigen::Vector3d r = cam.Unproject({u, v});  // x right, y down, z forward
+      // Base frame: forward (cos p, 0, -sin p), right (0, -1, 0), down (-sin p, 0, -cos p).
+      const Eigen::Vector3d d_B(r.z() * std::cos(pitch) - r.y() * std::sin(pitch), -r.x(),
+                                -r.z() * std::sin(pitch) - r.y() * std::cos(pitch));
+      const Eigen::Vector3d d(c * d_B.x() - s * d_B.y(), s * d_B.x() + c * d_B.y(), d_B.z());
+      if (d.z() >= -1e-9) continue;  // the sky: no floor
+      const double t_floor = -origin.z() / d.z();
+      bool hit = false;
+      for (const Box& b : boxes) {
+        double t0 = 0.0, t1 = t_floor;
+        const double lo[3] = {b.x0, b.y0, 0.0}, hi[3] = {b.x1, b.y1, b.h};
+        for (int k = 0; k < 3 && t0 <= t1; ++k) {
+          if (std::abs(d[k]) < 1e-12) {
+            if (origin[k] < lo[k] || origin[k] > hi[k]) t0 = t1 + 1.0;
+            continue;
+          }
+          double a = (lo[k] - origin[k]) / d[k], e = (hi[k] - origin[k]) / d[k];
+          if (a > e) std::swap(a, e);
+          t0 = std::max(t0, a), t1 = std::min(t1, e);
+        }
+        hit = hit || t0 <= t1;
+      }
+      if (!hit) m.at<uint8_t>(v, u) = 255;
+    }
+  }
+  return m;
+}
+
+// A crate on the right, its near face 0.33 m from the path: driving past it, the camera sees
+// that face and the floor before it, never the floor behind the face (the crate's own footprint
+// and beyond), which is beside the body once the crate is reached. A hard turn to the right there would sweep the body
+// over floor never seen free; without the crate the same floor was seen while it lay ahead.
+// Looking 2 s ahead (memory_horizon_s) an arc at 0.3 m/s reaches the crate from the path.
+// (Generated 4 by day: the far side of a box, beside the body, was hit.)
+TEST(ActiveController, FloorNeverSeenFreeBesideTheBodyIsNoPlaceToTurnOnto) {
+  const Box crate{0.8, 1.8, -1.0, -0.33, 0.5};
+  ActiveControllerOptions o;
+  o.loop_max_s = 0.0;
+  o.reorient_max_s = 0.0;
+  o.wall_after_max_s = 0.0;
+  o.memory_horizon_s = 2.0;
+  o.use_memory = false;  // the crate's near face is an edge it would hold: the floor memory alone
+  // The far floor on the right of the view: the goal there, the PID's arc hard right.
+  cv::Mat right = Floor(30);
+  right(cv::Rect(110, 5, 30, 25)).setTo(255);
+  double open_v = 0.0;
+  for (const bool with_crate : {false, true}) {
+    SCOPED_TRACE(with_crate ? "crate" : "open floor");
+    ActiveController controller(Camera(), o);
+    Eigen::Vector3d pose(0.0, 0.0, 0.0);
+    std::vector<Box> boxes;
+    if (with_crate) boxes.push_back(crate);
+    while (pose.x() < 1.3) {
+      const ControlCommand cmd = controller.Step(Render(pose, boxes), TrackingHealth{500}, kDt);
+      ASSERT_GT(cmd.v, 0.0);
+      EXPECT_FALSE(cmd.unseen_floor_slow);
+      const double mid = pose.z() + 0.5 * cmd.omega * kDt;
+      pose += Eigen::Vector3d(cmd.v * kDt * std::cos(mid), cmd.v * kDt * std::sin(mid), cmd.omega * kDt);
+    }
+    ASSERT_LT(std::abs(pose.y()), 0.2);  // about straight on (it keeps a little off the crate)
+    ASSERT_LT(std::abs(pose.z()), 0.2);
+    EXPECT_TRUE(controller.ArcOnSeenFloor(0.3, 0.0));
+    EXPECT_TRUE(controller.ArcOnSeenFloor(0.3, 1.0));
+    EXPECT_EQ(controller.ArcOnSeenFloor(0.3, -1.0), !with_crate);
+    const ControlCommand turn = controller.Step(right, TrackingHealth{500}, kDt);
+    EXPECT_LT(turn.omega, -0.5);
+    EXPECT_EQ(turn.unseen_floor_slow, with_crate);
+    EXPECT_EQ(controller.unseen_floor_slowdowns(), with_crate ? 1 : 0);
+    if (!with_crate) open_v = turn.v;
+    if (with_crate) EXPECT_LT(turn.v, 0.5 * open_v + 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace tenax

@@ -57,7 +57,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   ProgressLine progress("drive", 5.0);
   const auto wall0 = std::chrono::steady_clock::now();
   double segment_s = 0, control_s = 0;
-  int frames = 0, moving = 0, translating = 0, blocked = 0, memory_stops = 0, recoveries_logged = 0;
+  int frames = 0, moving = 0, translating = 0, blocked = 0, memory_stops = 0, unseen_floor = 0, recoveries_logged = 0;
   std::vector<PlanMarker> markers;
   std::vector<cv::Mat> overlays;
   std::vector<double> cov_t, cov_seen, cov_visited;
@@ -91,6 +91,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     }
     blocked += c.mode == ControlCommand::Mode::kBlocked;
     memory_stops += c.memory_stop;
+    unseen_floor += c.unseen_floor_slow;
     const Eigen::Vector2d vel = s.BaseVelocity();
     // Moving: translating, or turning (in place or not); translating alone is reported too, since
     // a robot that only spins keeps moving_fraction at 1.
@@ -157,6 +158,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
   m["moving_fraction"] = frames ? static_cast<double>(moving) / frames : 0.0;
   m["blocked_fraction"] = frames ? static_cast<double>(blocked) / frames : 0.0;
   m["memory_stop_fraction"] = frames ? static_cast<double>(memory_stops) / frames : 0.0;
+  m["unseen_floor_fraction"] = frames ? static_cast<double>(unseen_floor) / frames : 0.0;
   m["translating_fraction"] = frames ? static_cast<double>(translating) / frames : 0.0;
   m["distance_m"] = distance;
   AddControllerCounts(controller, &m);
