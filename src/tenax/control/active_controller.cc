@@ -342,7 +342,7 @@ std::vector<Eigen::Vector2d> ActiveController::SeenFloor(const cv::Mat& obstacle
   return floor;
 }
 
-bool ActiveController::ArcOnSeenFloor(double v, double omega) const {
+std::optional<Eigen::Vector2d> ActiveController::UnseenFloorOnArc(double v, double omega) const {
   const double radius = o_.robot_radius_m + o_.memory_margin_m;
   const double horizon = o_.memory_horizon_s;
   const int steps =
@@ -356,10 +356,10 @@ bool ActiveController::ArcOnSeenFloor(double v, double omega) const {
     for (int k = -2; k <= 2; ++k) {
       const double a = th + k * M_PI / 6.0;
       const Eigen::Vector2d p = pos + radius * Eigen::Vector2d(std::cos(a), std::sin(a));
-      if (p.norm() > radius && !floor_.IsFree(odometry_, p)) return false;
+      if (p.norm() > radius && !floor_.IsFree(odometry_, p)) return p;
     }
   }
-  return true;
+  return std::nullopt;
 }
 
 void ActiveController::StartTurn(TurnKind kind) {
@@ -705,24 +705,20 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   } else if (v != 0.0) {
     memory_sign_ = 0.0;
   }
-  // Nor onto floor never seen free (see use_free_floor): slower, and at last a turn on the spot
-  // towards the arc's side, which brings that floor into view.
-  bool unseen = false;
-  if (o_.use_free_floor && v > 0.0 && !ArcOnSeenFloor(v, omega)) {
-    unseen = true;
-    if (ArcOnSeenFloor(0.5 * v, omega)) {
-      v *= 0.5;
-    } else if (ArcOnSeenFloor(0.25 * v, omega)) {
-      v *= 0.25;
-    } else {
-      v = 0.0;
-      escape_left_m_ = 0.0;
-      omega = TurnOnTheSpot(&memory_sign_, std::abs(omega) >= 0.3 ? omega : toward, omega, omega_cap);
-    }
+  // Nor onto floor never seen free (see use_free_floor): a turn on the spot towards it instead,
+  // which brings it into view. The side is kept while the floor stays unseen, as for the memory.
+  const std::optional<Eigen::Vector2d> unseen =
+      o_.use_free_floor && v > 0.0 ? UnseenFloorOnArc(v, omega) : std::nullopt;
+  if (unseen) {
+    v = 0.0;
+    escape_left_m_ = 0.0;
+    omega = TurnOnTheSpot(&unseen_sign_, unseen->y(), omega, omega_cap);
+  } else if (v != 0.0) {
+    unseen_sign_ = 0.0;
   }
-  c.unseen_floor_slow = unseen;
-  unseen_floor_slowdowns_ += unseen && !unseen_floor_last_;
-  unseen_floor_last_ = unseen;
+  c.unseen_floor_stop = unseen.has_value();
+  unseen_floor_stops_ += c.unseen_floor_stop && !unseen_floor_last_;
+  unseen_floor_last_ = c.unseen_floor_stop;
   if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt, wall_time_ += dt;
   if (c.mode == ControlCommand::Mode::kWall && v > 0.0) loop_time_ += dt;
   if (escape_left_m_ > 0.0) escape_left_m_ = std::max(0.0, escape_left_m_ - std::abs(v) * dt);

@@ -84,12 +84,12 @@ struct ActiveControllerOptions {
   // front half of the body (radius + memory_margin_m) stays, for memory_horizon_s, on floor seen
   // free — in view now, or earlier and not yet forgotten (the obstacle memory's travel and turn
   // bounds), or straight below a bottom row that shows ground — or within where the body is now.
-  // Otherwise v is halved, then quartered, and then the robot turns on the spot towards the
-  // arc's side, which brings that floor into view. The camera sees the floor from 0.43 m ahead
-  // and 37 deg to each side: an obstacle's far side is hidden behind it on the approach and
-  // beside the body once reached, so it is never an edge in the obstacle memory, and turning
-  // round the obstacle's corner onto it the robot hit it (generated 4 by day, docs/CONTROL.md).
-  // The disc out to the bottom row's floor distance is taken as free at the start.
+  // Otherwise the robot turns on the spot towards that floor, which brings it into view (slowing
+  // down instead left the robot creeping with the floor beside it, never in view). The camera sees the floor from 0.43
+  // m ahead and 37 deg to each side: an obstacle's far side is hidden behind it on the approach and beside the body
+  // once reached, so it is never an edge in the obstacle memory, and turning round the obstacle's corner onto it the
+  // robot hit it (generated 4 by day, docs/CONTROL.md). The disc out to the bottom row's floor distance is taken as
+  // free at the start.
   bool use_free_floor = true;
   FreeFloorMemoryOptions free_floor;
   double blocked_turn_rate = 0.6;  // rad/s when turning towards the goal without moving forward
@@ -233,7 +233,7 @@ struct ControlCommand {
   double wall_from_contact_m = -1.0;     // then: dead-reckoned distance from the first wall contact (< 0: none)
   int wall_side = 0;                     // the followed wall's side during a spell: +1 left, -1 right (0: none)
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
-  bool unseen_floor_slow = false;  // forward motion slowed or refused because of floor never seen free
+  bool unseen_floor_stop = false;  // forward motion refused because of floor never seen free
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
   const char* ModeName() const;
@@ -257,7 +257,7 @@ class ActiveController {
   int wall_spells() const { return wall_spells_; }          // wall-following spells begun
   int wall_loops() const { return wall_loops_; }            // look-around loops begun during them
   int wall_spells_no_wall() const { return wall_spells_no_wall_; }  // of them, ended finding no wall
-  int unseen_floor_slowdowns() const { return unseen_floor_slowdowns_; }  // spells of unseen_floor_slow
+  int unseen_floor_stops() const { return unseen_floor_stops_; }    // spells of unseen_floor_stop
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
   // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
@@ -271,9 +271,11 @@ class ActiveController {
   // Flat non-ground blobs inside the floor are segmentation errors or floor marks and are left out.
   cv::Mat StandingObstacles(const cv::Mat& mask) const;
 
-  // Whether the front half of the body stays on floor seen free (or under the body now) while
-  // it follows the arc (v > 0, omega) for memory_horizon_s (see use_free_floor).
-  bool ArcOnSeenFloor(double v, double omega) const;
+  // The first point of the body's front half (radius + memory_margin_m) that would come onto
+  // floor not seen free (nor under the body now) while it follows the arc (v > 0, omega) for
+  // memory_horizon_s, in the base frame; none when the whole sweep is on seen floor (see
+  // use_free_floor).
+  std::optional<Eigen::Vector2d> UnseenFloorOnArc(double v, double omega) const;
 
  private:
   // A motion the controller drives by script (a recovery turn, a look-around loop) instead of the
@@ -318,8 +320,9 @@ class ActiveController {
   ObstacleMemory memory_;
   FreeFloorMemory floor_;
   bool floor_seeded_ = false;  // the start's disc marked free
-  int unseen_floor_slowdowns_ = 0;
-  bool unseen_floor_last_ = false;  // the last step was slowed for unseen floor
+  int unseen_floor_stops_ = 0;
+  bool unseen_floor_last_ = false;  // the last step was an unseen-floor stop
+  double unseen_sign_ = 0.0;        // turn direction kept while unseen floor refuses the arc (0: it does not)
   double last_v_ = 0.0, last_omega_ = 0.0;
   DeadReckoning odometry_;  // the commanded motion since the start
   PinholeCamera camera_;

@@ -614,7 +614,6 @@ TEST(ActiveController, FloorNeverSeenFreeBesideTheBodyIsNoPlaceToTurnOnto) {
   // The far floor on the right of the view: the goal there, the PID's arc hard right.
   cv::Mat right = Floor(30);
   right(cv::Rect(110, 5, 30, 25)).setTo(255);
-  double open_v = 0.0;
   for (const bool with_crate : {false, true}) {
     SCOPED_TRACE(with_crate ? "crate" : "open floor");
     ActiveController controller(Camera(), o);
@@ -624,21 +623,27 @@ TEST(ActiveController, FloorNeverSeenFreeBesideTheBodyIsNoPlaceToTurnOnto) {
     while (pose.x() < 1.3) {
       const ControlCommand cmd = controller.Step(Render(pose, boxes), TrackingHealth{500}, kDt);
       ASSERT_GT(cmd.v, 0.0);
-      EXPECT_FALSE(cmd.unseen_floor_slow);
+      EXPECT_FALSE(cmd.unseen_floor_stop);
       const double mid = pose.z() + 0.5 * cmd.omega * kDt;
       pose += Eigen::Vector3d(cmd.v * kDt * std::cos(mid), cmd.v * kDt * std::sin(mid), cmd.omega * kDt);
     }
     ASSERT_LT(std::abs(pose.y()), 0.2);  // about straight on (it keeps a little off the crate)
     ASSERT_LT(std::abs(pose.z()), 0.2);
-    EXPECT_TRUE(controller.ArcOnSeenFloor(0.3, 0.0));
-    EXPECT_TRUE(controller.ArcOnSeenFloor(0.3, 1.0));
-    EXPECT_EQ(controller.ArcOnSeenFloor(0.3, -1.0), !with_crate);
+    EXPECT_FALSE(controller.UnseenFloorOnArc(0.3, 0.0));
+    EXPECT_FALSE(controller.UnseenFloorOnArc(0.3, 1.0));
+    const std::optional<Eigen::Vector2d> unseen = controller.UnseenFloorOnArc(0.3, -1.0);
+    EXPECT_EQ(unseen.has_value(), with_crate);
+    if (unseen) EXPECT_LT(unseen->y(), -0.3);  // on the crate's side
     const ControlCommand turn = controller.Step(right, TrackingHealth{500}, kDt);
     EXPECT_LT(turn.omega, -0.5);
-    EXPECT_EQ(turn.unseen_floor_slow, with_crate);
-    EXPECT_EQ(controller.unseen_floor_slowdowns(), with_crate ? 1 : 0);
-    if (!with_crate) open_v = turn.v;
-    if (with_crate) EXPECT_LT(turn.v, 0.5 * open_v + 1e-9);
+    EXPECT_EQ(turn.unseen_floor_stop, with_crate);
+    EXPECT_EQ(controller.unseen_floor_stops(), with_crate ? 1 : 0);
+    if (with_crate) {
+      EXPECT_EQ(turn.v, 0.0);
+      EXPECT_LT(turn.omega, 0.0);  // towards the crate's side, to see it
+    } else {
+      EXPECT_GT(turn.v, 0.1);
+    }
   }
 }
 

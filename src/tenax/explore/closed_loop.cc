@@ -42,7 +42,7 @@ void AddControllerCounts(const ActiveController& controller, nlohmann::json* m) 
   (*m)["wall_follow_spells"] = controller.wall_spells();
   (*m)["wall_follow_spells_no_wall"] = controller.wall_spells_no_wall();
   (*m)["look_around_loops_at_wall"] = controller.wall_loops();
-  (*m)["unseen_floor_slowdowns"] = controller.unseen_floor_slowdowns();
+  (*m)["unseen_floor_stops"] = controller.unseen_floor_stops();
 }
 
 void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p) {

@@ -91,7 +91,7 @@ Result<nlohmann::json> RunDrive(const DriveOptions& o, const fs::path& out) {
     }
     blocked += c.mode == ControlCommand::Mode::kBlocked;
     memory_stops += c.memory_stop;
-    unseen_floor += c.unseen_floor_slow;
+    unseen_floor += c.unseen_floor_stop;
     const Eigen::Vector2d vel = s.BaseVelocity();
     // Moving: translating, or turning (in place or not); translating alone is reported too, since
     // a robot that only spins keeps moving_fraction at 1.
