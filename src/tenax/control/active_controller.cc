@@ -349,9 +349,7 @@ std::optional<Eigen::Vector2d> ActiveController::UnseenFloorOnArc(double v, doub
       std::max(1, static_cast<int>(std::ceil(std::max(v * horizon / 0.05, std::abs(omega) * horizon / 0.1))));
   for (int i = 1; i <= steps; ++i) {
     const double t = horizon * i / steps, th = omega * t;
-    const Eigen::Vector2d pos = std::abs(omega) < 1e-9
-                                    ? Eigen::Vector2d(v * t, 0.0)
-                                    : Eigen::Vector2d(v / omega * std::sin(th), v / omega * (1.0 - std::cos(th)));
+    const Eigen::Vector2d pos = ArcDisplacement(v, omega, t);
     // The front half of the body's rim, every 30 deg.
     for (int k = -2; k <= 2; ++k) {
       const double a = th + k * M_PI / 6.0;

@@ -186,7 +186,9 @@ struct ActiveControllerOptions {
   // reached; docs/CONTROL.md). 0 (the default): the turn alone closes a lap. Measured at 1 m with
   // wall_search_arc (session 39, docs/BENCHMARKS.md): more doors found, but a spell kept going
   // where the turn alone had ended it crept round a box, and the goal driving after it ran into
-  // the box (3 collisions, generated 4 by day); off until that is understood.
+  // the box's unseen far side (3 collisions, generated 4 by day; what use_free_floor is for).
+  // With the free-floor check too (session 40): 0 collisions there, but gen34 missed its door
+  // (0.560), so still off.
   double wall_lap_return_m = 0.0;
   // A wall lost after the spell came to it (no edge of the side in range: a look-around loop given
   // up part way left it behind, or the memory no longer holds a jamb being rounded) is searched

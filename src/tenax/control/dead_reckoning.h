@@ -13,6 +13,15 @@
 
 namespace tenax {
 
+// Where the base is, in its frame at the start, after following the arc of forward speed v (m/s)
+// and yaw rate omega (rad/s) for t seconds (x forward, y left).
+inline Eigen::Vector2d ArcDisplacement(double v, double omega, double t) {
+  const double th = omega * t;
+  if (std::abs(th) < 1e-9) return {v * t, 0.0};
+  const double r = v / omega;
+  return {r * std::sin(th), r * (1.0 - std::cos(th))};
+}
+
 class DeadReckoning {
  public:
   // Adds the motion (v m/s forward, omega rad/s left) held for dt.

@@ -11,18 +11,10 @@ namespace tenax {
 void ObstacleMemory::Move(double v, double omega, double dt) {
   // The base moves by the exact arc of (v, omega) over dt; points move by its inverse.
   const double dth = omega * dt;
-  double dx, dy;
-  if (std::abs(dth) < 1e-9) {
-    dx = v * dt;
-    dy = 0.0;
-  } else {
-    const double r = v / omega;
-    dx = r * std::sin(dth);
-    dy = r * (1.0 - std::cos(dth));
-  }
+  const Eigen::Vector2d moved = ArcDisplacement(v, omega, dt);
   const double c = std::cos(dth), s = std::sin(dth);
   for (auto& q : points_) {
-    const Eigen::Vector2d d = q.p - Eigen::Vector2d(dx, dy);
+    const Eigen::Vector2d d = q.p - moved;
     q.p = Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     q.age += dt;
     q.travel += std::abs(v) * dt;
@@ -75,14 +67,7 @@ bool ObstacleMemory::ArcIsFree(double v, double omega, double horizon_s, double 
   const int steps = std::max(1, static_cast<int>(std::ceil(std::max(travel / 0.05, turn / 0.1))));
   const double c2 = clearance * clearance;
   for (int i = 1; i <= steps; ++i) {
-    const double t = horizon_s * i / steps;
-    const double th = omega * t;
-    Eigen::Vector2d pos;
-    if (std::abs(omega) < 1e-9) {
-      pos = {v * t, 0.0};
-    } else {
-      pos = {v / omega * std::sin(th), v / omega * (1.0 - std::cos(th))};
-    }
+    const Eigen::Vector2d pos = ArcDisplacement(v, omega, horizon_s * i / steps);
     for (const auto& q : points_) {
       if ((q.p - pos).squaredNorm() < c2) return false;
     }

@@ -15,6 +15,8 @@
 
 #include <Eigen/Core>
 
+#include "tenax/control/dead_reckoning.h"
+
 namespace tenax {
 
 // Dead reckoning drifts with motion, not with time: a point is forgotten after the robot has
