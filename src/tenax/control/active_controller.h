@@ -85,11 +85,12 @@ struct ActiveControllerOptions {
   // free — in view now, or earlier and not yet forgotten (the obstacle memory's travel and turn
   // bounds), or straight below a bottom row that shows ground — or within where the body is now.
   // Otherwise the robot turns on the spot towards that floor, which brings it into view (slowing
-  // down instead left the robot creeping with the floor beside it, never in view). The camera sees the floor from 0.43
-  // m ahead and 37 deg to each side: an obstacle's far side is hidden behind it on the approach and beside the body
-  // once reached, so it is never an edge in the obstacle memory, and turning round the obstacle's corner onto it the
-  // robot hit it (generated 4 by day, docs/CONTROL.md). The disc out to the bottom row's floor distance is taken as
-  // free at the start.
+  // down instead left the robot creeping with the floor beside it, never in view). The camera
+  // sees the floor from 0.43 m ahead and 37 deg to each side: an obstacle's far side is hidden
+  // behind it on the approach and beside the body once reached, so it is never an edge in the
+  // obstacle memory, and turning round the obstacle's corner onto it the robot hit it (generated
+  // 4 by day, docs/CONTROL.md). The disc out to the bottom row's floor distance is taken as free
+  // at the start.
   bool use_free_floor = true;
   FreeFloorMemoryOptions free_floor;
   double blocked_turn_rate = 0.6;  // rad/s when turning towards the goal without moving forward
@@ -317,7 +318,7 @@ class ActiveController {
   bool FloorPoint(const cv::Mat& mask, int u, int v, Eigen::Vector2d* p_B) const;
   // Floor points (base frame) seen free in a frame: the pixels clear of standing obstacles below
   // the horizon within 2.5 m (every other column), and below each bottom-row pixel that is clear,
-  // its bearing down to the body every 5 cm (see use_free_floor).
+  // the stretch back to below the camera every 5 cm (see use_free_floor).
   std::vector<Eigen::Vector2d> SeenFloor(const cv::Mat& obstacles) const;
   ObstacleMemory memory_;
   FreeFloorMemory floor_;

@@ -30,6 +30,7 @@ class DeadReckoning {
     const double mid = heading_ + 0.5 * omega * dt;
     position_ += v * dt * Eigen::Vector2d(std::cos(mid), std::sin(mid));
     heading_ += omega * dt;
+    cos_ = std::cos(heading_), sin_ = std::sin(heading_);
     travelled_ += std::abs(v * dt);
     turned_ += std::abs(omega * dt);
   }
@@ -38,14 +39,15 @@ class DeadReckoning {
   double travelled() const { return travelled_; }  // metres driven, either way
   double turned() const { return turned_; }        // radians turned, either way
   // A point given in the base frame (x forward, y left), in the integration's frame.
+  // (Called for thousands of floor points a frame: the heading's cosine and sine are kept.)
   Eigen::Vector2d ToStart(const Eigen::Vector2d& p_B) const {
-    const double c = std::cos(heading_), s = std::sin(heading_);
-    return position_ + Eigen::Vector2d(c * p_B.x() - s * p_B.y(), s * p_B.x() + c * p_B.y());
+    return position_ + Eigen::Vector2d(cos_ * p_B.x() - sin_ * p_B.y(), sin_ * p_B.x() + cos_ * p_B.y());
   }
 
  private:
   Eigen::Vector2d position_ = Eigen::Vector2d::Zero();
   double heading_ = 0.0;
+  double cos_ = 1.0, sin_ = 0.0;  // of heading_
   double travelled_ = 0.0, turned_ = 0.0;
 };
 
