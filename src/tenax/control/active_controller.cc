@@ -325,6 +325,7 @@ std::vector<Eigen::Vector2d> ActiveController::SeenFloor(const cv::Mat& obstacle
   PrepareRows(obstacles.cols, obstacles.rows);
   std::vector<Eigen::Vector2d> floor;
   const int bottom = obstacles.rows - 1;
+  const Eigen::Vector2d camera_B(o_.camera_forward_m, 0.0);
   for (int u = 0; u < obstacles.cols; u += 2) {
     for (int v = bottom; v >= row_first_floor_; --v) {
       Eigen::Vector2d p;
@@ -335,7 +336,6 @@ std::vector<Eigen::Vector2d> ActiveController::SeenFloor(const cv::Mat& obstacle
     if (obstacles.at<uint8_t>(bottom, u) || !FloorPoint(obstacles, u, bottom, &p)) continue;
     // Below a clear bottom row: anything standing there taller than a small step would hide that
     // row (the camera is 0.35 m up), so the stretch back to below the camera is seen free as well.
-    const Eigen::Vector2d camera_B(o_.camera_forward_m, 0.0);
     const double range = (p - camera_B).norm();
     for (double d = range - 0.05; d > 0.0; d -= 0.05) floor.push_back(camera_B + (p - camera_B) * (d / range));
   }
@@ -345,8 +345,7 @@ std::vector<Eigen::Vector2d> ActiveController::SeenFloor(const cv::Mat& obstacle
 std::optional<Eigen::Vector2d> ActiveController::UnseenFloorOnArc(double v, double omega) const {
   const double radius = o_.robot_radius_m + o_.memory_margin_m;
   const double horizon = o_.memory_horizon_s;
-  const int steps =
-      std::max(1, static_cast<int>(std::ceil(std::max(v * horizon / 0.05, std::abs(omega) * horizon / 0.1))));
+  const int steps = ArcSamples(v, omega, horizon);
   for (int i = 1; i <= steps; ++i) {
     const double t = horizon * i / steps, th = omega * t;
     const Eigen::Vector2d pos = ArcDisplacement(v, omega, t);
@@ -487,14 +486,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     if (o_.use_free_floor) {
       if (!floor_seeded_) {
         // Nothing is known of the blind zone at the start: taken as free, as it must be to move.
-        const double r = row_distance_.empty() ? 0.0 : row_distance_.back();
-        std::vector<Eigen::Vector2d> disc;
-        for (double x = -r; x <= r; x += 0.5 * o_.free_floor.cell_m) {
-          for (double y = -r; y <= r; y += 0.5 * o_.free_floor.cell_m) {
-            if (x * x + y * y <= r * r) disc.emplace_back(x, y);
-          }
-        }
-        floor_.MarkFree(odometry_, disc);
+        floor_.MarkFreeDisc(odometry_, row_distance_.empty() ? 0.0 : row_distance_.back());
         floor_seeded_ = true;
       }
       floor_.MarkFree(odometry_, SeenFloor(obstacles));

@@ -599,8 +599,9 @@ cv::Mat Render(const Eigen::Vector3d& pose, const std::vector<Box>& boxes) {
 
 // A crate on the right, its near face 0.33 m from the path: driving past it, the camera sees
 // that face and the floor before it, never the floor behind the face (the crate's own footprint
-// and beyond), which is beside the body once the crate is reached. A hard turn to the right there would sweep the body
-// over floor never seen free; without the crate the same floor was seen while it lay ahead.
+// and beyond), which is beside the body once the crate is reached. A hard turn to the right
+// there would sweep the body over floor never seen free; without the crate the same floor was
+// seen while it lay ahead.
 // Looking 2 s ahead (memory_horizon_s) an arc at 0.3 m/s reaches the crate from the path.
 // (Generated 4 by day: the far side of a box, beside the body, was hit.)
 TEST(ActiveController, FloorNeverSeenFreeBesideTheBodyIsNoPlaceToTurnOnto) {

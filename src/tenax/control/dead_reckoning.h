@@ -7,6 +7,7 @@
 //   odometry.Move(v, omega, dt);
 //   if ((odometry.position() - start).norm() < 1.0) ...
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -20,6 +21,13 @@ inline Eigen::Vector2d ArcDisplacement(double v, double omega, double t) {
   if (std::abs(th) < 1e-9) return {v * t, 0.0};
   const double r = v / omega;
   return {r * std::sin(th), r * (1.0 - std::cos(th))};
+}
+
+// How many samples an arc check takes over horizon_s: one per 5 cm of travel and 0.1 rad of
+// turn, at least one (the obstacle memory's and the unseen-floor checks').
+inline int ArcSamples(double v, double omega, double horizon_s) {
+  return std::max(
+      1, static_cast<int>(std::ceil(std::max(std::abs(v) * horizon_s / 0.05, std::abs(omega) * horizon_s / 0.1))));
 }
 
 class DeadReckoning {

@@ -2,12 +2,11 @@
 
 #include <cmath>
 
+#include "tenax/control/floor_square.h"
+
 namespace tenax {
 
-std::int64_t FreeFloorMemory::Key(const Eigen::Vector2d& p_O) const {
-  return (static_cast<std::int64_t>(std::floor(p_O.x() / o_.cell_m)) << 32) ^
-         static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(p_O.y() / o_.cell_m)));
-}
+std::int64_t FreeFloorMemory::Key(const Eigen::Vector2d& p_O) const { return FloorSquareKey(p_O, o_.cell_m); }
 
 bool FreeFloorMemory::Fresh(const DeadReckoning& odometry, const Seen& s) const {
   return odometry.travelled() - s.travelled <= o_.max_travel_m && odometry.turned() - s.turned <= o_.max_turn_rad;
@@ -20,6 +19,17 @@ void FreeFloorMemory::MarkFree(const DeadReckoning& odometry, const std::vector<
   // Sweep out what is stale; the bound doubles if the fresh squares alone fill it.
   for (auto it = seen_.begin(); it != seen_.end();) it = Fresh(odometry, it->second) ? std::next(it) : seen_.erase(it);
   if (seen_.size() * 2 > prune_at_) prune_at_ *= 2;
+}
+
+void FreeFloorMemory::MarkFreeDisc(const DeadReckoning& odometry, double radius) {
+  // Points every half square, so that every square the disc covers gets one.
+  std::vector<Eigen::Vector2d> disc;
+  for (double x = -radius; x <= radius; x += 0.5 * o_.cell_m) {
+    for (double y = -radius; y <= radius; y += 0.5 * o_.cell_m) {
+      if (x * x + y * y <= radius * radius) disc.emplace_back(x, y);
+    }
+  }
+  MarkFree(odometry, disc);
 }
 
 void FreeFloorMemory::MarkUnknown(const DeadReckoning& odometry, const std::vector<Eigen::Vector2d>& points_B) {

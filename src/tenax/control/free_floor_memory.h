@@ -1,6 +1,6 @@
 #pragma once
 // Which floor around the robot has been seen free: squares of the floor, in the frame of the
-// robot's dead reckoning, that a camera frame showed as ground (or that the body stood on), until
+// robot's dead reckoning, that a camera frame showed as ground, until
 // the robot has driven or turned so far since that dead reckoning may have moved them. The
 // obstacle memory (obstacle_memory.h) holds the obstacle edges that were seen; this holds where
 // there was nothing, so that floor never seen — beside the body, in an obstacle's shadow — is
@@ -9,6 +9,7 @@
 // round the obstacle's corner onto it hit it (generated 4 by day, docs/CONTROL.md).
 //
 //   FreeFloorMemory floor;
+//   floor.MarkFreeDisc(odometry, 0.43);            // at the start, the blind zone
 //   floor.MarkFree(odometry, ground_points_B);     // each frame, the ground in view
 //   floor.MarkUnknown(odometry, obstacle_feet_B);  // ... and the obstacles' feet
 //   if (!floor.IsFree(odometry, p_B)) ...          // a point the body would sweep
@@ -37,6 +38,8 @@ class FreeFloorMemory {
 
   // Floor points (base frame) seen free now, with the dead-reckoned pose they were seen from.
   void MarkFree(const DeadReckoning& odometry, const std::vector<Eigen::Vector2d>& points_B);
+  // The disc of `radius` round the base centre, as free.
+  void MarkFreeDisc(const DeadReckoning& odometry, double radius);
   // Floor points (base frame) seen taken now (an obstacle's foot): their squares are unknown again.
   void MarkUnknown(const DeadReckoning& odometry, const std::vector<Eigen::Vector2d>& points_B);
   // Whether the square of floor point p_B (base frame) was seen free and is not yet forgotten.

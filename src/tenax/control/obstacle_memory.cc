@@ -6,6 +6,8 @@
 #include <limits>
 #include <unordered_set>
 
+#include "tenax/control/floor_square.h"
+
 namespace tenax {
 
 void ObstacleMemory::Move(double v, double omega, double dt) {
@@ -32,10 +34,7 @@ void ObstacleMemory::Add(const std::vector<Eigen::Vector2d>& points_B) {
   // One point per merge_distance_m square of the base frame: a new point replaces what its
   // square held, and the first new point in a square stands for the others.
   const double cell = o_.merge_distance_m;
-  auto key = [cell](const Eigen::Vector2d& p) {
-    return (static_cast<std::int64_t>(std::floor(p.x() / cell)) << 32) ^
-           static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(p.y() / cell)));
-  };
+  auto key = [cell](const Eigen::Vector2d& p) { return FloorSquareKey(p, cell); };
   std::unordered_set<std::int64_t> fresh_squares;
   std::vector<Point> fresh;
   for (const auto& p : points_B) {
@@ -63,8 +62,7 @@ void ObstacleMemory::ForgetIf(const std::function<bool(const Eigen::Vector2d&)>&
 
 bool ObstacleMemory::ArcIsFree(double v, double omega, double horizon_s, double clearance) const {
   if (points_.empty()) return true;
-  const double travel = std::abs(v) * horizon_s, turn = std::abs(omega) * horizon_s;
-  const int steps = std::max(1, static_cast<int>(std::ceil(std::max(travel / 0.05, turn / 0.1))));
+  const int steps = ArcSamples(v, omega, horizon_s);
   const double c2 = clearance * clearance;
   for (int i = 1; i <= steps; ++i) {
     const Eigen::Vector2d pos = ArcDisplacement(v, omega, horizon_s * i / steps);
