@@ -46,6 +46,16 @@ std::string Fixed(const nlohmann::json& m, const char* key, const char* format =
 }
 
 // "0.46 (189) / 0.06 (36) / 0.01 (75)": success rate (queries) in complete, low and unscored cells.
+// What made a turn on the spot (see weak_tracking_spin_frames): the free-floor check, the obstacle
+// memory, a scripted turn (recovery, re-orientation, stuck or confined), a blocked corridor.
+const char* WeakSpinCause(const ControlCommand& c) {
+  if (c.unseen_floor_stop) return "unseen_floor";
+  if (c.memory_stop) return "memory";
+  if (c.mode == ControlCommand::Mode::kRecovery) return "turn";
+  if (c.mode == ControlCommand::Mode::kBlocked) return "blocked";
+  return "other";
+}
+
 std::string ByCell(const nlohmann::json& m) {
   if (!m.contains("reloc_by_cell")) return "n/a";
   std::string text;
@@ -187,6 +197,9 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   ProgressLine progress("explore", 5.0);
   const auto wall0 = std::chrono::steady_clock::now();
   int frames = 0, weak_frames = 0, tracked = -1, keyframes_seen = 0;
+  // Control frames that turned on the spot while tracking was weak, by what stopped the robot
+  // (issue 7 asks for arcs, not spins, then).
+  std::map<std::string, int> weak_spins;
   std::string vlm_state = "initializing";
   std::vector<PlanMarker> markers;
   std::vector<double> cov_t, cov_seen, cov_visited;
@@ -212,6 +225,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
     held = {c.v, c.omega};
     ++frames;
     weak_frames += c.weak_tracking;
+    if (c.weak_tracking && c.v == 0.0 && c.omega != 0.0) ++weak_spins[WeakSpinCause(c)];
     const SimFrame& truth = source.last_rendered();
     const Eigen::Vector3d p = truth.T_W_B.translation();
     if (c.recovery_started) {
@@ -262,6 +276,7 @@ Result<nlohmann::json> RunExplore(const ExploreOptions& o, const fs::path& out) 
   m["collisions"] = s.collisions();
   AddControllerCounts(controller, &m);
   m["weak_tracking_control_frames"] = weak_frames;
+  m["weak_tracking_spin_frames"] = weak_spins;
   m["distance_m"] = source.DrivenDistance();
   m["coverage_seen"] = coverage.seen_fraction();
   m["coverage_visited"] = coverage.visited_fraction();
