@@ -349,9 +349,9 @@ std::optional<Eigen::Vector2d> ActiveController::UnseenFloorOnArc(double v, doub
   for (int i = 1; i <= steps; ++i) {
     const double t = horizon * i / steps, th = omega * t;
     const Eigen::Vector2d pos = ArcDisplacement(v, omega, t);
-    // The front half of the body's rim, every 30 deg.
+    // The leading half of the body's rim (the back half when reversing), every 30 deg.
     for (int k = -2; k <= 2; ++k) {
-      const double a = th + k * M_PI / 6.0;
+      const double a = th + (v < 0.0 ? M_PI : 0.0) + k * M_PI / 6.0;
       const Eigen::Vector2d p = pos + radius * Eigen::Vector2d(std::cos(a), std::sin(a));
       if (p.norm() > radius && !floor_.IsFree(odometry_, p)) return p;
     }
@@ -442,6 +442,10 @@ bool ActiveController::SteerAlongWall(const cv::Mat& obstacles, double dt, doubl
     EndWallSpell(c, "time");
   }
   return true;
+}
+
+bool ActiveController::ArcIsFree(double v, double omega) const {
+  return memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m);
 }
 
 double ActiveController::TurnOnTheSpot(double* side, double toward, double omega, double omega_cap) const {
@@ -593,8 +597,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   if (loop_left_ > 0.0) {
     const double v = o_.loop_speed;
     const double omega = loop_sign_ * std::min(v / o_.loop_radius_m, omega_cap);
-    const bool free =
-        !o_.use_memory || memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m);
+    const bool free = !o_.use_memory || ArcIsFree(v, omega);
     const char* why = recovery_left_ > 0.0                         ? "turn"
                       : health.TrackedBelow(o_.loop_weak_features) ? "weak tracking"
                       : !c.plan.has_goal                           ? "no goal"
@@ -683,8 +686,8 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // A forward (or backward) arc must not run into an obstacle remembered from earlier frames
   // (beside the body, in the camera's blind zone): turn on the spot instead, which a round robot
   // can always do.
-  if (o_.use_memory && v != 0.0 &&
-      !memory_.ArcIsFree(v, omega, o_.memory_horizon_s, o_.robot_radius_m + o_.memory_margin_m)) {
+  const bool forward = v > 0.0;
+  if (o_.use_memory && v != 0.0 && !ArcIsFree(v, omega)) {
     v = 0.0;
     c.memory_stop = true;
     escape_left_m_ = 0.0;
@@ -698,13 +701,23 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // Nor onto floor never seen free (see use_free_floor): a turn on the spot towards it instead,
   // which brings it into view. The side is kept while the floor stays unseen, as for the memory.
   const std::optional<Eigen::Vector2d> unseen =
-      o_.use_free_floor && v > 0.0 ? UnseenFloorOnArc(v, omega) : std::nullopt;
+      o_.use_free_floor && v != 0.0 ? UnseenFloorOnArc(v, omega) : std::nullopt;
   if (unseen) {
     v = 0.0;
     escape_left_m_ = 0.0;
     omega = TurnOnTheSpot(&unseen_sign_, unseen->y(), omega, omega_cap);
   } else if (v != 0.0) {
     unseen_sign_ = 0.0;
+  }
+  // Weak tracking: a forward arc refused by either check backs off along the turn instead of
+  // spinning on the spot, where the body's way back is free of remembered obstacles and on floor
+  // seen free (as a blocked corridor does above): a pure rotation gives the tracker no parallax.
+  if (c.weak_tracking && forward && v == 0.0) {
+    const double back = -0.5 * o_.arc_speed;
+    if ((!o_.use_memory || ArcIsFree(back, omega)) && !(o_.use_free_floor && UnseenFloorOnArc(back, omega))) {
+      v = back;
+      c.backed_off = true;
+    }
   }
   c.unseen_floor_stop = unseen.has_value();
   unseen_floor_stops_ += c.unseen_floor_stop && !unseen_floor_last_;

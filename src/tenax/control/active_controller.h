@@ -236,7 +236,8 @@ struct ControlCommand {
   double wall_from_contact_m = -1.0;     // then: dead-reckoned distance from the first wall contact (< 0: none)
   int wall_side = 0;                     // the followed wall's side during a spell: +1 left, -1 right (0: none)
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
-  bool unseen_floor_stop = false;  // forward motion refused because of floor never seen free
+  bool unseen_floor_stop = false;  // motion refused because of floor never seen free
+  bool backed_off = false;         // weak tracking: a refused forward arc became a slow reverse arc
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
   const char* ModeName() const;
@@ -274,10 +275,10 @@ class ActiveController {
   // Flat non-ground blobs inside the floor are segmentation errors or floor marks and are left out.
   cv::Mat StandingObstacles(const cv::Mat& mask) const;
 
-  // The first point of the body's front half (radius + memory_margin_m) that would come onto
-  // floor not seen free (nor under the body now) while it follows the arc (v > 0, omega) for
-  // memory_horizon_s, in the base frame; none when the whole sweep is on seen floor (see
-  // use_free_floor).
+  // The first point of the body's leading half (radius + memory_margin_m; the back half when
+  // v < 0) that would come onto floor not seen free (nor under the body now) while it follows the
+  // arc (v, omega) for memory_horizon_s, in the base frame; none when the whole sweep is on seen
+  // floor (see use_free_floor).
   std::optional<Eigen::Vector2d> UnseenFloorOnArc(double v, double omega) const;
 
  private:
@@ -291,6 +292,9 @@ class ActiveController {
   // the caller's reason lasts (a goal on an obstacle's edge flips sides from frame to frame);
   // at least blocked_turn_rate, at most omega_cap.
   double TurnOnTheSpot(double* side, double toward, double omega, double omega_cap) const;
+  // Whether the obstacle memory lets the body (radius + memory_margin_m) follow the arc for
+  // memory_horizon_s.
+  bool ArcIsFree(double v, double omega) const;
   // The share of v_max the free corridor allows: 1 beyond slow_free_ahead_m, down to 0.25.
   double CorridorSpeedFactor(double free_ahead) const;
   // What a turn is for: how it may end early (see Step).

@@ -562,6 +562,8 @@ TEST(ActiveController, TurnsWholeWhenItKeepsMovingWithoutGettingAnywhere) {
 struct Box {
   double x0, x1, y0, y1, h;
 };
+// A crate 0.33 m right of a path along +x, from 0.8 m on (see the tests below).
+constexpr Box kCrateBesidePath{0.8, 1.8, -1.0, -0.33, 0.5};
 cv::Mat Render(const Eigen::Vector3d& pose, const std::vector<Box>& boxes) {
   const PinholeCamera cam = Camera();
   const double pitch = 17.0 * M_PI / 180.0, c = std::cos(pose.z()), s = std::sin(pose.z());
@@ -597,44 +599,62 @@ cv::Mat Render(const Eigen::Vector3d& pose, const std::vector<Box>& boxes) {
   return m;
 }
 
-// A crate on the right, its near face 0.33 m from the path: driving past it, the camera sees
-// that face and the floor before it, never the floor behind the face (the crate's own footprint
-// and beyond), which is beside the body once the crate is reached. A hard turn to the right
-// there would sweep the body over floor never seen free; without the crate the same floor was
-// seen while it lay ahead.
-// Looking 2 s ahead (memory_horizon_s) an arc at 0.3 m/s reaches the crate from the path.
-// (Generated 4 by day: the far side of a box, beside the body, was hit.)
-TEST(ActiveController, FloorNeverSeenFreeBesideTheBodyIsNoPlaceToTurnOnto) {
-  const Box crate{0.8, 1.8, -1.0, -0.33, 0.5};
+// The tests past kCrateBesidePath: no scripted manoeuvres, a 2-s look ahead (an arc at 0.3 m/s
+// then reaches the crate from the path), and the obstacle memory off (the crate's near face is
+// an edge it would hold): the free-floor memory alone.
+ActiveControllerOptions PastTheCrateOptions() {
   ActiveControllerOptions o;
   o.loop_max_s = 0.0;
   o.reorient_max_s = 0.0;
   o.wall_after_max_s = 0.0;
   o.memory_horizon_s = 2.0;
-  o.use_memory = false;  // the crate's near face is an edge it would hold: the floor memory alone
-  // The far floor on the right of the view: the goal there, the PID's arc hard right.
+  o.use_memory = false;
+  return o;
+}
+
+// The far floor on the right of the view: the goal there, the PID's arc hard right.
+cv::Mat HardRightView() {
   cv::Mat right = Floor(30);
   right(cv::Rect(110, 5, 30, 25)).setTo(255);
+  return right;
+}
+
+// Drives the controller (well tracked) from the origin along +x to x = 1.3 m among `boxes`,
+// rendering its view by ray casting, with every step forward and none refused for unseen floor.
+void DrivePast(const std::vector<Box>& boxes, ActiveController* controller) {
+  Eigen::Vector3d pose(0.0, 0.0, 0.0);
+  while (pose.x() < 1.3) {
+    const ControlCommand cmd = controller->Step(Render(pose, boxes), TrackingHealth{500}, kDt);
+    ASSERT_GT(cmd.v, 0.0);
+    EXPECT_FALSE(cmd.unseen_floor_stop);
+    const double mid = pose.z() + 0.5 * cmd.omega * kDt;
+    pose += Eigen::Vector3d(cmd.v * kDt * std::cos(mid), cmd.v * kDt * std::sin(mid), cmd.omega * kDt);
+  }
+  ASSERT_LT(std::abs(pose.y()), 0.2);  // about straight on (it keeps a little off a crate)
+  ASSERT_LT(std::abs(pose.z()), 0.2);
+}
+
+// A crate on the right, its near face 0.33 m from the path: driving past it, the camera sees
+// that face and the floor before it, never the floor behind the face (the crate's own footprint
+// and beyond), which is beside the body once the crate is reached. A hard turn to the right
+// there would sweep the body over floor never seen free; without the crate the same floor was
+// seen while it lay ahead.
+// (Generated 4 by day: the far side of a box, beside the body, was hit.)
+TEST(ActiveController, FloorNeverSeenFreeBesideTheBodyIsNoPlaceToTurnOnto) {
+  const ActiveControllerOptions o = PastTheCrateOptions();
+  const cv::Mat right = HardRightView();
   for (const bool with_crate : {false, true}) {
     SCOPED_TRACE(with_crate ? "crate" : "open floor");
     ActiveController controller(Camera(), o);
-    Eigen::Vector3d pose(0.0, 0.0, 0.0);
-    std::vector<Box> boxes;
-    if (with_crate) boxes.push_back(crate);
-    while (pose.x() < 1.3) {
-      const ControlCommand cmd = controller.Step(Render(pose, boxes), TrackingHealth{500}, kDt);
-      ASSERT_GT(cmd.v, 0.0);
-      EXPECT_FALSE(cmd.unseen_floor_stop);
-      const double mid = pose.z() + 0.5 * cmd.omega * kDt;
-      pose += Eigen::Vector3d(cmd.v * kDt * std::cos(mid), cmd.v * kDt * std::sin(mid), cmd.omega * kDt);
-    }
-    ASSERT_LT(std::abs(pose.y()), 0.2);  // about straight on (it keeps a little off the crate)
-    ASSERT_LT(std::abs(pose.z()), 0.2);
+    ASSERT_NO_FATAL_FAILURE(
+        DrivePast(with_crate ? std::vector<Box>{kCrateBesidePath} : std::vector<Box>{}, &controller));
     EXPECT_FALSE(controller.UnseenFloorOnArc(0.3, 0.0));
     EXPECT_FALSE(controller.UnseenFloorOnArc(0.3, 1.0));
     const std::optional<Eigen::Vector2d> unseen = controller.UnseenFloorOnArc(0.3, -1.0);
     EXPECT_EQ(unseen.has_value(), with_crate);
-    if (unseen) EXPECT_LT(unseen->y(), -0.3);  // on the crate's side
+    if (unseen) {
+      EXPECT_LT(unseen->y(), -0.3);  // on the crate's side
+    }
     const ControlCommand turn = controller.Step(right, TrackingHealth{500}, kDt);
     EXPECT_LT(turn.omega, -0.5);
     EXPECT_EQ(turn.unseen_floor_stop, with_crate);
@@ -646,6 +666,27 @@ TEST(ActiveController, FloorNeverSeenFreeBesideTheBodyIsNoPlaceToTurnOnto) {
       EXPECT_GT(turn.v, 0.1);
     }
   }
+}
+
+// The same crate beside the body, with tracking weak: the refused hard right turn backs off
+// slowly along its arc over the floor driven over instead of spinning on the spot (issue 7: arcs,
+// not spins, while tracking is weak).
+TEST(ActiveController, WeakTrackingBacksOffInsteadOfSpinningBesideUnseenFloor) {
+  ActiveControllerOptions o = PastTheCrateOptions();
+  o.weak_omega_max = o.omega_max;  // the same hard arc as with good tracking
+  o.weak_speed_scale = 1.0;
+  const cv::Mat right = HardRightView();
+  const TrackingHealth weak{o.weak_features / 2};
+  ActiveController controller(Camera(), o);
+  ASSERT_NO_FATAL_FAILURE(DrivePast({kCrateBesidePath}, &controller));
+  EXPECT_FALSE(controller.UnseenFloorOnArc(-o.arc_speed, -1.0));  // the rear half's way back
+  const ControlCommand turn = controller.Step(right, weak, kDt);
+  ASSERT_TRUE(turn.weak_tracking);
+  EXPECT_TRUE(turn.unseen_floor_stop);
+  EXPECT_TRUE(turn.backed_off);
+  EXPECT_LT(turn.v, 0.0);
+  EXPECT_GE(turn.v, -o.arc_speed);
+  EXPECT_LT(turn.omega, 0.0);
 }
 
 }  // namespace
