@@ -310,19 +310,12 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
     // zone between the body and that row's floor point (a crate approached from the side and then
     // faced from 0.33 m, when the bottom row sees the floor at 0.43 m, was remembered 10 cm too
     // far and then hit while driving past its corner). Remember the whole stretch of the bearing.
-    // So for a foot in the lowest rows, which the segmenter may have put too high. Floor seen free
-    // earlier, though, holds no foot (the world stands still): the stretch skips it. Without that,
-    // a stretch on each side (the CNN by night spreads an obstacle down into the bottom rows) ringed
-    // the body at its clearance and refused every arc for minutes (the default world by night).
+    // So for a foot in the lowest rows, which the segmenter may have put too high.
     if (v >= lowest_certain) {
       const double clearance = o_.robot_radius_m + o_.memory_margin_m;
       const double range = p.norm();
-      auto guess = [&](double d) {
-        const Eigen::Vector2d q = p * (d / range);
-        if (!o_.use_free_floor || !floor_.IsFree(odometry_, q)) feet.push_back(q);
-      };
-      for (double d = range - 0.05; d > clearance; d -= 0.05) guess(d);
-      if (range > clearance) guess(clearance);
+      for (double d = range - 0.05; d > clearance; d -= 0.05) feet.push_back(p * (d / range));
+      if (range > clearance) feet.push_back(p * (clearance / range));
     }
   }
   return feet;

@@ -151,32 +151,9 @@ TEST(ActiveController, WhatTheCameraSeesFreeIsForgotten) {
   below(cv::Rect(60, 30, 40, kH - 30)).setTo(0);
   EXPECT_TRUE(std::isfinite(c.Step(seen, {}, kDt).memory_nearest));
   EXPECT_TRUE(std::isinf(c.Step(Floor(30), {}, kDt).memory_nearest));
-  ActiveController d(Camera(), o);
-  d.Step(below, {}, kDt);
-  const ControlCommand after = d.Step(Floor(30), {}, kDt);
+  c.Step(below, {}, kDt);
+  const ControlCommand after = c.Step(Floor(30), {}, kDt);
   EXPECT_NEAR(after.memory_nearest, o.robot_radius_m + o.memory_margin_m, 0.02);
-}
-
-// A foot in the bottom row is remembered down to the body only where the floor was not seen free:
-// an obstacle the segmenter spreads into the bottom rows over floor it saw free a moment ago (the
-// CNN by night) is kept where it was seen, not guessed under the body. Without the free-floor
-// memory the guess stays.
-TEST(ActiveController, FloorSeenFreeHoldsNoGuessedFoot) {
-  cv::Mat below = Floor(30);
-  below(cv::Rect(60, 30, 40, kH - 30)).setTo(0);
-  for (const bool use_free_floor : {true, false}) {
-    SCOPED_TRACE(use_free_floor ? "free floor" : "no free floor");
-    ActiveControllerOptions o;
-    o.use_free_floor = use_free_floor;
-    ActiveController c(Camera(), o);
-    c.Step(Floor(30), {}, kDt);
-    const double nearest = c.Step(below, {}, kDt).memory_nearest;
-    if (use_free_floor) {
-      EXPECT_GT(nearest, 0.40);
-    } else {
-      EXPECT_NEAR(nearest, o.robot_radius_m + o.memory_margin_m, 0.01);
-    }
-  }
 }
 
 // Refused by the memory, the robot turns on the spot to one side and keeps to it, even when the
