@@ -48,6 +48,8 @@ bool ActiveControllerOptions::Check(std::string* why) const {
   if (!(min_free_ahead_m >= 0 && slow_free_ahead_m >= min_free_ahead_m))
     return fail("slow_free_ahead_m must be >= min_free_ahead_m >= 0");
   if (!(uncertain_foot_rows >= 0 && uncertain_foot_rows < 1)) return fail("uncertain_foot_rows must be in [0, 1)");
+  if (!(trap_radius_m >= 0)) return fail("trap_radius_m must be >= 0");
+  if (!(trap_release_m >= 0)) return fail("trap_release_m must be >= 0");
   if (!(planner.line_interval_deg > 0) || planner.lines_each_side < 0)
     return fail("planner lines must be positive (line_interval_deg > 0, lines_each_side >= 0)");
   if (!(confined_window_s >= 0)) return fail("confined_window_s must be >= 0 (0 disables)");
@@ -115,6 +117,8 @@ void ReadActiveControllerOptions(YamlFields& f, ActiveControllerOptions* o) {
   f.Get("slow_free_ahead_m", &o->slow_free_ahead_m);
   f.Get("fill_holes_px", &o->fill_holes_px);
   f.Get("uncertain_foot_rows", &o->uncertain_foot_rows);
+  f.Get("trap_radius_m", &o->trap_radius_m);
+  f.Get("trap_release_m", &o->trap_release_m);
   f.Get("use_free_floor", &o->use_free_floor);
   f.Get("blocked_turn_rate", &o->blocked_turn_rate);
   f.Get("recovery_rate", &o->recovery_rate);
@@ -310,12 +314,18 @@ std::vector<Eigen::Vector2d> ActiveController::ObstacleFeet(const cv::Mat& obsta
     // zone between the body and that row's floor point (a crate approached from the side and then
     // faced from 0.33 m, when the bottom row sees the floor at 0.43 m, was remembered 10 cm too
     // far and then hit while driving past its corner). Remember the whole stretch of the bearing.
-    // So for a foot in the lowest rows, which the segmenter may have put too high.
+    // So for a foot in the lowest rows, which the segmenter may have put too high; held on one
+    // spot (trap_radius_m), not over floor seen free.
     if (v >= lowest_certain) {
       const double clearance = o_.robot_radius_m + o_.memory_margin_m;
       const double range = p.norm();
-      for (double d = range - 0.05; d > clearance; d -= 0.05) feet.push_back(p * (d / range));
-      if (range > clearance) feet.push_back(p * (clearance / range));
+      const bool skip_seen = trapped_left_m_ > 0.0;
+      auto guess = [&](double d) {
+        const Eigen::Vector2d q = p * (d / range);
+        if (!skip_seen || !floor_.IsFree(odometry_, q)) feet.push_back(q);
+      };
+      for (double d = range - 0.05; d > clearance; d -= 0.05) guess(d);
+      if (range > clearance) guess(clearance);
     }
   }
   return feet;
@@ -368,6 +378,18 @@ void ActiveController::StartTurn(TurnKind kind) {
   if (kind == TurnKind::kEscape) recovery_left_ = 2.0 * M_PI;
   turn_kind_ = kind;
   escape_left_m_ = 0.0;
+}
+
+void ActiveController::NoteTurnOutOfASpot(ControlCommand* c) {
+  const Eigen::Vector2d at = odometry_.position();
+  if (o_.use_memory && o_.use_free_floor && o_.trap_release_m > 0.0 && last_spot_turn_at_ &&
+      (at - *last_spot_turn_at_).norm() < o_.trap_radius_m) {
+    trapped_left_m_ = o_.trap_release_m;
+    ++traps_;
+    c->trap_started = true;
+    memory_.ForgetIf([&](const Eigen::Vector2d& p) { return floor_.IsFree(odometry_, p); });
+  }
+  last_spot_turn_at_ = at;
 }
 
 void ActiveController::EndWallSpell(ControlCommand* c, const char* reason) {
@@ -520,12 +542,14 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     StartTurn(TurnKind::kWhole);
     ++stuck_turns_;
     c.stuck_turn_started = true;
+    NoteTurnOutOfASpot(&c);
   }
   // Confined (see the options): driving in a limit cycle in one spot; an escape turn breaks it.
   if (confined && recovery_left_ <= 0.0) {
     StartTurn(TurnKind::kEscape);
     ++confined_turns_;
     c.confined_turn_started = true;
+    NoteTurnOutOfASpot(&c);
   }
   if (wall_left_s_ > 0.0 && (c.recovery_started || c.stuck_turn_started || c.confined_turn_started)) {
     EndWallSpell(&c, "turn");
@@ -725,6 +749,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   if (c.mode == ControlCommand::Mode::kGoal && v > 0.0) goal_time_ += dt, loop_time_ += dt, wall_time_ += dt;
   if (c.mode == ControlCommand::Mode::kWall && v > 0.0) loop_time_ += dt;
   if (escape_left_m_ > 0.0) escape_left_m_ = std::max(0.0, escape_left_m_ - std::abs(v) * dt);
+  if (trapped_left_m_ > 0.0) trapped_left_m_ = std::max(0.0, trapped_left_m_ - std::abs(v) * dt);
   c.memory_nearest = memory_.NearestDistance();
   c.v = v;
   c.omega = omega;

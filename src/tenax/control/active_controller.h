@@ -72,6 +72,15 @@ struct ActiveControllerOptions {
   // of 0.30 m, and the robot drove past its corner into it (docs/BENCHMARKS.md, session 31).
   // 0: the bottom row only.
   double uncertain_foot_rows = 0.1;
+  // A stuck or confined turn (see stuck_window_s, confined_window_s) that begins within
+  // trap_radius_m (dead reckoning) of where the last one began means the robot is held on one spot, which the stretches
+  // below bottom-row feet can do: two of them at the body's clearance on opposite sides refuse every arc (the CNN by
+  // night spreads an obstacle into the bottom rows; the default world, docs/CONTROL.md). Then, until it has driven
+  // trap_release_m, the stretches skip floor the free-floor memory saw free, and those held there are dropped. Only
+  // with use_free_floor; trap_release_m 0 turns it off. Not always: 5-cm squares seen free can hold an obstacle's
+  // corner (a doorway's jamb was hit so).
+  double trap_radius_m = 0.3;
+  double trap_release_m = 1.0;
   // Obstacle edges seen in past frames are remembered in the base frame (moved by the commanded
   // motion) until the robot has driven `memory.max_travel_m` or turned `memory.max_turn_rad`; a
   // forward arc that would bring the body within its radius + memory_margin_m of one during
@@ -238,6 +247,7 @@ struct ControlCommand {
   bool memory_stop = false;       // forward motion refused because of a remembered obstacle
   bool unseen_floor_stop = false;  // motion refused because of floor never seen free
   bool backed_off = false;         // weak tracking: a refused forward arc became a slow reverse arc
+  bool trap_started = false;       // a stuck or confined turn began where the last one did (trap_radius_m)
   double memory_nearest = 0.0;    // distance of the nearest remembered obstacle point, m
   GoalPlan plan;
   const char* ModeName() const;
@@ -262,6 +272,7 @@ class ActiveController {
   int wall_loops() const { return wall_loops_; }            // look-around loops begun during them
   int wall_spells_no_wall() const { return wall_spells_no_wall_; }  // of them, ended finding no wall
   int unseen_floor_stops() const { return unseen_floor_stops_; }    // spells of unseen_floor_stop
+  int traps() const { return traps_; }  // stuck or confined turns begun where the last began (trap_radius_m)
   bool in_recovery() const { return recovery_left_ > 0.0; }
 
   // The free corridor straight ahead in a mask: the floor distance (from the base centre) of the
@@ -302,6 +313,9 @@ class ActiveController {
   // Starts a rotation by a seeded random angle (recovery_min_deg..max, random side).
   void StartTurn(TurnKind kind);
   // Ends the wall-following spell under way, recording why in c.
+  // At a stuck or confined turn's start: begins the trap rule if the last one began nearby (see
+  // trap_radius_m).
+  void NoteTurnOutOfASpot(ControlCommand* c);
   void EndWallSpell(ControlCommand* c, const char* reason);
   // One step of the spell under way: with a wall in range, *v and *omega follow it (or turn away
   // at an inside corner) and c's mode says which, true; without one, false and nothing set (the
@@ -353,6 +367,9 @@ class ActiveController {
   double reorient_after_ = -1.0; // the current random interval (< 0: not drawn yet)
   TurnKind turn_kind_ = TurnKind::kRecovery;  // of the turn under way
   double escape_left_m_ = 0.0;                // metres still to hold the escape's heading
+  std::optional<Eigen::Vector2d> last_spot_turn_at_;  // where the last stuck or confined turn began
+  double trapped_left_m_ = 0.0;                       // metres to drive before the trap rule ends (trap_release_m)
+  int traps_ = 0;
   int stuck_turns_ = 0;
   int confined_turns_ = 0;
   double loop_left_ = 0.0;  // radians of the look-around loop still to drive

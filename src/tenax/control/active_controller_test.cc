@@ -109,6 +109,46 @@ TEST(ActiveController, AnObstacleWhoseFootIsInTheLowestRowsIsRememberedDownToThe
   EXPECT_GT(ActiveController(Camera(), o).Step(far_foot, {}, kDt).memory_nearest, 0.6);
 }
 
+// Held on one spot by guessed stretches: an obstacle down into the bottom rows at both sides of
+// every view (as the CNN by night spreads dark lower parts down) is remembered down to the body, and a
+// goal flipping sides makes the robot turn left and right in turn without getting anywhere. The
+// second stuck or confined turn on that spot starts the trap rule: the stretches over floor seen
+// free (the start's disc) are dropped, and the robot drives off. Without the rule it stays.
+TEST(ActiveController, AStretchTrapOnOneSpotIsLeftByDroppingGuessesOverSeenFloor) {
+  cv::Mat left = Floor(50), right = Floor(50);
+  left(cv::Rect(0, 20, 50, 30)).setTo(255);
+  right(cv::Rect(110, 20, 50, 30)).setTo(255);
+  for (cv::Mat* m : {&left, &right}) {
+    (*m)(cv::Rect(0, 20, 12, kH - 20)).setTo(0);
+    (*m)(cv::Rect(kW - 12, 20, 12, kH - 20)).setTo(0);
+  }
+  for (const double release : {1.0, 0.0}) {
+    SCOPED_TRACE(release > 0 ? "trap rule" : "no trap rule");
+    ActiveControllerOptions o;
+    o.loop_max_s = 0.0;
+    o.reorient_max_s = 0.0;
+    o.wall_after_max_s = 0.0;
+    o.trap_release_m = release;
+    ActiveController c(Camera(), o);
+    double driven = 0.0;
+    int trap_step = -1;
+    for (int i = 0; i < 60 * 30; ++i) {
+      const ControlCommand cmd = c.Step((i / 10) % 2 ? left : right, TrackingHealth{500}, kDt);
+      if (cmd.trap_started && trap_step < 0) trap_step = i;
+      driven += std::abs(cmd.v) * kDt;
+    }
+    if (release > 0.0) {
+      EXPECT_GE(c.traps(), 1);
+      EXPECT_GE(c.stuck_turns() + c.confined_turns(), 2);
+      EXPECT_GT(trap_step, 0);
+      EXPECT_GT(driven, 0.5);  // away, until the views' side obstacles trap it again
+    } else {
+      EXPECT_EQ(c.traps(), 0);
+      EXPECT_LT(driven, 0.05);
+    }
+  }
+}
+
 // Reads controller options from YAML text (file name cfg.yaml) into *o: the file's status.
 Status ReadOptions(const char* yaml, ActiveControllerOptions* o) {
   YamlFields fields(YAML::Load(yaml), "cfg.yaml");

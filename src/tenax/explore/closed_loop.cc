@@ -43,6 +43,7 @@ void AddControllerCounts(const ActiveController& controller, nlohmann::json* m) 
   (*m)["wall_follow_spells_no_wall"] = controller.wall_spells_no_wall();
   (*m)["look_around_loops_at_wall"] = controller.wall_loops();
   (*m)["unseen_floor_stops"] = controller.unseen_floor_stops();
+  (*m)["stretch_traps"] = controller.traps();
 }
 
 void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, const Eigen::Vector3d& p) {
@@ -59,6 +60,11 @@ void WriteControllerEvents(EventLog& events, double t, const ControlCommand& c, 
   }
   if (c.confined_turn_started) {
     events.Write(t, "confined_turn_start", at({{"reason", "every position of the confined window within its radius"}}));
+  }
+  if (c.trap_started) {
+    events.Write(
+        t, "stretch_trap",
+        at({{"reason", "a turn out of a spot where the last began: guessed feet over floor seen free dropped"}}));
   }
   if (c.loop_started) {
     events.Write(t, "look_around_loop",
