@@ -73,12 +73,13 @@ struct ActiveControllerOptions {
   // 0: the bottom row only.
   double uncertain_foot_rows = 0.1;
   // A stuck or confined turn (see stuck_window_s, confined_window_s) that begins within
-  // trap_radius_m (dead reckoning) of where the last one began means the robot is held on one spot, which the stretches
-  // below bottom-row feet can do: two of them at the body's clearance on opposite sides refuse every arc (the CNN by
-  // night spreads an obstacle into the bottom rows; the default world, docs/CONTROL.md). Then, until it has driven
-  // trap_release_m, the stretches skip floor the free-floor memory saw free, and those held there are dropped. Only
-  // with use_free_floor; trap_release_m 0 turns it off. Not always: 5-cm squares seen free can hold an obstacle's
-  // corner (a doorway's jamb was hit so).
+  // trap_radius_m (dead reckoning) of where the last one began means the robot is held on one
+  // spot, which the stretches below bottom-row feet can do: two of them at the body's clearance on
+  // opposite sides refuse every arc (the CNN by night spreads an obstacle into the bottom rows;
+  // the default world, docs/CONTROL.md). Then, until it has driven trap_release_m, the stretches
+  // skip floor the free-floor memory saw free, and the memory drops what it holds there. Only
+  // with use_memory and use_free_floor; trap_release_m 0 turns it off. Not always: a 5-cm square
+  // seen free can hold an obstacle's corner (a doorway's jamb was hit so).
   double trap_radius_m = 0.3;
   double trap_release_m = 1.0;
   // Obstacle edges seen in past frames are remembered in the base frame (moved by the commanded
@@ -312,10 +313,10 @@ class ActiveController {
   enum class TurnKind { kRecovery, kWhole, kEscape };
   // Starts a rotation by a seeded random angle (recovery_min_deg..max, random side).
   void StartTurn(TurnKind kind);
-  // Ends the wall-following spell under way, recording why in c.
   // At a stuck or confined turn's start: begins the trap rule if the last one began nearby (see
   // trap_radius_m).
   void NoteTurnOutOfASpot(ControlCommand* c);
+  // Ends the wall-following spell under way, recording why in c.
   void EndWallSpell(ControlCommand* c, const char* reason);
   // One step of the spell under way: with a wall in range, *v and *omega follow it (or turn away
   // at an inside corner) and c's mode says which, true; without one, false and nothing set (the

@@ -110,8 +110,8 @@ TEST(ActiveController, AnObstacleWhoseFootIsInTheLowestRowsIsRememberedDownToThe
 }
 
 // Held on one spot by guessed stretches: an obstacle down into the bottom rows at both sides of
-// every view (as the CNN by night spreads dark lower parts down) is remembered down to the body, and a
-// goal flipping sides makes the robot turn left and right in turn without getting anywhere. The
+// every view (as the CNN by night spreads dark lower parts down) is remembered down to the body,
+// and a goal flipping sides makes the robot turn left and right in turn without getting anywhere. The
 // second stuck or confined turn on that spot starts the trap rule: the stretches over floor seen
 // free (the start's disc) are dropped, and the robot drives off. Without the rule it stays.
 TEST(ActiveController, AStretchTrapOnOneSpotIsLeftByDroppingGuessesOverSeenFloor) {
