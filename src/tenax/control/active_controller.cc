@@ -688,7 +688,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
     // The direction is chosen once, towards the goal, and kept until the way is free: a goal on the
     // edge of an obstacle would otherwise flip sides from frame to frame and the robot dither.
     omega = TurnOnTheSpot(&blocked_sign_, toward, omega, omega_cap);
-    if (c.weak_tracking) v = -0.5 * o_.arc_speed;  // back off along an arc rather than spin in place
+    if (c.weak_tracking) v = BackOffSpeed();  // back off along an arc rather than spin in place
   } else {
     blocked_sign_ = 0.0;
   }
@@ -737,7 +737,7 @@ ControlCommand ActiveController::Step(const cv::Mat& mask_in, const TrackingHeal
   // spinning on the spot, where the body's way back is free of remembered obstacles and on floor
   // seen free (as a blocked corridor does above): a pure rotation gives the tracker no parallax.
   if (c.weak_tracking && forward && v == 0.0) {
-    const double back = -0.5 * o_.arc_speed;
+    const double back = BackOffSpeed();
     if ((!o_.use_memory || ArcIsFree(back, omega)) && !(o_.use_free_floor && UnseenFloorOnArc(back, omega))) {
       v = back;
       c.backed_off = true;

@@ -307,6 +307,9 @@ class ActiveController {
   // Whether the obstacle memory lets the body (radius + memory_margin_m) follow the arc for
   // memory_horizon_s.
   bool ArcIsFree(double v, double omega) const;
+  // The reverse speed of a back-off with weak tracking (a blocked corridor, a refused arc): half
+  // of arc_speed, backwards.
+  double BackOffSpeed() const { return -0.5 * o_.arc_speed; }
   // The share of v_max the free corridor allows: 1 beyond slow_free_ahead_m, down to 0.25.
   double CorridorSpeedFactor(double free_ahead) const;
   // What a turn is for: how it may end early (see Step).

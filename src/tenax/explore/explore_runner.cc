@@ -45,7 +45,6 @@ std::string Fixed(const nlohmann::json& m, const char* key, const char* format =
   return cv::format(format, m[key].get<double>());
 }
 
-// "0.46 (189) / 0.06 (36) / 0.01 (75)": success rate (queries) in complete, low and unscored cells.
 // What made a turn on the spot (see weak_tracking_spin_frames): the free-floor check, the obstacle
 // memory, a scripted turn (recovery, re-orientation, stuck or confined), a blocked corridor.
 const char* WeakSpinCause(const ControlCommand& c) {
@@ -56,6 +55,7 @@ const char* WeakSpinCause(const ControlCommand& c) {
   return "other";
 }
 
+// "0.46 (189) / 0.06 (36) / 0.01 (75)": success rate (queries) in complete, low and unscored cells.
 std::string ByCell(const nlohmann::json& m) {
   if (!m.contains("reloc_by_cell")) return "n/a";
   std::string text;
