@@ -19,6 +19,8 @@ Result<ClosedLoopParts> MakeClosedLoopParts(const std::filesystem::path& world, 
   p.sim_options.camera.render_depth = true;
   auto simulator = Simulator::Create(world, p.sim_options);
   if (!simulator) return simulator.error();
+  if (Status st = p.faults.CheckKidnapDestinations((*simulator)->world(), sim.robot.body_radius_m); !st)
+    return st.error();
   p.sim = std::move(*simulator);
   return p;
 }

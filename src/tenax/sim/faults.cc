@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
 #include "tenax/common/yaml_fields.h"
+#include "tenax/sim/free_space.h"
+#include "tenax/sim/simulator.h"
 
 namespace tenax {
 
@@ -40,6 +43,8 @@ Result<FaultSchedule> FaultSchedule::Load(const std::filesystem::path& file) {
   for (size_t i = 0; i < list.size(); ++i) {
     YamlFields f(list[i], file.string(), "faults[" + std::to_string(i) + "]");
     Fault fault;
+    fault.origin = file.string() + (list[i].Mark().line >= 0 ? ":" + std::to_string(list[i].Mark().line + 1) : "") +
+                   ": faults[" + std::to_string(i) + "]";
     std::string type;
     double at = -1;
     f.Get("type", &type);
@@ -87,6 +92,21 @@ Result<FaultSchedule> FaultSchedule::Load(const std::filesystem::path& file) {
     faults.push_back(fault);
   }
   return FaultSchedule(std::move(faults));
+}
+
+Status FaultSchedule::CheckKidnapDestinations(const WorldInfo& world, double body_radius_m) const {
+  for (const Fault& f : faults_) {
+    if (f.type != Fault::Type::kKidnap || f.to_spawn) continue;
+    const std::string why = WhyNotFree(world, f.x, f.y, body_radius_m);
+    if (why.empty()) continue;
+    char what[128];
+    std::snprintf(what, sizeof what,
+                  "kidnap destination (%.2f, %.2f) is not free for the robot's body (radius %.2f m) in ", f.x, f.y,
+                  body_radius_m);
+    return Error{(f.origin.empty() ? std::string("a fault") : f.origin) + ": " + what + world.file.string() + ": " +
+                 why};
+  }
+  return {};
 }
 
 bool FaultSchedule::Dropped(double t) const {

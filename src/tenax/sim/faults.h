@@ -24,6 +24,8 @@
 
 namespace tenax {
 
+struct WorldInfo;
+
 struct Fault {
   enum class Type { kBlackout, kBlur, kExposure, kDrop, kKidnap, kSpin, kTextureless } type = Type::kBlackout;
   double at = 0.0;        // start, simulated seconds
@@ -34,6 +36,7 @@ struct Fault {
   bool to_spawn = false;         // kidnap to the world's spawn pose instead (any world)
   double rate = 3.0;             // spin: rad/s (sign = direction)
   double residual = 0.03;        // textureless: contrast left at the end
+  std::string origin;            // where it was read ("faults.yaml:6: faults[4]"), for errors
   std::string Name() const;
 };
 
@@ -46,6 +49,11 @@ class FaultSchedule {
   static Result<FaultSchedule> Load(const std::filesystem::path& file);
 
   const std::vector<Fault>& faults() const { return faults_; }
+  // An error naming the fault's file and line when a kidnap's destination (x, y) is not free for a
+  // body of `body_radius_m` in `world` (inside or against an obstacle, off the floor): a robot
+  // set down in a wall would be thrown out by the physics, not kidnapped. Kidnaps `to: spawn`
+  // pass.
+  Status CheckKidnapDestinations(const WorldInfo& world, double body_radius_m) const;
   // True when a drop fault covers time t.
   bool Dropped(double t) const;
   // Applies every image fault active at t to `bgr` (in place); returns how many applied.

@@ -4,6 +4,8 @@
 
 #include <fstream>
 
+#include "tenax/sim/simulator.h"
+
 namespace tenax {
 namespace {
 
@@ -33,6 +35,39 @@ TEST(FaultSchedule, ReadsTheDocumentedExample) {
   EXPECT_EQ(dim.at<cv::Vec3b>(5, 5)[0], 30);
   cv::Mat untouched(10, 10, CV_8UC3, cv::Scalar(100, 100, 100));
   EXPECT_EQ(s->ApplyToImage(10.0, &untouched), 0);
+}
+
+TEST(FaultSchedule, AKidnapIntoAnObstacleOrOffTheFloorIsAnErrorNamingTheLine) {
+  WorldInfo room;
+  room.file = "room.xml";
+  Footprint floor;
+  floor.half_x = 3;
+  floor.half_y = 3;
+  room.floors.push_back(floor);
+  Footprint crate;
+  crate.name = "crate";
+  crate.x = 1.0;
+  crate.y = -1.0;
+  crate.half_x = crate.half_y = 0.3;
+  room.obstacles.push_back(crate);
+  const auto p = Write("tenax_faults_kidnap.yaml",
+                       "faults:\n  - {type: kidnap, at: 10, to: spawn}\n  - {type: kidnap, at: 20, x: -1.0, y: 1.0}\n"
+                       "  - {type: kidnap, at: 30, x: 1.0, y: -1.0}\n  - {type: kidnap, at: 40, x: 2.9, y: 0}\n");
+  auto s = FaultSchedule::Load(p);
+  ASSERT_TRUE(s) << s.error().message;
+  const Status in_crate = s->CheckKidnapDestinations(room, 0.18);
+  ASSERT_FALSE(in_crate);
+  EXPECT_NE(in_crate.error().message.find("tenax_faults_kidnap.yaml:4: faults[2]"), std::string::npos)
+      << in_crate.error().message;
+  EXPECT_NE(in_crate.error().message.find("(1.00, -1.00)"), std::string::npos) << in_crate.error().message;
+  EXPECT_NE(in_crate.error().message.find("inside obstacle 'crate'"), std::string::npos) << in_crate.error().message;
+  room.obstacles.clear();
+  const Status at_the_edge = s->CheckKidnapDestinations(room, 0.18);
+  ASSERT_FALSE(at_the_edge);
+  EXPECT_NE(at_the_edge.error().message.find(":5: faults[3]"), std::string::npos) << at_the_edge.error().message;
+  EXPECT_NE(at_the_edge.error().message.find("off the floor"), std::string::npos) << at_the_edge.error().message;
+  room.floors[0].half_x = 4;
+  EXPECT_TRUE(s->CheckKidnapDestinations(room, 0.18));  // the spawn and the free destinations pass
 }
 
 TEST(FaultSchedule, SpinTakesTheWheelsAndTexturelessFadesTheContrast) {

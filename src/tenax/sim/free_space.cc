@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace tenax {
@@ -42,6 +43,21 @@ bool IsFree(const WorldInfo& world, double x, double y, double radius) {
     if (!OnFloor(world, x + radius * std::cos(a), y + radius * std::sin(a))) return false;
   }
   return DistanceToObstacles(world, x, y) > radius;
+}
+
+std::string WhyNotFree(const WorldInfo& world, double x, double y, double radius) {
+  if (IsFree(world, x, y, radius)) return "";
+  for (const auto& o : world.obstacles) {
+    const double d = DistanceTo(o, x, y);
+    if (d == 0.0) return "inside obstacle '" + o.name + "'";
+    if (d < 0.005) return "on the edge of obstacle '" + o.name + "'";
+    if (d <= radius) {
+      char within[96];
+      std::snprintf(within, sizeof within, "%.2f m from obstacle '", d);
+      return within + o.name + "'";
+    }
+  }
+  return "off the floor";
 }
 
 std::optional<Pose2> SampleFreePose(const WorldInfo& world, double radius, std::mt19937_64& rng, int attempts) {

@@ -36,6 +36,15 @@ TEST(FreeSpace, DistancesAndFreeDiscs) {
   EXPECT_FALSE(OnFloor(w, 2.5, 0.0));
 }
 
+TEST(FreeSpace, WhyADiscIsNotFreeNamesTheObstacleOrTheFloor) {
+  WorldInfo w = Room();
+  w.obstacles[0].name = "pillar";
+  EXPECT_EQ(WhyNotFree(w, 0.0, 0.0, 0.2), "");
+  EXPECT_EQ(WhyNotFree(w, 1.0, 0.1, 0.2), "inside obstacle 'pillar'");
+  EXPECT_EQ(WhyNotFree(w, 1.0, 0.45, 0.2), "0.15 m from obstacle 'pillar'");
+  EXPECT_EQ(WhyNotFree(w, 1.9, -0.5, 0.2), "off the floor");
+}
+
 TEST(FreeSpace, SampledPosesAreFreeAndDeterministic) {
   const WorldInfo w = Room();
   std::mt19937_64 a(3), b(3);

@@ -61,6 +61,8 @@ Result<nlohmann::json> RecordDataset(const RecordOptions& o, const fs::path& out
   sim_options.camera.render_depth = o.write_depth;
   auto sim = Simulator::Create(o.world, sim_options);
   if (!sim) return sim.error();
+  if (Status st = faults.CheckKidnapDestinations((*sim)->world(), sim_options.robot.body_radius_m); !st)
+    return st.error();
   if (Status st = WriteFileAtomically(out / "options.yaml", SimOptionsToYaml(sim_options)); !st) return st.error();
   auto writer = TumDatasetWriter::Create(out, (*sim)->camera(), o.write_masks, o.write_depth);
   if (!writer) return writer.error();
