@@ -30,6 +30,7 @@ struct RenderArgs {
   int frames_per_world = 60;
   uint64_t seed = 1000;
   int width = 160, height = 120;
+  double builtin_textures = 0.0;  // WorldGeneratorOptions::builtin_texture_share
   std::string out;
 };
 
@@ -49,7 +50,10 @@ int RenderTrainingData(const RenderArgs& a) {
   for (int w = 0; w < a.worlds; ++w) {
     const uint64_t world_seed = a.seed + static_cast<uint64_t>(w);
     const fs::path world_file = out / "worlds" / ("world_" + std::to_string(world_seed) + ".xml");
-    if (Status s = WriteFileAtomically(world_file, GenerateWorldXml(world_seed)); !s) return Fail(s.error().message);
+    WorldGeneratorOptions look;
+    look.builtin_texture_share = a.builtin_textures;
+    if (Status s = WriteFileAtomically(world_file, GenerateWorldXml(world_seed, look)); !s)
+      return Fail(s.error().message);
     SimOptions o;
     o.camera.width = a.width;
     o.camera.height = a.height;
@@ -83,8 +87,14 @@ int RenderTrainingData(const RenderArgs& a) {
                     std::to_string(written) + " frames");
   }
   if (Status s = WriteFileAtomically(out / "index.txt", listing); !s) return Fail(s.error().message);
-  nlohmann::json m = {{"command", "segment render"}, {"frames", written}, {"worlds", a.worlds},
-                      {"first_world_seed", a.seed}, {"day_worlds", day}, {"width", a.width}, {"height", a.height}};
+  nlohmann::json m = {{"command", "segment render"},
+                      {"frames", written},
+                      {"worlds", a.worlds},
+                      {"first_world_seed", a.seed},
+                      {"day_worlds", day},
+                      {"builtin_textures", a.builtin_textures},
+                      {"width", a.width},
+                      {"height", a.height}};
   if (Status s = WriteJsonAtomically(out / "metrics.json", m); !s) return Fail(s.error().message);
   EventLog events;
   if (Status s = events.Open(out / "events.jsonl"); !s) return Fail(s.error().message);
@@ -104,6 +114,11 @@ void AddSegmentRenderCommand(CLI::App& segment, Action* action) {
   render->add_option("--seed", args->seed, "first world seed and the pose sampler's seed")->capture_default_str();
   render->add_option("--width", args->width, "image width")->capture_default_str();
   render->add_option("--height", args->height, "image height")->capture_default_str();
+  render
+      ->add_option("--builtin-textures", args->builtin_textures,
+                   "chance that a surface is a MuJoCo builtin texture or a plain colour instead of a procedural one")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   render->add_option("--out", args->out, "output folder (images/, masks/, index.txt, worlds/)")->required();
   render->callback([=] { *action = [=] { return RenderTrainingData(*args); }; });
 }

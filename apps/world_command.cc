@@ -21,7 +21,7 @@ void AddWorldCommand(CLI::App& app, Action* action) {
   gen->add_option("--out", *out, "the MJCF file to write")->required();
   gen->add_option("--config", *config,
                   "YAML of generator options (min_size_m, max_size_m, min_obstacles, max_obstacles, "
-                  "partition_probability, door_width_m); unknown keys are an error");
+                  "partition_probability, door_width_m, builtin_texture_share); unknown keys are an error");
   gen->callback([=] {
     *action = [=]() -> int {
       WorldGeneratorOptions options;

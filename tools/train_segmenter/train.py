@@ -8,7 +8,7 @@ Model contract (what tenax's `cnn` segmenter assumes):
   output "logits": 1 x 2 x H x W float32, class 0 = not ground, class 1 = ground
 
 Usage (the exact command that made models/ground_unet.onnx is in models/ground_unet.json):
-  build/tenax segment render --worlds 48 --frames-per-world 50 --seed 1000 --out out/segdata
+  build/tenax segment render --worlds 64 --frames-per-world 50 --seed 1000 --builtin-textures 0.5 --out out/segdata
   /usr/bin/python3 tools/train_segmenter/train.py --data out/segdata --out models/ground_unet.onnx \
       --steps 3000 --batch 12 --seed 7
 """
@@ -178,6 +178,10 @@ def main():
         "train_seconds": round(time.time() - t0, 1), "torch": torch.__version__,
         "training_ground_fraction": float(ground_fraction),
     }
+    render_metrics = os.path.join(args.data, "metrics.json")
+    if os.path.exists(render_metrics):
+        with open(render_metrics) as f:
+            meta["data"] = json.load(f)  # how `tenax segment render` made the frames
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
         json.dump(meta, f, indent=2)
     print(f"wrote {args.out} ({os.path.getsize(args.out) / 1e6:.2f} MB)")

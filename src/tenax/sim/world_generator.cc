@@ -1,5 +1,6 @@
 #include "tenax/sim/world_generator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -13,6 +14,42 @@ namespace {
 struct Disc {
   double x, y, r;
 };
+
+// A material of `name` that is a MuJoCo builtin texture (checker, gradient or flat, with edge,
+// cross or random marks or none) in random colours, or a plain colour: the asset lines.
+std::string BuiltinMaterial(const std::string& name, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> channel(0.05, 0.95), jitter(-0.15, 0.15), repeat(0.4, 4.0), dots(0.005, 0.05);
+  auto rgb = [](const double c[3]) {
+    std::ostringstream o;
+    o.precision(3);
+    o << std::fixed << std::clamp(c[0], 0.0, 1.0) << " " << std::clamp(c[1], 0.0, 1.0) << " "
+      << std::clamp(c[2], 0.0, 1.0);
+    return o.str();
+  };
+  const double a[3] = {channel(rng), channel(rng), channel(rng)};
+  // Half the time the second colour is near the first (parquet, painted plaster), else any colour.
+  const bool near = rng() % 2 == 0;
+  double b[3], mark[3] = {channel(rng), channel(rng), channel(rng)};
+  for (int k = 0; k < 3; ++k) b[k] = near ? a[k] + jitter(rng) : channel(rng);
+  std::ostringstream x;
+  x.precision(3);
+  x << std::fixed;
+  const char* builtins[] = {"checker", "gradient", "flat", "plain"};
+  const std::string builtin = builtins[rng() % 4];
+  if (builtin == "plain") {
+    x << "    <material name=\"" << name << "\" rgba=\"" << rgb(a) << " 1\"/>\n";
+    return x.str();
+  }
+  const char* marks[] = {"none", "edge", "cross", "random"};
+  const std::string m = marks[rng() % 4];
+  x << "    <texture name=\"look_" << name << "\" type=\"2d\" builtin=\"" << builtin << "\" rgb1=\"" << rgb(a)
+    << "\" rgb2=\"" << rgb(b) << "\" width=\"512\" height=\"512\" mark=\"" << m << "\" markrgb=\"" << rgb(mark) << "\"";
+  if (m == "random") x << " random=\"" << dots(rng) << "\"";
+  const double r = repeat(rng);
+  x << "/>\n    <material name=\"" << name << "\" texture=\"look_" << name << "\" texuniform=\"true\" texrepeat=\"" << r
+    << " " << r << "\"/>\n";
+  return x.str();
+}
 
 }  // namespace
 
@@ -30,6 +67,9 @@ void ReadWorldGeneratorOptions(YamlFields& f, WorldGeneratorOptions* o) {
     f.Fail("max_obstacles", "counts must satisfy 0 <= min_obstacles <= max_obstacles <= 100");
   }
   if (!(o->partition_probability >= 0 && o->partition_probability <= 1)) f.Fail("partition_probability", "must be in [0, 1]");
+  f.Get("builtin_texture_share", &o->builtin_texture_share);
+  if (!(o->builtin_texture_share >= 0 && o->builtin_texture_share <= 1))
+    f.Fail("builtin_texture_share", "must be in [0, 1]");
   if (!(o->door_width_m >= 0.6 && o->door_width_m <= 3.0)) f.Fail("door_width_m", "must be in [0.6, 3] m");
 }
 
@@ -67,13 +107,33 @@ std::string GenerateWorldXml(uint64_t seed, const WorldGeneratorOptions& o) {
     if (!dup) x << "    <texture name=\"" << obstacle_tex[i] << "\" type=\"2d\" builtin=\"flat\" width=\"512\" height=\"512\"/>\n";
   }
   std::uniform_real_distribution<double> rep(0.5, 1.0);
-  x << "    <material name=\"floor_mat\" texture=\"" << floor_tex << "\" texuniform=\"true\" texrepeat=\"" << rep(rng)
-    << " " << rep(rng) << "\"/>\n"
-    << "    <material name=\"wall_a\" texture=\"" << wall_tex_a << "\" texuniform=\"true\" texrepeat=\"0.8 0.8\"/>\n"
-    << "    <material name=\"wall_b\" texture=\"" << wall_tex_b << "\" texuniform=\"true\" texrepeat=\"0.8 0.8\"/>\n";
+  // The builtin looks come from their own generator: the room's layout and textures stay the seed's.
+  std::mt19937_64 look(seed ^ 0x6c6f6f6b5f736565ULL);
+  auto builtin = [&](const std::string& name) {
+    return o.builtin_texture_share > 0 &&
+                   std::uniform_real_distribution<double>(0.0, 1.0)(look) < o.builtin_texture_share
+               ? BuiltinMaterial(name, look)
+               : std::string();
+  };
+  std::ostringstream floor_mat;
+  floor_mat << std::fixed;
+  floor_mat.precision(4);
+  floor_mat << "    <material name=\"floor_mat\" texture=\"" << floor_tex << "\" texuniform=\"true\" texrepeat=\""
+            << rep(rng) << " " << rep(rng) << "\"/>\n";
+  const std::string floor_look = builtin("floor_mat");
+  x << (floor_look.empty() ? floor_mat.str() : floor_look);
+  for (const auto& [name, tex] : {std::pair{"wall_a", wall_tex_a}, std::pair{"wall_b", wall_tex_b}}) {
+    const std::string wall_look = builtin(name);
+    x << (wall_look.empty() ? "    <material name=\"" + std::string(name) + "\" texture=\"" + tex +
+                                  "\" texuniform=\"true\" texrepeat=\"0.8 0.8\"/>\n"
+                            : wall_look);
+  }
   for (size_t i = 0; i < obstacle_tex.size(); ++i) {
-    x << "    <material name=\"obstacle_" << i << "\" texture=\"" << obstacle_tex[i]
-      << "\" texuniform=\"true\" texrepeat=\"2 2\"/>\n";
+    const std::string name = "obstacle_" + std::to_string(i);
+    const std::string obstacle_look = builtin(name);
+    x << (obstacle_look.empty() ? "    <material name=\"" + name + "\" texture=\"" + obstacle_tex[i] +
+                                      "\" texuniform=\"true\" texrepeat=\"2 2\"/>\n"
+                                : obstacle_look);
   }
   x << "  </asset>\n  <worldbody>\n";
   std::uniform_real_distribution<double> light(0.45, 0.7);

@@ -15,6 +15,12 @@ struct WorldGeneratorOptions {
   int min_obstacles = 3, max_obstacles = 8;
   double partition_probability = 0.35;          // chance of a second room behind a doorway
   double door_width_m = 1.2;
+  // The chance that a surface (the floor, each wall material, each obstacle material) is a MuJoCo
+  // builtin texture of random colours (checker, gradient or flat, with or without marks) or a
+  // plain colour instead of a procedural texture: appearances for training the ground segmenter
+  // beyond the procedural kinds. Drawn from a generator of its own, so that 0 (the default) gives
+  // the worlds of before byte for byte.
+  double builtin_texture_share = 0.0;
 };
 
 // Fills `options` from a YAML view (keys as the fields' names); range errors are recorded.

@@ -26,5 +26,33 @@ TEST(WorldGenerator, SameSeedSameWorldAndItLoads) {
   }
 }
 
+TEST(WorldGenerator, BuiltinLooksChangeOnlyTheSurfacesAndTheWorldStillLoads) {
+  WorldGeneratorOptions look;
+  look.builtin_texture_share = 1.0;
+  const std::string procedural = GenerateWorldXml(8), builtin = GenerateWorldXml(8, look);
+  EXPECT_EQ(GenerateWorldXml(8, look), builtin);
+  EXPECT_EQ(procedural.find("look_"), std::string::npos);
+  EXPECT_EQ(procedural.find(" rgba="), std::string::npos);
+  // Every surface's material is builtin or plain now; the geoms (the layout) are the same lines.
+  EXPECT_EQ(builtin.find("<material name=\"floor_mat\" texture=\"gen_"), std::string::npos) << builtin;
+  auto geoms = [](const std::string& xml) {
+    std::string out;
+    for (size_t at = xml.find("<geom"); at != std::string::npos; at = xml.find("<geom", at + 1))
+      out += xml.substr(at, xml.find('\n', at) - at) + "\n";
+    return out;
+  };
+  EXPECT_EQ(geoms(builtin), geoms(procedural));
+  const auto path = std::filesystem::temp_directory_path() / "tenax_gen_builtin_8.xml";
+  std::ofstream(path) << builtin;
+  SimOptions o;
+  o.camera.width = 80;
+  o.camera.height = 60;
+  o.camera.render_mask = true;
+  auto sim = Simulator::Create(path, o);
+  ASSERT_TRUE(sim) << sim.error().message;
+  const SimFrame frame = (*sim)->Render();
+  EXPECT_GT(cv::countNonZero(frame.ground_mask), 0);  // the floor is still the ground
+}
+
 }  // namespace
 }  // namespace tenax
