@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "tenax/sim/free_space.h"
 #include "tenax/sim/simulator.h"
+#include "tenax/sim/world_generator.h"
 
 namespace tenax {
 namespace {
@@ -16,14 +18,15 @@ double Iou(const cv::Mat& a, const cv::Mat& b) {
   return uni > 0 ? inter / uni : 1.0;
 }
 
-// Frames of the default world from random free poses, with their true masks.
-std::vector<SimFrame> RenderedFrames(int n, const std::string& lighting) {
+// Frames of a world (the default one unless given) from random free poses, with their true masks.
+std::vector<SimFrame> RenderedFrames(int n, const std::string& lighting,
+                                     const std::filesystem::path& world = *ResolveWorld("default")) {
   SimOptions o;
   o.camera.width = 160;
   o.camera.height = 120;
   o.camera.render_depth = false;
   o.lighting = lighting;
-  auto sim = Simulator::Create(*ResolveWorld("default"), o);
+  auto sim = Simulator::Create(world, o);
   EXPECT_TRUE(sim);
   std::mt19937_64 rng(5);
   std::vector<SimFrame> frames;
@@ -33,6 +36,20 @@ std::vector<SimFrame> RenderedFrames(int n, const std::string& lighting) {
     frames.push_back((*sim)->Render());
   }
   return frames;
+}
+
+// Ground IoU over all pixels of the frames (a frame showing little floor would swing a mean of
+// per-frame ratios).
+double PooledIou(GroundSegmenter& s, const std::vector<SimFrame>& frames) {
+  double inter = 0, uni = 0;
+  for (const auto& f : frames) {
+    auto m = s.Segment({f.bgr, {}});
+    EXPECT_TRUE(m) << m.error().message;
+    if (!m) return 0.0;
+    inter += cv::countNonZero(*m & f.ground_mask);
+    uni += cv::countNonZero(*m | f.ground_mask);
+  }
+  return inter / uni;
 }
 
 TEST(GroundSegmenter, OracleReturnsTheTrueMaskAndNeedsOne) {
@@ -73,19 +90,25 @@ TEST(GroundSegmenter, ShippedCnnLoadsAndSegmentsRenderedFrames) {
   if (!std::filesystem::exists(model)) GTEST_SKIP() << "no shipped model yet";
   auto s = MakeGroundSegmenter("cnn", {});
   ASSERT_TRUE(s) << s.error().message;
-  for (const char* lighting : {"day", "night"}) {
-    // Ground IoU over all pixels of the frames (a frame showing little floor would swing a mean of
-    // per-frame ratios).
-    double inter = 0, uni = 0;
-    const auto frames = RenderedFrames(10, lighting);
-    for (const auto& f : frames) {
-      auto m = (*s)->Segment({f.bgr, {}});
-      ASSERT_TRUE(m) << m.error().message;
-      inter += cv::countNonZero(*m & f.ground_mask);
-      uni += cv::countNonZero(*m | f.ground_mask);
-    }
-    EXPECT_GE(inter / uni, 0.9) << lighting;
-  }
+  for (const char* lighting : {"day", "night"})
+    EXPECT_GE(PooledIou(**s, RenderedFrames(10, lighting)), 0.9) << lighting;
+}
+
+TEST(GroundSegmenter, TheVariedModelSegmentsBuiltinSurfacesAndTheProceduralWorlds) {
+  const auto model = std::filesystem::path(TENAX_SOURCE_DIR) / "models" / "ground_unet_varied.onnx";
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << "no varied model";
+  auto s = MakeGroundSegmenter("onnx:" + model.string(), {});
+  ASSERT_TRUE(s) << s.error().message;
+  // Generated world 502 with every surface builtin: the default model scored 0.46 there by day
+  // over 100 frames, the varied one 0.88 (docs/BENCHMARKS.md).
+  WorldGeneratorOptions look;
+  look.builtin_texture_share = 1.0;
+  const auto world = std::filesystem::temp_directory_path() / "tenax_segment_builtin_502.xml";
+  std::ofstream(world) << GenerateWorldXml(502, look);
+  const double builtin = PooledIou(**s, RenderedFrames(10, "day", world));
+  const double procedural = PooledIou(**s, RenderedFrames(10, "day"));
+  EXPECT_GE(builtin, 0.7);  // 0.81 on these frames; the default model 0.43
+  EXPECT_GE(procedural, 0.9);
 }
 
 }  // namespace
