@@ -107,34 +107,24 @@ std::string GenerateWorldXml(uint64_t seed, const WorldGeneratorOptions& o) {
     if (!dup) x << "    <texture name=\"" << obstacle_tex[i] << "\" type=\"2d\" builtin=\"flat\" width=\"512\" height=\"512\"/>\n";
   }
   std::uniform_real_distribution<double> rep(0.5, 1.0);
-  // The builtin looks come from their own generator: the room's layout and textures stay the seed's.
+  // Each material is a builtin look, drawn from a generator of its own so that the room's layout
+  // and textures stay the seed's, or the procedural texture at its repeat (a replaced one stays
+  // declared above, unused).
   std::mt19937_64 look(seed ^ 0x6c6f6f6b5f736565ULL);
-  auto builtin = [&](const std::string& name) {
-    return o.builtin_texture_share > 0 &&
-                   std::uniform_real_distribution<double>(0.0, 1.0)(look) < o.builtin_texture_share
-               ? BuiltinMaterial(name, look)
-               : std::string();
+  auto material = [&](const std::string& name, const std::string& texture, const std::string& repeat) {
+    if (o.builtin_texture_share > 0 && std::uniform_real_distribution<double>(0.0, 1.0)(look) < o.builtin_texture_share)
+      return BuiltinMaterial(name, look);
+    return "    <material name=\"" + name + "\" texture=\"" + texture + "\" texuniform=\"true\" texrepeat=\"" + repeat +
+           "\"/>\n";
   };
-  std::ostringstream floor_mat;
-  floor_mat << std::fixed;
-  floor_mat.precision(4);
-  floor_mat << "    <material name=\"floor_mat\" texture=\"" << floor_tex << "\" texuniform=\"true\" texrepeat=\""
-            << rep(rng) << " " << rep(rng) << "\"/>\n";
-  const std::string floor_look = builtin("floor_mat");
-  x << (floor_look.empty() ? floor_mat.str() : floor_look);
-  for (const auto& [name, tex] : {std::pair{"wall_a", wall_tex_a}, std::pair{"wall_b", wall_tex_b}}) {
-    const std::string wall_look = builtin(name);
-    x << (wall_look.empty() ? "    <material name=\"" + std::string(name) + "\" texture=\"" + tex +
-                                  "\" texuniform=\"true\" texrepeat=\"0.8 0.8\"/>\n"
-                            : wall_look);
-  }
-  for (size_t i = 0; i < obstacle_tex.size(); ++i) {
-    const std::string name = "obstacle_" + std::to_string(i);
-    const std::string obstacle_look = builtin(name);
-    x << (obstacle_look.empty() ? "    <material name=\"" + name + "\" texture=\"" + obstacle_tex[i] +
-                                      "\" texuniform=\"true\" texrepeat=\"2 2\"/>\n"
-                                : obstacle_look);
-  }
+  std::ostringstream floor_repeat;
+  floor_repeat.precision(4);
+  floor_repeat << std::fixed << rep(rng) << " " << rep(rng);
+  x << material("floor_mat", floor_tex, floor_repeat.str());
+  x << material("wall_a", wall_tex_a, "0.8 0.8");
+  x << material("wall_b", wall_tex_b, "0.8 0.8");
+  for (size_t i = 0; i < obstacle_tex.size(); ++i)
+    x << material("obstacle_" + std::to_string(i), obstacle_tex[i], "2 2");
   x << "  </asset>\n  <worldbody>\n";
   std::uniform_real_distribution<double> light(0.45, 0.7);
   x << "    <light name=\"ceiling_a\" pos=\"" << -hx / 2 << " 0 3\" dir=\"0 0 -1\" diffuse=\"" << light(rng) << " "
