@@ -47,11 +47,11 @@ int RenderTrainingData(const RenderArgs& a) {
   std::string listing = "# image mask world_seed lighting pitch_deg height_m fovy_deg\n";
   ProgressLine progress("segment render", 5.0);
   int written = 0, day = 0;
+  WorldGeneratorOptions look;
+  look.builtin_texture_share = a.builtin_textures;
   for (int w = 0; w < a.worlds; ++w) {
     const uint64_t world_seed = a.seed + static_cast<uint64_t>(w);
     const fs::path world_file = out / "worlds" / ("world_" + std::to_string(world_seed) + ".xml");
-    WorldGeneratorOptions look;
-    look.builtin_texture_share = a.builtin_textures;
     if (Status s = WriteFileAtomically(world_file, GenerateWorldXml(world_seed, look)); !s)
       return Fail(s.error().message);
     SimOptions o;

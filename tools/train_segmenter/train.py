@@ -7,10 +7,15 @@ Model contract (what tenax's `cnn` segmenter assumes):
   input  "image":  1 x 3 x H x W float32, RGB, values in [0, 1]  (H, W = the training size)
   output "logits": 1 x 2 x H x W float32, class 0 = not ground, class 1 = ground
 
-Usage (the exact command that made models/ground_unet.onnx is in models/ground_unet.json):
-  build/tenax segment render --worlds 64 --frames-per-world 50 --seed 1000 --builtin-textures 0.5 --out out/segdata
+Usage (the exact commands that made models/ground_unet.onnx and models/ground_unet_varied.onnx are
+in their .json files):
+  build/tenax segment render --worlds 48 --frames-per-world 50 --seed 1000 --out out/segdata
   /usr/bin/python3 tools/train_segmenter/train.py --data out/segdata --out models/ground_unet.onnx \
       --steps 3000 --batch 12 --seed 7
+  # the varied model: surfaces also MuJoCo builtin textures or plain colours
+  build/tenax segment render --worlds 80 --frames-per-world 50 --seed 1000 --builtin-textures 0.3 --out out/segdata_varied
+  /usr/bin/python3 tools/train_segmenter/train.py --data out/segdata_varied --out models/ground_unet_varied.onnx \
+      --steps 6000 --batch 12 --seed 7
 """
 
 import argparse

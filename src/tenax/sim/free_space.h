@@ -20,8 +20,8 @@ double DistanceToObstacles(const WorldInfo& world, double x, double y);
 bool OnFloor(const WorldInfo& world, double x, double y);
 // True when a disc of `radius` at (x, y) lies on the floor and clear of every obstacle.
 bool IsFree(const WorldInfo& world, double x, double y, double radius);
-// Why a disc of `radius` at (x, y) is not free ("off the floor", "within 0.05 m of obstacle
-// 'box_2'"); empty when it is free (IsFree's test).
+// Why a disc of `radius` at (x, y) is not free ("inside obstacle 'box_2'", "0.05 m from obstacle
+// 'box_2'", "off the floor"); empty when it is free (IsFree's test).
 std::string WhyNotFree(const WorldInfo& world, double x, double y, double radius);
 // A uniformly random free pose (yaw uniform too); empty after `attempts` failed draws.
 std::optional<Pose2> SampleFreePose(const WorldInfo& world, double radius, std::mt19937_64& rng, int attempts = 2000);
