@@ -7,6 +7,7 @@
 //   build/bench/floor_scale_bench --dataset out/walk_corridor [--gap 6] [--every 10]
 //       [--rotation-noise-deg 0.2] [--direction-noise-deg 2] [--normal-noise-deg 0.5]
 //       [--ground-masks dataset|classical|cnn|onnx:FILE] [--poses OUT/trajectory.txt]
+//       [--refine planar|pose|none]
 // With --poses the rotation and the direction come from an estimated trajectory (a tenax slam
 // run's, in one submap's frame) instead of the truth: how its errors bias the lengths.
 
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
   int gap = 6, every = 10;
   double rotation_noise_deg = 0.0, direction_noise_deg = 0.0, normal_noise_deg = 0.0, min_true_m = 0.0;
   uint64_t seed = 1;
-  std::string ground_masks = "dataset", poses;
+  std::string ground_masks = "dataset", poses, refine = "planar";
   app.add_option("--dataset", dataset, "a tenax simulate recording (TUM layout, masks, options.yaml)")->required();
   app.add_option("--gap", gap, "frames between the two views of a pair")->capture_default_str();
   app.add_option("--every", every, "a pair starts at every n-th frame")->capture_default_str();
@@ -68,6 +69,11 @@ int main(int argc, char** argv) {
   app.add_option("--poses", poses,
                  "a TUM trajectory (e.g. a tenax slam run's) whose relative rotations and directions are used "
                  "instead of the truth's; pairs it has no pose for are left out");
+  app.add_option("--refine", refine,
+                 "after the length search: planar (the default, FloorScaleOptions::planar_refine), pose (the whole "
+                 "pose, refine_pose) or none (the length alone)")
+      ->check(CLI::IsMember({"planar", "pose", "none"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::map<double, tenax::SE3> estimate;
   if (!poses.empty()) {
@@ -105,7 +111,9 @@ int main(int argc, char** argv) {
     }
     segmenter = std::move(*made);
   }
-  const tenax::FloorScaleOptions options;
+  tenax::FloorScaleOptions options;
+  options.planar_refine = refine == "planar";
+  options.refine_pose = refine == "pose";
   struct Kept {
     tenax::SE3 T_W_C;
     std::optional<tenax::SE3> T_W_C_estimated;

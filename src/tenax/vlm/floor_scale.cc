@@ -83,7 +83,7 @@ Score Compare(const std::vector<Sample>& samples, const cv::Mat& image_b, const 
 // One floor pixel of A in the direct alignment of the two floors: its point on the plane (fixed,
 // from the known normal and height) is moved by the pose being refined and projected into B,
 // whose image there, under an affine change of brightness, should equal A's value.
-struct FloorPixelResidual {
+struct FloorPixel {
   using Interpolator = ceres::BiCubicInterpolator<ceres::Grid2D<float, 1>>;
   const Interpolator* image_b;
   Eigen::Vector3d X_A;  // metres, camera A
@@ -91,7 +91,7 @@ struct FloorPixelResidual {
   double fx, fy, cx, cy;  // the level's intrinsics
 
   template <typename T>
-  bool operator()(const T* rotation, const T* translation, const T* brightness, T* residual) const {
+  bool Residual(const T* rotation, const T* translation, const T* brightness, T* residual) const {
     const T X[3] = {T(X_A.x()), T(X_A.y()), T(X_A.z())};
     T Y[3];
     ceres::AngleAxisRotatePoint(rotation, X, Y);
@@ -105,16 +105,63 @@ struct FloorPixelResidual {
   }
 };
 
+// The whole pose: angle-axis rotation and translation.
+struct FloorPixelResidual : FloorPixel {
+  template <typename T>
+  bool operator()(const T* rotation, const T* translation, const T* brightness, T* residual) const {
+    return Residual(rotation, translation, brightness, residual);
+  }
+};
+
+// A planar motion of the camera on its base (planar_refine): a turn by `angle` about the floor's
+// normal n and a translation across it, translation = a e1 + b e2 (e1, e2 and n orthonormal).
+struct PlanarFloorPixelResidual : FloorPixel {
+  Eigen::Vector3d n, e1, e2;
+  template <typename T>
+  bool operator()(const T* angle, const T* across, const T* brightness, T* residual) const {
+    const T rotation[3] = {angle[0] * n.x(), angle[0] * n.y(), angle[0] * n.z()};
+    T translation[3];
+    for (int i = 0; i < 3; ++i) translation[i] = across[0] * e1[i] + across[1] * e2[i];
+    return Residual(rotation, translation, brightness, residual);
+  }
+};
+
+// A planar motion's parameters, nearest to a pose: the turn about n that moves e1 most like the
+// pose's rotation does, and the translation's part across n.
+struct PlanarMotion {
+  Eigen::Vector3d n, e1, e2;
+  explicit PlanarMotion(const Eigen::Vector3d& normal) : n(normal.normalized()) {
+    e1 = n.unitOrthogonal();
+    e2 = n.cross(e1);
+  }
+  void From(const SE3& T, double* angle, double* across) const {
+    const Eigen::Vector3d v = T.R() * e1;
+    *angle = std::atan2(v.dot(e2), v.dot(e1));
+    across[0] = T.translation().dot(e1);
+    across[1] = T.translation().dot(e2);
+  }
+  SE3 To(double angle, const double* across) const {
+    return SE3(Eigen::Matrix3d(Eigen::AngleAxisd(angle, n)), across[0] * e1 + across[1] * e2);
+  }
+};
+
 // Refines T_B_A (metric) by aligning A's floor samples with B: rotation, translation and an
 // affine brightness change by Ceres over the bicubic-interpolated image (Huber loss: pixels the
-// mask calls floor wrongly). Returns false when the solver fails.
+// mask calls floor wrongly). `planar`: only a planar motion (PlanarMotion; T_B_A is replaced by
+// the nearest one first). Returns false when the solver fails.
 bool RefineFloorPose(const std::vector<Sample>& samples, const cv::Mat& image_b, const cv::Mat& floor_b,
                      const Eigen::Matrix3d& K, const Eigen::Vector3d& n, double height_m, const FloorScaleOptions& o,
-                     SE3* T_B_A) {
+                     bool planar, SE3* T_B_A) {
   if (!image_b.isContinuous() || image_b.type() != CV_32F) return false;  // PrepareFloorView's are
   const ceres::Grid2D<float, 1> grid(image_b.ptr<float>(), 0, image_b.rows, 0, image_b.cols);
-  const FloorPixelResidual::Interpolator interpolator(grid);
+  const FloorPixel::Interpolator interpolator(grid);
   const Eigen::Matrix3d K_inv = K.inverse();
+  const PlanarMotion plane(n);
+  double angle = 0, across[2] = {0, 0};
+  if (planar) {
+    plane.From(*T_B_A, &angle, across);
+    *T_B_A = plane.To(angle, across);
+  }
   Eigen::AngleAxisd aa(T_B_A->R());
   double rotation[3] = {aa.angle() * aa.axis().x(), aa.angle() * aa.axis().y(), aa.angle() * aa.axis().z()};
   double translation[3] = {T_B_A->translation().x(), T_B_A->translation().y(), T_B_A->translation().z()};
@@ -136,9 +183,15 @@ bool RefineFloorPose(const std::vector<Sample>& samples, const cv::Mat& image_b,
     const double x = Y.x() / Y.z(), y = Y.y() / Y.z();
     if (!(x >= 2 && y >= 2 && x < image_b.cols - 3 && y < image_b.rows - 3)) continue;
     if (!floor_b.at<uchar>(static_cast<int>(y + 0.5), static_cast<int>(x + 0.5))) continue;
-    auto* cost = new ceres::AutoDiffCostFunction<FloorPixelResidual, 1, 3, 3, 2>(
-        new FloorPixelResidual{&interpolator, ray * (height_m / along), p.value, K(0, 0), K(1, 1), K(0, 2), K(1, 2)});
-    problem.AddResidualBlock(cost, &loss, rotation, translation, brightness);
+    const FloorPixel pixel{&interpolator, ray * (height_m / along), p.value, K(0, 0), K(1, 1), K(0, 2), K(1, 2)};
+    if (planar) {
+      auto* cost = new ceres::AutoDiffCostFunction<PlanarFloorPixelResidual, 1, 1, 2, 2>(
+          new PlanarFloorPixelResidual{pixel, plane.n, plane.e1, plane.e2});
+      problem.AddResidualBlock(cost, &loss, &angle, across, brightness);
+    } else {
+      auto* cost = new ceres::AutoDiffCostFunction<FloorPixelResidual, 1, 3, 3, 2>(new FloorPixelResidual{pixel});
+      problem.AddResidualBlock(cost, &loss, rotation, translation, brightness);
+    }
   }
   if (problem.NumResidualBlocks() == 0) return false;
   ceres::Solver::Options so;
@@ -149,13 +202,48 @@ bool RefineFloorPose(const std::vector<Sample>& samples, const cv::Mat& image_b,
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   if (!summary.IsSolutionUsable()) return false;
+  if (planar) {
+    *T_B_A = plane.To(angle, across);
+    return true;
+  }
   Eigen::Vector3d w(rotation[0], rotation[1], rotation[2]);
-  const double angle = w.norm();
-  const Eigen::Matrix3d R =
-      angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  const double rotation_angle = w.norm();
+  const Eigen::Matrix3d R = rotation_angle > 0
+                                ? Eigen::AngleAxisd(rotation_angle, w / rotation_angle).toRotationMatrix()
+                                : Eigen::Matrix3d::Identity();
   *T_B_A = SE3(R, Eigen::Vector3d(translation[0], translation[1], translation[2]));
   return true;
 }
+
+// The floor's homography from A to B at a level with intrinsics K, for a metric pose.
+Eigen::Matrix3d FloorHomography(const Eigen::Matrix3d& K, const SE3& T_B_A, const Eigen::Vector3d& n, double height_m) {
+  return K * (T_B_A.R() + T_B_A.translation() * n.transpose() / height_m) * K.inverse();
+}
+
+// The translation's share of the floor's motion (median over the samples, full-resolution
+// pixels): where the pose sends them against where its rotation alone does.
+double TranslationFlowPx(const std::vector<Sample>& samples, const Eigen::Matrix3d& K, const SE3& T_B_A,
+                         const Eigen::Vector3d& n, double height_m, double level_factor) {
+  const Eigen::Matrix3d H = FloorHomography(K, T_B_A, n, height_m);
+  const Eigen::Matrix3d H0 = FloorHomography(K, SE3(T_B_A.R(), Eigen::Vector3d::Zero()), n, height_m);
+  std::vector<double> flow;
+  flow.reserve(samples.size());
+  for (const Sample& p : samples) {
+    const Eigen::Vector3d x(p.u, p.v, 1.0);
+    const Eigen::Vector3d y = H * x, y0 = H0 * x;
+    if (y.z() <= 1e-9 || y0.z() <= 1e-9) continue;
+    flow.push_back((y.head<2>() / y.z() - y0.head<2>() / y0.z()).norm() / level_factor);
+  }
+  if (flow.empty()) return 0.0;
+  std::nth_element(flow.begin(), flow.begin() + flow.size() / 2, flow.end());
+  return flow[flow.size() / 2];
+}
+
+// One candidate length of the coarse search, refined as a planar motion (planar_refine).
+struct PlanarCandidate {
+  SE3 T_B_A;
+  Score fine;
+};
 
 }  // namespace
 
@@ -219,6 +307,67 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
   }
   const size_t best = static_cast<size_t>(std::max_element(scores.begin(), scores.end()) - scores.begin());
   if (scores[best] <= -1.0) return Error{"floor scale: the floors do not overlap"};
+  if (o.planar_refine) {
+    // The coarse curve's highest local peaks, each refined as a planar motion on both levels
+    // (the map's rotation is not exact, and its error moves the curve's peak: a repeated floor
+    // pattern's other lengths then score about as well as the true one).
+    std::vector<size_t> peaks;
+    for (size_t i = 0; i < lengths.size(); ++i) {
+      if (scores[i] <= -1.0) continue;
+      if ((i > 0 && scores[i - 1] > scores[i]) || (i + 1 < lengths.size() && scores[i + 1] > scores[i])) continue;
+      peaks.push_back(i);
+    }
+    std::sort(peaks.begin(), peaks.end(), [&](size_t x, size_t y) { return scores[x] > scores[y]; });
+    if (static_cast<int>(peaks.size()) > o.planar_peaks) peaks.resize(static_cast<size_t>(std::max(1, o.planar_peaks)));
+    const Eigen::Matrix3d K_coarse = LevelK(camera, a.coarse_factor), K_fine = LevelK(camera, a.fine_factor);
+    std::vector<PlanarCandidate> candidates;
+    for (size_t i : peaks) {
+      SE3 T(R, t_dir * lengths[i]);
+      if (!RefineFloorPose(coarse, b.coarse, b.floor_coarse, K_coarse, n, height_m, o, true, &T)) continue;
+      if (!RefineFloorPose(fine, b.fine, b.floor_fine, K_fine, n, height_m, o, true, &T)) continue;
+      candidates.push_back({T, Compare(fine, b.fine, b.floor_fine, FloorHomography(K_fine, T, n, height_m))});
+      if (candidates.back().fine.pixels < o.min_pixels) candidates.pop_back();
+    }
+    if (candidates.empty()) return Error{"floor scale: no planar motion aligns the floors"};
+    const auto top = std::max_element(candidates.begin(), candidates.end(),
+                                      [](const auto& x, const auto& y) { return x.fine.zncc < y.fine.zncc; });
+    FloorBaseline r;
+    r.baseline_m = top->T_B_A.translation().norm();
+    r.zncc = top->fine.zncc;
+    r.pixels = top->fine.pixels;
+    r.T_B_A = top->T_B_A;
+    r.rotation_change_deg = Eigen::AngleAxisd(top->T_B_A.R() * R.transpose()).angle() * 180.0 / M_PI;
+    r.translation_flow_px = TranslationFlowPx(fine, K_fine, top->T_B_A, n, height_m, a.fine_factor);
+    // The rival: the best other refined length beyond +-peak_width, else (a single peak) the
+    // coarse curve beyond it.
+    double rival = -1.0;
+    bool refined_rival = false;
+    for (const PlanarCandidate& c : candidates) {
+      if (std::abs(std::log(c.T_B_A.translation().norm() / r.baseline_m)) <= std::log1p(o.peak_width)) continue;
+      rival = std::max(rival, c.fine.zncc);
+      refined_rival = true;
+    }
+    if (!refined_rival) {
+      for (size_t i = 0; i < lengths.size(); ++i) {
+        if (std::abs(std::log(lengths[i] / r.baseline_m)) > std::log1p(o.peak_width))
+          rival = std::max(rival, scores[i]);
+      }
+    }
+    r.margin = r.zncc - rival;
+    if (r.zncc < o.min_zncc) return Error{"floor scale: the floors agree only to ZNCC " + std::to_string(r.zncc)};
+    if (r.rotation_change_deg > o.max_planar_rotation_deg) {
+      return Error{"floor scale: the planar motion turns the map's rotation by " +
+                   std::to_string(r.rotation_change_deg) + " deg"};
+    }
+    if (r.translation_flow_px < o.min_translation_flow_px) {
+      return Error{"floor scale: the translation moves the floor by " + std::to_string(r.translation_flow_px) + " px"};
+    }
+    if (r.margin < o.min_peak_margin) {
+      return Error{"floor scale: another length aligns the floors nearly as well (margin " + std::to_string(r.margin) +
+                   ")"};
+    }
+    return r;
+  }
   // Every length beyond +-peak_width of the best must align the floors worse by min_peak_margin:
   // a repeated floor pattern matches at other lengths too, and a flat curve (too little texture,
   // too short a baseline) says nothing.
@@ -258,22 +407,8 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
   r.zncc = fine_score[fine_best];
   r.margin = scores[best] - rival;
   r.pixels = at_best.pixels;
-  // The translation's share of the floor's motion, in full-resolution pixels.
-  {
-    const Eigen::Matrix3d H = homography(a.fine_factor, length), H0 = homography(a.fine_factor, 0.0);
-    std::vector<double> flow;
-    flow.reserve(fine.size());
-    for (const Sample& p : fine) {
-      const Eigen::Vector3d x(p.u, p.v, 1.0);
-      const Eigen::Vector3d y = H * x, y0 = H0 * x;
-      if (y.z() <= 1e-9 || y0.z() <= 1e-9) continue;
-      flow.push_back((y.head<2>() / y.z() - y0.head<2>() / y0.z()).norm() / a.fine_factor);
-    }
-    if (!flow.empty()) {
-      std::nth_element(flow.begin(), flow.begin() + flow.size() / 2, flow.end());
-      r.translation_flow_px = flow[flow.size() / 2];
-    }
-  }
+  r.translation_flow_px =
+      TranslationFlowPx(fine, LevelK(camera, a.fine_factor), SE3(R, t_dir * length), n, height_m, a.fine_factor);
   if (r.zncc < o.min_zncc) return Error{"floor scale: the floors agree only to ZNCC " + std::to_string(r.zncc)};
   if (r.translation_flow_px < o.min_translation_flow_px) {
     return Error{"floor scale: the translation moves the floor by " + std::to_string(r.translation_flow_px) + " px"};
@@ -287,7 +422,7 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
     // of rotation: 3 % of length). The floors themselves say the whole pose.
     SE3 T = SE3(R, t_dir * length);
     const Eigen::Matrix3d K = LevelK(camera, a.fine_factor);
-    if (!RefineFloorPose(fine, b.fine, b.floor_fine, K, n, height_m, o, &T))
+    if (!RefineFloorPose(fine, b.fine, b.floor_fine, K, n, height_m, o, false, &T))
       return Error{"floor scale: the pose refinement failed"};
     const double change_deg = Eigen::AngleAxisd(T.R() * R.transpose()).angle() * 180.0 / M_PI;
     const Eigen::Matrix3d H = K * (T.R() + T.translation() * n.transpose() / height_m) * K.inverse();
@@ -304,6 +439,30 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
   }
 
   return r;
+}
+
+Result<FloorAlignment> AlignFloorPlanar(const FloorView& a, const FloorView& b, const PinholeCamera& camera,
+                                        const SE3& T_B_A_guess, const Eigen::Vector3d& n_A, double height_m,
+                                        const FloorScaleOptions& o) {
+  if (a.empty() || b.empty()) return Error{"floor tracking: a view has no image or floor mask"};
+  if (!(height_m > 0)) return Error{"floor tracking: camera height unknown"};
+  const Eigen::Vector3d n = n_A.normalized();
+  const std::vector<Sample> coarse = SamplesOf(a.coarse, a.floor_coarse, std::max(1, o.sample_stride));
+  const std::vector<Sample> fine = SamplesOf(a.fine, a.floor_fine, std::max(1, o.sample_stride));
+  if (static_cast<int>(fine.size()) < o.min_pixels) {
+    return Error{"floor tracking: " + std::to_string(fine.size()) + " floor pixels in the reference"};
+  }
+  const Eigen::Matrix3d K_coarse = LevelK(camera, a.coarse_factor), K_fine = LevelK(camera, a.fine_factor);
+  SE3 T = T_B_A_guess;
+  if (!RefineFloorPose(coarse, b.coarse, b.floor_coarse, K_coarse, n, height_m, o, true, &T) ||
+      !RefineFloorPose(fine, b.fine, b.floor_fine, K_fine, n, height_m, o, true, &T)) {
+    return Error{"floor tracking: the alignment failed"};
+  }
+  const Score s = Compare(fine, b.fine, b.floor_fine, FloorHomography(K_fine, T, n, height_m));
+  if (s.pixels < o.min_pixels) {
+    return Error{"floor tracking: " + std::to_string(s.pixels) + " floor pixels land on the frame's floor"};
+  }
+  return FloorAlignment{T, s.zncc, s.pixels};
 }
 
 }  // namespace tenax

@@ -63,6 +63,14 @@ struct FloorScaleOptions {
   int refine_sample_every = 4;  // of the fine level's floor samples
   double refine_huber = 10.0;   // grey levels
   double max_refine_rotation_deg = 1.0;
+  // Or the coarse curve's planar_peaks highest local peaks are each refined as a planar motion of
+  // the camera on its base (a turn about the floor's normal and a translation across it, 3
+  // unknowns; the map's tilt error is dropped), coarse level then fine, and the best-aligned one
+  // gives the length; the margin is then measured against the best other refined length beyond
+  // +-peak_width. The planar motion may turn the map's rotation by max_planar_rotation_deg.
+  bool planar_refine = true;
+  int planar_peaks = 3;
+  double max_planar_rotation_deg = 2.0;
 };
 
 // One view's floor, prepared once for all the pairs it takes part in.
@@ -94,5 +102,20 @@ struct FloorBaseline {
 Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView& b, const PinholeCamera& camera,
                                             const SE3& T_B_A, const Eigen::Vector3d& n_A, double height_m,
                                             const FloorScaleOptions& o);
+
+// Floor tracking: the planar motion of the camera (a turn about the floor's normal n_A and a
+// translation across it, metres) that best aligns A's floor with B's, refined from a guess on the
+// coarse level and then the fine one (planar_refine's refinement, without a length search: the
+// guess must be within a few pixels of the floor's motion, as a motion model's prediction from
+// the frame before is). An error when the solver fails or fewer than min_pixels floor pixels of A
+// land on B's floor; the caller judges the ZNCC.
+struct FloorAlignment {
+  SE3 T_B_A;
+  double zncc = 0;
+  int pixels = 0;
+};
+Result<FloorAlignment> AlignFloorPlanar(const FloorView& a, const FloorView& b, const PinholeCamera& camera,
+                                        const SE3& T_B_A_guess, const Eigen::Vector3d& n_A, double height_m,
+                                        const FloorScaleOptions& o);
 
 }  // namespace tenax
