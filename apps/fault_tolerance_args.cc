@@ -41,6 +41,19 @@ void AddFaultToleranceFlags(CLI::App* cmd, FaultToleranceFlags* f) {
                   "parallax to triangulate them")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  cmd->add_option("--floor-tracking", f->floor_tracking,
+                  "with the floor's scale and a metric map, a frame that KLT and PnP cannot pose (the map's points "
+                  "ran out) is posed by aligning its floor with the latest keyframe's, and the map grows back from "
+                  "the floor's corners (docs/VLM.md, step 11); off: such a frame is lost")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("--floor-planar", f->floor_planar,
+                  "the floor's scale refines each peak of its length search as a planar motion of the camera (a "
+                  "turn about the floor's normal and a move across it), so that the map's small rotation errors "
+                  "and a repeated floor pattern leave the true length standing out (docs/VLM.md, step 9); off: "
+                  "the length along the map's own rotation and direction alone")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cmd->add_option("--faint-floor-corners", f->faint_floor_corners,
                   "and such a keyframe looks for corners as an initialisation frame does: at a low FAST threshold "
                   "in the cells short of them when the frame is sparse (a faint floor, a dark carpet); off: the "
@@ -73,6 +86,8 @@ void ApplyFaultToleranceFlags(const FaultToleranceFlags& f, FrontEndOptions* fro
   front_end->klt_photometric_retry = f.klt_photometric_retry;
   front_end->floor_initialisation = f.floor_init == "on";
   front_end->floor_points_at_keyframes = f.floor_points == "on";
+  front_end->floor_tracking = f.floor_tracking == "on";
+  front_end->floor_scale_options.planar_refine = f.floor_planar == "on";
   front_end->weak_keyframe_corners_like_initialisation = f.faint_floor_corners == "on";
   back_end->min_submap_keyframes = f.min_submap_keyframes;
   back_end->leftover_merge_search = f.leftover_merges == "on";

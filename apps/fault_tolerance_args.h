@@ -19,6 +19,8 @@ struct FaultToleranceFlags {
   int min_submap_keyframes = BackEndOptions{}.min_submap_keyframes;
   std::string floor_init = FrontEndOptions{}.floor_initialisation ? "on" : "off";
   std::string floor_points = FrontEndOptions{}.floor_points_at_keyframes ? "on" : "off";
+  std::string floor_tracking = FrontEndOptions{}.floor_tracking ? "on" : "off";
+  std::string floor_planar = FloorScaleOptions{}.planar_refine ? "on" : "off";
   std::string faint_floor_corners = FrontEndOptions{}.weak_keyframe_corners_like_initialisation ? "on" : "off";
   std::string leftover_merges = BackEndOptions{}.leftover_merge_search ? "on" : "off";
   double blind_gap_speed_factor = BackEndOptions{}.blind_gap_speed_factor;

@@ -767,6 +767,7 @@ Result<nlohmann::json> RunSlam(FrameSource& source, const SlamOptions& o, const 
   if (o.front_end.floor_scale) {
     m["floor_pairs_tried"] = st.floor_pairs_tried;
     m["floor_pairs_measured"] = st.floor_pairs_measured;
+    m["floor_tracked_frames"] = st.floor_tracked_frames;
     m["scale_checks_from_floor_motion"] = st.scale_checks_from_floor_motion;
     m["floor_scale_ms_mean"] = st.floor_pairs_tried > 0 ? st.floor_scale_ms_total / st.floor_pairs_tried : 0.0;
   }

@@ -151,6 +151,7 @@ void FrontEnd::ClearMap() {
 }
 
 void FrontEnd::ClearTracking() {
+  floor_tracking_since_ = -1.0;
   init_frames_.clear();
   tracks_.clear();
   initialized_ = false;
@@ -237,6 +238,43 @@ std::optional<std::pair<double, int>> FrontEnd::FloorMotionScale(const std::vect
   if (static_cast<int>(ratios.size()) < std::max(1, o_.floor_scale_min_pairs)) return std::nullopt;
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   return std::make_pair(ratios[ratios.size() / 2], static_cast<int>(ratios.size()));
+}
+
+bool FrontEnd::TrackOnFloor(const cv::Mat& gray, double t, const cv::Mat& mask, SE3* T_C_W, std::string* why) {
+  if (!o_.floor_tracking || !FloorScaleUsable() || !FloorPlaneKnown(mask) || !metric_) return false;
+  if (floor_tracking_since_ >= 0 && t - floor_tracking_since_ > o_.floor_tracking_max_s) {
+    *why = "floor tracking for " + std::to_string(t - floor_tracking_since_) + " s (at most " +
+           std::to_string(o_.floor_tracking_max_s) + ")";
+    return false;
+  }
+  // The latest keyframe whose floor is kept.
+  const Keyframe* reference = nullptr;
+  std::shared_ptr<const FloorView> floor;
+  for (auto it = floor_views_.rbegin(); it != floor_views_.rend() && !reference; ++it) {
+    if (it->second && !it->second->empty() && (reference = map_.keyframe(it->first))) floor = it->second;
+  }
+  if (!reference) return false;
+  const FloorView view = PrepareFloorView(gray, mask, o_.floor_scale_options);
+  const SE3 guess = have_velocity_ ? velocity_ * T_C_W_last_ : T_C_W_last_;
+  auto fit = AlignFloorPlanar(*floor, view, camera_, guess * reference->T_C_W.Inverse(),
+                              o_.ground_motion.FloorNormalInCamera(), o_.camera_height_m, o_.floor_scale_options);
+  if (!fit) {
+    *why = fit.error().message;
+    return false;
+  }
+  const SE3 T = fit->T_B_A * reference->T_C_W;
+  const double jump = (T.Inverse().translation() - guess.Inverse().translation()).norm();
+  if (fit->zncc < o_.floor_tracking_min_zncc || jump > o_.floor_tracking_max_jump_m) {
+    *why = "floor tracking: the floor agrees with keyframe " + std::to_string(reference->id) + "'s to ZNCC " +
+           std::to_string(fit->zncc) + ", " + std::to_string(jump) + " m from the motion model's guess";
+    return false;
+  }
+  *T_C_W = T;
+  *why = "floor tracking: ZNCC " + std::to_string(fit->zncc) + " with keyframe " + std::to_string(reference->id) +
+         "'s floor";
+  if (floor_tracking_since_ < 0) floor_tracking_since_ = t;
+  ++stats_.floor_tracked_frames;
+  return true;
 }
 
 void FrontEnd::TrackKlt(const std::vector<cv::Mat>& prev_pyramid, const std::vector<cv::Mat>& pyr, const cv::Mat& gray,
@@ -1934,6 +1972,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   const bool posed = EstimatePose(t, &T, &inliers, &why);
   r.times.pose_ms = Ms(t0, Clock::now());
   r.inliers = inliers;
+  std::optional<std::string> on_floor;  // floor_tracking: why the floor posed this frame
   if (!posed || inliers < o_.weak_inliers) {
     r.state = TrackingState::kLost;
     r.reason = posed ? std::to_string(inliers) + " inliers" : why;
@@ -1942,6 +1981,12 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
       ++frame_index_;
       return r;
     }
+    std::string floor_why;
+    if (TrackOnFloor(gray, t, ground_mask, &T, &floor_why)) on_floor = r.reason + "; " + floor_why;
+    if (!floor_why.empty() && !on_floor) r.reason += "; " + floor_why;
+  }
+  if (!on_floor) floor_tracking_since_ = -1.0;
+  if ((!posed || inliers < o_.weak_inliers) && !on_floor) {
     ++stats_.losses;
     // Blind: the camera saw only bad frames since the map's last pose.
     blind_lost_segment_ = t_last_bad_frame_ > t_last_pose_ ? segment_ : -1;
@@ -1968,8 +2013,12 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   have_velocity_ = true;
   T_C_W_last_ = T;
   t_last_pose_ = t;
-  r.state = inliers >= o_.ok_inliers ? TrackingState::kOk : TrackingState::kWeak;
-  if (r.state == TrackingState::kWeak) r.reason = std::to_string(inliers) + " inliers (< " + std::to_string(o_.ok_inliers) + ")";
+  r.state = inliers >= o_.ok_inliers && !on_floor ? TrackingState::kOk : TrackingState::kWeak;
+  if (on_floor) {
+    r.reason = *on_floor;
+  } else if (r.state == TrackingState::kWeak) {
+    r.reason = std::to_string(inliers) + " inliers (< " + std::to_string(o_.ok_inliers) + ")";
+  }
 
   // Keyframe selection, layer 1: the optical-flow distance since the last keyframe.
   std::vector<double> flow;

@@ -224,6 +224,20 @@ struct FrontEndOptions {
   // relative standard deviation (0: it does not).
   double floor_baseline_sigma = 0.05;
   FloorScaleOptions floor_scale_options;
+  // Floor tracking (floor_scale.h, AlignFloorPlanar; with floor_scale, the mount, the masks and a
+  // metric map): a frame that KLT and PnP cannot pose (the map's points ran out: a bare or
+  // striped wall ahead, a tiled floor whose joints FAST does not take for corners) and that is
+  // not found again in the map's last keyframes is posed by aligning its floor with the latest
+  // keyframe's, from the motion model's guess, when the floors then agree to ZNCC
+  // floor_tracking_min_zncc and the pose is within floor_tracking_max_jump_m of the guess (a
+  // repeated floor aligns elsewhere too). The frame is weak, so it becomes a keyframe whose floor
+  // corners start as map points on the floor plane (floor_points_at_keyframes): the map grows
+  // back from the floor. For at most floor_tracking_max_s in a row; after that, or when the
+  // floors do not agree, the frame is lost as before. false: lost at once.
+  bool floor_tracking = true;
+  double floor_tracking_min_zncc = 0.8;
+  double floor_tracking_max_s = 10.0;
+  double floor_tracking_max_jump_m = 0.1;
   int min_ground_points = 40;
   int scale_keyframes = 10;            // the latest keyframes a scale correction looks at and moves
   int scale_every = 5;                 // keyframes between scale checks once the map is metric
@@ -362,6 +376,7 @@ struct FrontEndStats {
   int scale_checks_without_translation = 0;  // skipped: the keyframes had hardly moved
   int scale_checks_implausible = 0;          // skipped: the correction was too large
   int floor_pairs_tried = 0, floor_pairs_measured = 0;  // keyframe pairs aligned on the floor (floor_scale)
+  int floor_tracked_frames = 0;                         // frames posed by their floor alone (floor_tracking)
   int scale_checks_from_floor_motion = 0;               // checks that measured the scale from the floor's motion
   double floor_scale_ms_total = 0.0;  // preparing the keyframes' floors and aligning the pairs
   double last_scale_factor = 1.0;
@@ -450,6 +465,9 @@ class FrontEnd {
     std::optional<FloorTask> floor;
   };
 
+  // floor_tracking: this frame's pose from its floor against the latest keyframe's, or false
+  // with the reason in `why`.
+  bool TrackOnFloor(const cv::Mat& gray, double t, const cv::Mat& mask, SE3* T_C_W, std::string* why);
   // Why the frame cannot be used, or nothing; its grey mean and standard deviation go to
   // mean/stddev once measured.
   std::optional<std::string> CheckFrame(const cv::Mat& gray, double t, double* mean, double* stddev) const;
@@ -667,6 +685,7 @@ class FrontEnd {
     double baseline_m = 0.0;
   };
   std::map<int, FloorPair> floor_pairs_;
+  double floor_tracking_since_ = -1.0;  // floor_tracking: the first frame of this run posed by its floor (<0: none)
   // Motion model.
   SE3 T_C_W_last_, velocity_;  // velocity_ = T_C_W_last * T_C_W_before^-1
   double t_last_pose_ = 0.0;   // the time of T_C_W_last_
