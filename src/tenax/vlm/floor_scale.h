@@ -6,9 +6,12 @@
 // unknown, and it is found by aligning the floor pixels of A with those of B: the baseline, in
 // metres, whose homography makes the two floors agree best (zero-mean normalised
 // cross-correlation, a coarse search over a wide range of lengths on blurred half-size images,
-// then a fine one at the best). From there the whole relative pose is refined on the floors
-// (refine_pose), since an error in the map's rotation would otherwise pass into the length.
-// Dividing the length by the map's baseline gives the map's scale.
+// then a fine one at the best). Each of the search's best peaks is then refined on the floors
+// as a planar motion of the camera (planar_refine, the default; or the whole relative pose,
+// refine_pose), since an error in the map's rotation would otherwise pass into the length, and
+// on a repeated floor pattern let another length score as well. Dividing the length by the
+// map's baseline gives the map's scale. The same planar alignment, from a motion model's guess,
+// poses a frame on its floor alone (AlignFloorPlanar: the front-end's floor tracking).
 //
 // This needs no triangulated floor point: a bare floor whose shading varies slowly (a corridor's
 // wood, a carpet) has few corners, so few floor points, but its whole image still moves with the
@@ -90,7 +93,8 @@ struct FloorBaseline {
   double margin = 0;      // over the best length beyond +-peak_width (coarse search)
   double translation_flow_px = 0;
   int pixels = 0;  // floor pixels compared at the fine level
-  // refine_pose: the refined relative pose (metric translation) and how far it turned the map's.
+  // refine_pose or planar_refine: the refined relative pose (metric translation) and how far it
+  // turned the map's.
   std::optional<SE3> T_B_A;
   double rotation_change_deg = 0;
 };
