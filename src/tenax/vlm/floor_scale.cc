@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -239,11 +240,36 @@ double TranslationFlowPx(const std::vector<Sample>& samples, const Eigen::Matrix
   return flow[flow.size() / 2];
 }
 
-// One candidate length of the coarse search, refined as a planar motion (planar_refine).
+// A planar motion refined from `start` on the coarse level, then the fine one, and how well it
+// aligns the fine level's floors; empty when a solver fails.
 struct PlanarCandidate {
   SE3 T_B_A;
   Score fine;
 };
+std::optional<PlanarCandidate> RefinePlanarOnBothLevels(const std::vector<Sample>& coarse,
+                                                        const std::vector<Sample>& fine, const FloorView& b,
+                                                        const Eigen::Matrix3d& K_coarse, const Eigen::Matrix3d& K_fine,
+                                                        const Eigen::Vector3d& n, double height_m,
+                                                        const FloorScaleOptions& o, SE3 start) {
+  if (!RefineFloorPose(coarse, b.coarse, b.floor_coarse, K_coarse, n, height_m, o, true, &start) ||
+      !RefineFloorPose(fine, b.fine, b.floor_fine, K_fine, n, height_m, o, true, &start)) {
+    return std::nullopt;
+  }
+  return PlanarCandidate{start, Compare(fine, b.fine, b.floor_fine, FloorHomography(K_fine, start, n, height_m))};
+}
+
+// Why a length is refused (too weak an alignment, a turn on the spot, a rival length), or nothing.
+std::optional<Error> Refusal(const FloorBaseline& r, const FloorScaleOptions& o) {
+  if (r.zncc < o.min_zncc) return Error{"floor scale: the floors agree only to ZNCC " + std::to_string(r.zncc)};
+  if (r.translation_flow_px < o.min_translation_flow_px) {
+    return Error{"floor scale: the translation moves the floor by " + std::to_string(r.translation_flow_px) + " px"};
+  }
+  if (r.margin < o.min_peak_margin) {
+    return Error{"floor scale: another length aligns the floors nearly as well (margin " + std::to_string(r.margin) +
+                 ")"};
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -322,11 +348,8 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
     const Eigen::Matrix3d K_coarse = LevelK(camera, a.coarse_factor), K_fine = LevelK(camera, a.fine_factor);
     std::vector<PlanarCandidate> candidates;
     for (size_t i : peaks) {
-      SE3 T(R, t_dir * lengths[i]);
-      if (!RefineFloorPose(coarse, b.coarse, b.floor_coarse, K_coarse, n, height_m, o, true, &T)) continue;
-      if (!RefineFloorPose(fine, b.fine, b.floor_fine, K_fine, n, height_m, o, true, &T)) continue;
-      candidates.push_back({T, Compare(fine, b.fine, b.floor_fine, FloorHomography(K_fine, T, n, height_m))});
-      if (candidates.back().fine.pixels < o.min_pixels) candidates.pop_back();
+      auto c = RefinePlanarOnBothLevels(coarse, fine, b, K_coarse, K_fine, n, height_m, o, SE3(R, t_dir * lengths[i]));
+      if (c && c->fine.pixels >= o.min_pixels) candidates.push_back(*c);
     }
     if (candidates.empty()) return Error{"floor scale: no planar motion aligns the floors"};
     const auto top = std::max_element(candidates.begin(), candidates.end(),
@@ -354,18 +377,11 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
       }
     }
     r.margin = r.zncc - rival;
-    if (r.zncc < o.min_zncc) return Error{"floor scale: the floors agree only to ZNCC " + std::to_string(r.zncc)};
     if (r.rotation_change_deg > o.max_planar_rotation_deg) {
       return Error{"floor scale: the planar motion turns the map's rotation by " +
                    std::to_string(r.rotation_change_deg) + " deg"};
     }
-    if (r.translation_flow_px < o.min_translation_flow_px) {
-      return Error{"floor scale: the translation moves the floor by " + std::to_string(r.translation_flow_px) + " px"};
-    }
-    if (r.margin < o.min_peak_margin) {
-      return Error{"floor scale: another length aligns the floors nearly as well (margin " + std::to_string(r.margin) +
-                   ")"};
-    }
+    if (auto refused = Refusal(r, o)) return *refused;
     return r;
   }
   // Every length beyond +-peak_width of the best must align the floors worse by min_peak_margin:
@@ -409,14 +425,7 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
   r.pixels = at_best.pixels;
   r.translation_flow_px =
       TranslationFlowPx(fine, LevelK(camera, a.fine_factor), SE3(R, t_dir * length), n, height_m, a.fine_factor);
-  if (r.zncc < o.min_zncc) return Error{"floor scale: the floors agree only to ZNCC " + std::to_string(r.zncc)};
-  if (r.translation_flow_px < o.min_translation_flow_px) {
-    return Error{"floor scale: the translation moves the floor by " + std::to_string(r.translation_flow_px) + " px"};
-  }
-  if (r.margin < o.min_peak_margin) {
-    return Error{"floor scale: another length aligns the floors nearly as well (margin " + std::to_string(r.margin) +
-                 ")"};
-  }
+  if (auto refused = Refusal(r, o)) return *refused;
   if (o.refine_pose) {
     // The map's rotation and direction are not exact, and the length absorbs their error (0.2 deg
     // of rotation: 3 % of length). The floors themselves say the whole pose.
@@ -452,17 +461,13 @@ Result<FloorAlignment> AlignFloorPlanar(const FloorView& a, const FloorView& b, 
   if (static_cast<int>(fine.size()) < o.min_pixels) {
     return Error{"floor tracking: " + std::to_string(fine.size()) + " floor pixels in the reference"};
   }
-  const Eigen::Matrix3d K_coarse = LevelK(camera, a.coarse_factor), K_fine = LevelK(camera, a.fine_factor);
-  SE3 T = T_B_A_guess;
-  if (!RefineFloorPose(coarse, b.coarse, b.floor_coarse, K_coarse, n, height_m, o, true, &T) ||
-      !RefineFloorPose(fine, b.fine, b.floor_fine, K_fine, n, height_m, o, true, &T)) {
-    return Error{"floor tracking: the alignment failed"};
+  const auto c = RefinePlanarOnBothLevels(coarse, fine, b, LevelK(camera, a.coarse_factor),
+                                          LevelK(camera, a.fine_factor), n, height_m, o, T_B_A_guess);
+  if (!c) return Error{"floor tracking: the alignment failed"};
+  if (c->fine.pixels < o.min_pixels) {
+    return Error{"floor tracking: " + std::to_string(c->fine.pixels) + " floor pixels land on the frame's floor"};
   }
-  const Score s = Compare(fine, b.fine, b.floor_fine, FloorHomography(K_fine, T, n, height_m));
-  if (s.pixels < o.min_pixels) {
-    return Error{"floor tracking: " + std::to_string(s.pixels) + " floor pixels land on the frame's floor"};
-  }
-  return FloorAlignment{T, s.zncc, s.pixels};
+  return FloorAlignment{c->T_B_A, c->fine.zncc, c->fine.pixels};
 }
 
 }  // namespace tenax
