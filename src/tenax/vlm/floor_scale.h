@@ -70,7 +70,8 @@ struct FloorScaleOptions {
   // the camera on its base (a turn about the floor's normal and a translation across it, 3
   // unknowns; the map's tilt error is dropped), coarse level then fine, and the best-aligned one
   // gives the length; the margin is then measured against the best other refined length beyond
-  // +-peak_width. The planar motion may turn the map's rotation by max_planar_rotation_deg.
+  // +-peak_width. The planar motion may turn the map's rotation by max_planar_rotation_deg. On,
+  // it takes the place of refine_pose.
   bool planar_refine = true;
   int planar_peaks = 3;
   double max_planar_rotation_deg = 2.0;
