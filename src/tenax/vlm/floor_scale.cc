@@ -258,6 +258,16 @@ std::optional<PlanarCandidate> RefinePlanarOnBothLevels(const std::vector<Sample
   return PlanarCandidate{start, Compare(fine, b.fine, b.floor_fine, FloorHomography(K_fine, start, n, height_m))};
 }
 
+// The best coarse score beyond +-peak_width of `length` (a rival length), or -1.
+double BestBeyond(const std::vector<double>& lengths, const std::vector<double>& scores, double length,
+                  double peak_width) {
+  double rival = -1.0;
+  for (size_t i = 0; i < lengths.size(); ++i) {
+    if (std::abs(std::log(lengths[i] / length)) > std::log1p(peak_width)) rival = std::max(rival, scores[i]);
+  }
+  return rival;
+}
+
 // Why a length is refused (too weak an alignment, a turn on the spot, a rival length), or nothing.
 std::optional<Error> Refusal(const FloorBaseline& r, const FloorScaleOptions& o) {
   if (r.zncc < o.min_zncc) return Error{"floor scale: the floors agree only to ZNCC " + std::to_string(r.zncc)};
@@ -370,12 +380,7 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
       rival = std::max(rival, c.fine.zncc);
       refined_rival = true;
     }
-    if (!refined_rival) {
-      for (size_t i = 0; i < lengths.size(); ++i) {
-        if (std::abs(std::log(lengths[i] / r.baseline_m)) > std::log1p(o.peak_width))
-          rival = std::max(rival, scores[i]);
-      }
-    }
+    if (!refined_rival) rival = BestBeyond(lengths, scores, r.baseline_m, o.peak_width);
     r.margin = r.zncc - rival;
     if (r.rotation_change_deg > o.max_planar_rotation_deg) {
       return Error{"floor scale: the planar motion turns the map's rotation by " +
@@ -387,10 +392,7 @@ Result<FloorBaseline> EstimateFloorBaseline(const FloorView& a, const FloorView&
   // Every length beyond +-peak_width of the best must align the floors worse by min_peak_margin:
   // a repeated floor pattern matches at other lengths too, and a flat curve (too little texture,
   // too short a baseline) says nothing.
-  double rival = -1.0;
-  for (size_t i = 0; i < lengths.size(); ++i) {
-    if (std::abs(std::log(lengths[i] / lengths[best])) > std::log1p(o.peak_width)) rival = std::max(rival, scores[i]);
-  }
+  const double rival = BestBeyond(lengths, scores, lengths[best], o.peak_width);
   // Fine: around the coarse best, +-1.5 coarse steps, then a parabola through the best three.
   const int half = static_cast<int>(std::ceil(1.5 * o.coarse_step / o.fine_step));
   std::vector<double> fine_len, fine_score;

@@ -250,8 +250,13 @@ bool FrontEnd::TrackOnFloor(const cv::Mat& gray, double t, const cv::Mat& mask, 
   // The latest keyframe whose floor is kept.
   const Keyframe* reference = nullptr;
   std::shared_ptr<const FloorView> floor;
-  for (auto it = floor_views_.rbegin(); it != floor_views_.rend() && !reference; ++it) {
-    if (it->second && !it->second->empty() && (reference = map_.keyframe(it->first))) floor = it->second;
+  for (auto it = floor_views_.rbegin(); it != floor_views_.rend(); ++it) {
+    const Keyframe* k = map_.keyframe(it->first);
+    if (k && it->second && !it->second->empty()) {
+      reference = k;
+      floor = it->second;
+      break;
+    }
   }
   if (!reference) return false;
   const FloorView view = PrepareFloorView(gray, mask, o_.floor_scale_options);
@@ -1972,8 +1977,9 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
   const bool posed = EstimatePose(t, &T, &inliers, &why);
   r.times.pose_ms = Ms(t0, Clock::now());
   r.inliers = inliers;
+  const bool not_posed = !posed || inliers < o_.weak_inliers;
   std::optional<std::string> on_floor;  // floor_tracking: why the floor posed this frame
-  if (!posed || inliers < o_.weak_inliers) {
+  if (not_posed) {
     r.state = TrackingState::kLost;
     r.reason = posed ? std::to_string(inliers) + " inliers" : why;
     if (o_.reacquire_keyframes > 0 && Reacquire(&r)) {
@@ -1986,7 +1992,7 @@ TrackResult FrontEnd::TrackUsable(const cv::Mat& gray, double t, const cv::Mat& 
     if (!floor_why.empty() && !on_floor) r.reason += "; " + floor_why;
   }
   if (!on_floor) floor_tracking_since_ = -1.0;
-  if ((!posed || inliers < o_.weak_inliers) && !on_floor) {
+  if (not_posed && !on_floor) {
     ++stats_.losses;
     // Blind: the camera saw only bad frames since the map's last pose.
     blind_lost_segment_ = t_last_bad_frame_ > t_last_pose_ ? segment_ : -1;
